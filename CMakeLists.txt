@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because FindHDF5 runs a C test compile.
+project(tomodem VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+option(TOMODEM_WERROR "Treat compiler warnings as errors" OFF)
+
+set(TOMODEM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+    -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wformat=2 -Wimplicit-fallthrough)
+if(TOMODEM_WERROR)
+  list(APPEND TOMODEM_WARNINGS -Werror)
+endif()
+
+# --- third-party libraries, all from Debian 12 -------------------------------------------------
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)   # before CGAL, whose modules shadow Eigen's config
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(fmt REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenVDB REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(CLI11 CONFIG QUIET)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_path(TOML11_INCLUDE_DIR toml.hpp REQUIRED)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+
+add_library(tomodem_hdf5 INTERFACE)
+target_include_directories(tomodem_hdf5 SYSTEM INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(tomodem_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
+target_compile_definitions(tomodem_hdf5 INTERFACE ${HDF5_C_DEFINITIONS} H5_USE_110_API)
+add_library(tomodem_toml INTERFACE)
+target_include_directories(tomodem_toml SYSTEM INTERFACE ${TOML11_INCLUDE_DIR})
+add_library(tomodem_cli11 INTERFACE)
+target_include_directories(tomodem_cli11 SYSTEM INTERFACE ${CLI11_INCLUDE_DIR})
+
+# --- build-time version (git describe) ---------------------------------------------------------
+include(cmake/TomodemHelpers.cmake)
+
+enable_testing()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_subdirectory(lib)
+add_subdirectory(tools)
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,50 @@
+# tomodem: the two commands a newcomer needs.
+#   make demo   install missing Debian packages, build, run the pipeline on the bundled sample
+#   make test   install missing Debian packages, build, run every test (what .ci/run calls)
+# Other targets: build, bench, format, clean, help.
+
+BUILD_DIR ?= build
+JOBS      ?= 2
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure build test demo bench format clean help
+
+all: build
+
+## deps      : install the missing Debian 12 packages (idempotent)
+deps:
+	@bash scripts/install-deps.sh
+
+## configure : configure the Release build in $(BUILD_DIR)/
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
+	@echo "configured $(BUILD_DIR)/ (Release)"
+
+## build     : build every tool, test and benchmark
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+## test      : build and run every test through ctest
+test: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+## demo      : build and run the main pipeline on sample_data/
+demo: build
+	@$(MAKE) --no-print-directory -f pipelines/demo.mk BIN=$(abspath $(BUILD_DIR))/bin
+
+## bench     : build and run every benchmark in $(BUILD_DIR)/bench/ (figures on stdout)
+bench: build
+	@set -e; for b in $(BUILD_DIR)/bench/*; do \
+	  [ -x "$$b" ] || continue; echo "== $$(basename $$b)"; "$$b"; done
+
+## format    : clang-format every C++ source in place
+format:
+	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
+
+## clean     : remove the build directory
+clean:
+	rm -rf $(BUILD_DIR)
+
+## help      : this list
+help:
+	@sed -n 's/^## //p' $(MAKEFILE_LIST)

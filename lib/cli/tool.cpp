@@ -1,0 +1,88 @@
+#include "cli/tool.hpp"
+
+#include "cli/atomic_output.hpp"
+#include "core/error.hpp"
+#include "core/version.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+namespace tomodem::cli {
+
+void Run::info(const std::string& message) const {
+    if (!quiet_)
+        std::fprintf(stderr, "%s: %s\n", tool_.c_str(), message.c_str());
+}
+
+void Run::warn(const std::string& message) {
+    std::fprintf(stderr, "%s: warning: %s\n", tool_.c_str(), message.c_str());
+    report_["warnings"].push_back(message);
+}
+
+Tool::Tool(std::string name, std::string summary) : name_(std::move(name)), app_(summary, name_) {
+    app_.set_version_flag("--version", std::string(name_) + " (tomodem) " + version_string());
+    app_.add_flag("-q,--quiet", quiet_, "No progress or information lines on stderr");
+    app_.add_option("--report", report_path_, "Write the figures this run computed as JSON");
+    app_.get_formatter()->column_width(34);
+}
+
+namespace {
+
+int fail(const std::string& tool, const std::string& message, int status) {
+    // One line, whatever the message carried.
+    std::string line = message;
+    for (char& c : line)
+        if (c == '\n' || c == '\r')
+            c = ' ';
+    std::fprintf(stderr, "%s: error: %s\n", tool.c_str(), line.c_str());
+    return status;
+}
+
+} // namespace
+
+int Tool::run(int argc, char** argv, const std::function<void(Run&)>& body) {
+    try {
+        app_.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        std::cout << app_.help();
+        return exit_ok;
+    } catch (const CLI::CallForAllHelp&) {
+        std::cout << app_.help("", CLI::AppFormatMode::All);
+        return exit_ok;
+    } catch (const CLI::CallForVersion&) {
+        std::cout << app_.version() << '\n';
+        return exit_ok;
+    } catch (const CLI::ParseError& e) {
+        return fail(name_, std::string(e.what()) + " (see " + name_ + " --help)", exit_bad_input);
+    }
+
+    try {
+        std::optional<AtomicOutput> report_file;
+        if (!report_path_.empty())
+            report_file.emplace(report_path_);
+        Run run(name_, quiet_, provenance::Provenance::capture(name_, argc, argv));
+        body(run);
+        if (report_file) {
+            nlohmann::json out = {{"tool", name_}, {"provenance", run.provenance().to_json()}};
+            out.update(run.report());
+            {
+                std::ofstream f(report_file->temp_path());
+                f << out.dump(2) << '\n';
+                if (!f)
+                    throw std::runtime_error("cannot write report '" + report_path_ + "'");
+            }
+            report_file->commit();
+        }
+        return exit_ok;
+    } catch (const InputError& e) {
+        return fail(name_, e.what(), exit_bad_input);
+    } catch (const std::exception& e) {
+        return fail(name_, e.what(), exit_failed);
+    } catch (...) {
+        return fail(name_, "unknown failure", exit_failed);
+    }
+}
+
+} // namespace tomodem::cli

@@ -1,0 +1,61 @@
+#pragma once
+// The conventions every tomodem executable shares:
+//   --help (stdout, exit 0), --version, --quiet, --report FILE (JSON of the figures computed);
+//   diagnostics on stderr as "<tool>: error: ..."; exit 0 ok, 1 failed run, 2 bad usage or input.
+// A tool's main declares its options on app() and hands its work to run().
+#include "cli/progress.hpp"
+#include "provenance/provenance.hpp"
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace tomodem::cli {
+
+enum ExitStatus : int { exit_ok = 0, exit_failed = 1, exit_bad_input = 2 };
+
+/// What a tool's body works with while it runs.
+class Run {
+public:
+    Run(std::string tool, bool quiet, provenance::Provenance provenance)
+        : tool_(std::move(tool)), quiet_(quiet), provenance_(std::move(provenance)) {}
+
+    const std::string& tool() const { return tool_; }
+    bool quiet() const { return quiet_; }
+    const provenance::Provenance& provenance() const { return provenance_; }
+    /// Records an input file or directory (size and SHA-256) in the provenance.
+    void add_input(const std::string& path) { provenance_.add_input(path); }
+    /// The JSON report; keys are the tool's figures, with units in their names.
+    nlohmann::json& report() { return report_; }
+
+    Progress progress(std::string label, std::uint64_t total) const {
+        return Progress(tool_ + ": " + label, total, !quiet_);
+    }
+    /// A line on stderr unless --quiet.
+    void info(const std::string& message) const;
+    /// Always printed, and kept in the report under "warnings".
+    void warn(const std::string& message);
+
+private:
+    std::string tool_;
+    bool quiet_;
+    provenance::Provenance provenance_;
+    nlohmann::json report_ = nlohmann::json::object();
+};
+
+class Tool {
+public:
+    Tool(std::string name, std::string summary);
+    CLI::App& app() { return app_; }
+    /// Parses argv, runs `body`, writes the report, and maps errors to exit statuses.
+    int run(int argc, char** argv, const std::function<void(Run&)>& body);
+
+private:
+    std::string name_;
+    CLI::App app_;
+    bool quiet_ = false;
+    std::string report_path_;
+};
+
+} // namespace tomodem::cli

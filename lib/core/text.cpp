@@ -1,0 +1,90 @@
+#include "core/text.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+
+namespace tomodem {
+
+namespace {
+bool is_digit(char c) {
+    return c >= '0' && c <= '9';
+}
+} // namespace
+
+bool natural_less(std::string_view a, std::string_view b) {
+    std::size_t i = 0, j = 0;
+    while (i < a.size() && j < b.size()) {
+        if (is_digit(a[i]) && is_digit(b[j])) {
+            std::size_t ie = i, je = j;
+            while (ie < a.size() && a[ie] == '0')
+                ++ie;
+            while (je < b.size() && b[je] == '0')
+                ++je;
+            std::size_t is = ie, js = je;
+            while (ie < a.size() && is_digit(a[ie]))
+                ++ie;
+            while (je < b.size() && is_digit(b[je]))
+                ++je;
+            // Without leading zeros, a longer run of digits is a larger number.
+            if (ie - is != je - js)
+                return ie - is < je - js;
+            int c = a.substr(is, ie - is).compare(b.substr(js, je - js));
+            if (c != 0)
+                return c < 0;
+            i = ie;
+            j = je;
+        } else {
+            if (a[i] != b[j])
+                return a[i] < b[j];
+            ++i;
+            ++j;
+        }
+    }
+    return a.size() - i < b.size() - j;
+}
+
+std::string_view trim(std::string_view s) {
+    const char* ws = " \t\r\n\f\v";
+    const auto first = s.find_first_not_of(ws);
+    if (first == std::string_view::npos)
+        return {};
+    const auto last = s.find_last_not_of(ws);
+    return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string_view> split_fields(std::string_view s, std::string_view separators) {
+    std::vector<std::string_view> out;
+    std::size_t pos = 0;
+    while (pos < s.size()) {
+        const auto start = s.find_first_not_of(separators, pos);
+        if (start == std::string_view::npos)
+            break;
+        auto end = s.find_first_of(separators, start);
+        if (end == std::string_view::npos)
+            end = s.size();
+        out.push_back(s.substr(start, end - start));
+        pos = end;
+    }
+    return out;
+}
+
+bool parse_double(std::string_view s, double& value) {
+    s = trim(s);
+    if (s.empty())
+        return false;
+    // strtod accepts "nan"/"inf" and exponents; the copy gives it a terminated string.
+    const std::string copy(s);
+    char* end = nullptr;
+    value = std::strtod(copy.c_str(), &end);
+    return end == copy.c_str() + copy.size();
+}
+
+std::string to_lower(std::string_view s) {
+    std::string out(s);
+    std::transform(out.begin(), out.end(), out.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return out;
+}
+
+} // namespace tomodem

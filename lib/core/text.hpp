@@ -1,0 +1,22 @@
+#pragma once
+// Small string utilities shared by the file readers.
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tomodem {
+
+/// "Natural" order: runs of digits compare by value, so slice_2 < slice_10.
+bool natural_less(std::string_view a, std::string_view b);
+
+std::string_view trim(std::string_view s);
+
+/// Splits on any run of the given separator characters; empty fields are dropped.
+std::vector<std::string_view> split_fields(std::string_view s, std::string_view separators);
+
+/// Parses a whole field as a finite or non-finite double; false if it is not a number.
+bool parse_double(std::string_view s, double& value);
+
+std::string to_lower(std::string_view s);
+
+} // namespace tomodem

@@ -1,0 +1,1 @@
+tomodem_module(h5 SOURCES file.cpp DEPS tomodem::core tomodem_hdf5)

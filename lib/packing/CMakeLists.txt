@@ -1,0 +1,1 @@
+tomodem_module(packing SOURCES packing.cpp text_packing.cpp DEPS tomodem::h5 fmt::fmt)

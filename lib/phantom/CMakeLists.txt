@@ -1,0 +1,1 @@
+tomodem_module(phantom SOURCES phantom.cpp DEPS tomodem::volume Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)

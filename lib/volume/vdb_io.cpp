@@ -1,0 +1,241 @@
+#include "volume/vdb_io.hpp"
+
+#include "core/error.hpp"
+
+#include <fmt/format.h>
+#include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Dense.h>
+
+namespace tomodem::volume {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void init_vdb() {
+    static const bool done = [] {
+        openvdb::initialize();
+        return true;
+    }();
+    (void)done;
+}
+
+openvdb::math::Transform::Ptr transform_for(const std::array<double, 3>& vs) {
+    const openvdb::Vec3d scale(vs[0], vs[1], vs[2]);
+    auto map = std::make_shared<openvdb::math::ScaleTranslateMap>(scale, 0.5 * scale);
+    return std::make_shared<openvdb::math::Transform>(map);
+}
+
+openvdb::CoordBBox bbox_of(const Dims& d) {
+    return {openvdb::Coord(0, 0, 0),
+            openvdb::Coord(static_cast<int>(d.nx - 1), static_cast<int>(d.ny - 1),
+                           static_cast<int>(d.nz - 1))};
+}
+
+void check_dims(const Dims& d) {
+    const std::int64_t limit = std::numeric_limits<int>::max();
+    if (d.nx < 1 || d.ny < 1 || d.nz < 1 || d.nx > limit || d.ny > limit || d.nz > limit)
+        throw std::invalid_argument("volume dimensions out of range for a VDB grid");
+}
+
+template <class GridT>
+void decorate(GridT& grid, const std::string& name, const Dims& dims,
+              const std::array<double, 3>& vs, const std::string& provenance,
+              const GridMetadata& meta) {
+    grid.setName(name);
+    grid.setTransform(transform_for(vs));
+    grid.insertMeta("volume_dims", openvdb::Vec3IMetadata(openvdb::Vec3i(
+                                       static_cast<int>(dims.nx), static_cast<int>(dims.ny),
+                                       static_cast<int>(dims.nz))));
+    grid.insertMeta("voxel_size_unit", openvdb::StringMetadata("m"));
+    if (!provenance.empty())
+        grid.insertMeta("provenance", openvdb::StringMetadata(provenance));
+    for (const auto& [k, v] : meta.numbers)
+        grid.insertMeta(k, openvdb::DoubleMetadata(v));
+    for (const auto& [k, v] : meta.strings)
+        grid.insertMeta(k, openvdb::StringMetadata(v));
+}
+
+template <class GridT, class T>
+typename GridT::Ptr dense_to_grid(const Volume<T>& v, typename GridT::ValueType background) {
+    check_dims(v.dims);
+    auto grid = GridT::create(background);
+    openvdb::tools::Dense<const T, openvdb::tools::LayoutXYZ> dense(bbox_of(v.dims),
+                                                                    v.values.data());
+    openvdb::tools::copyFromDense(dense, *grid, background);
+    return grid;
+}
+
+[[noreturn]] void bad(const fs::path& path, const std::string& what) {
+    throw InputError("'" + path.string() + "': " + what);
+}
+
+openvdb::GridBase::Ptr open_grid(const fs::path& path, const std::string& name) {
+    init_vdb();
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+        throw InputError("'" + path.string() + "' does not exist");
+    try {
+        openvdb::io::File file(path.string());
+        file.open(false);
+        if (!file.hasGrid(name)) {
+            std::string names;
+            for (auto it = file.beginName(); it != file.endName(); ++it)
+                names += (names.empty() ? "" : ", ") + it.gridName();
+            file.close();
+            bad(path,
+                "no grid named '" + name + "' (grids: " + (names.empty() ? "none" : names) + ")");
+        }
+        auto grid = file.readGrid(name);
+        file.close();
+        return grid;
+    } catch (const openvdb::Exception& e) {
+        bad(path, std::string("not a readable VDB file (") + e.what() + ")");
+    }
+}
+
+template <class T, class GridT>
+Volume<T> grid_to_dense(const fs::path& path, const std::string& name, const char* kind) {
+    auto base = open_grid(path, name);
+    auto grid = openvdb::gridPtrCast<GridT>(base);
+    if (!grid)
+        bad(path,
+            fmt::format("grid '{}' is a {} grid, expected {}", name, base->valueType(), kind));
+    Volume<T> v;
+    const auto vs = grid->transform().voxelSize();
+    v.voxel_size_m = {vs[0], vs[1], vs[2]};
+    if (auto meta = grid->template getMetadata<openvdb::Vec3IMetadata>("volume_dims")) {
+        const auto d = meta->value();
+        v.dims = {d[0], d[1], d[2]};
+    } else {
+        const auto box = grid->evalActiveVoxelBoundingBox();
+        if (box.empty() || box.min().x() < 0 || box.min().y() < 0 || box.min().z() < 0)
+            bad(path, "grid '" + name + "' has no volume_dims and no active voxels at >= 0");
+        v.dims = {box.max().x() + 1, box.max().y() + 1, box.max().z() + 1};
+    }
+    if (v.dims.nx < 1 || v.dims.ny < 1 || v.dims.nz < 1)
+        bad(path, "grid '" + name + "' has invalid volume_dims");
+    v.values.assign(v.dims.count(), T{});
+    openvdb::tools::Dense<T, openvdb::tools::LayoutXYZ> dense(bbox_of(v.dims), v.values.data());
+    openvdb::tools::copyToDense(*grid, dense);
+    return v;
+}
+
+} // namespace
+
+struct VdbWriter::Impl {
+    std::string provenance;
+    openvdb::GridPtrVec grids;
+};
+
+VdbWriter::VdbWriter(std::string provenance_json) : impl_(std::make_unique<Impl>()) {
+    init_vdb();
+    impl_->provenance = std::move(provenance_json);
+}
+
+VdbWriter::~VdbWriter() = default;
+
+void VdbWriter::add_gray(const std::string& name, const Volume<float>& gray,
+                         const GridMetadata& meta) {
+    auto grid = dense_to_grid<openvdb::FloatGrid>(gray, 0.0f);
+    grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+    decorate(*grid, name, gray.dims, gray.voxel_size_m, impl_->provenance, meta);
+    impl_->grids.push_back(grid);
+}
+
+void VdbWriter::add_gray(const std::string& name, const Volume<std::uint16_t>& gray,
+                         const GridMetadata& meta) {
+    Volume<float> f;
+    f.dims = gray.dims;
+    f.voxel_size_m = gray.voxel_size_m;
+    f.values.assign(gray.values.begin(), gray.values.end());
+    add_gray(name, f, meta);
+}
+
+void VdbWriter::add_mask(const std::string& name, const Volume<std::uint8_t>& mask,
+                         const GridMetadata& meta) {
+    Volume<std::uint8_t> binary = mask;
+    for (auto& x : binary.values)
+        x = x ? 1 : 0;
+    auto grid = dense_to_grid<openvdb::BoolGrid>(binary, false);
+    decorate(*grid, name, mask.dims, mask.voxel_size_m, impl_->provenance, meta);
+    impl_->grids.push_back(grid);
+}
+
+void VdbWriter::add_labels(const std::string& name, const Volume<std::uint8_t>& labels,
+                           const GridMetadata& meta) {
+    auto grid = dense_to_grid<openvdb::Int32Grid>(labels, 0);
+    decorate(*grid, name, labels.dims, labels.voxel_size_m, impl_->provenance, meta);
+    impl_->grids.push_back(grid);
+}
+
+void VdbWriter::write(const fs::path& path) {
+    try {
+        openvdb::io::File file(path.string());
+        file.write(impl_->grids);
+        file.close();
+    } catch (const openvdb::Exception& e) {
+        throw std::runtime_error("cannot write '" + path.string() + "': " + e.what());
+    }
+}
+
+std::vector<VdbGridInfo> list_vdb_grids(const fs::path& path) {
+    init_vdb();
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+        throw InputError("'" + path.string() + "' does not exist");
+    std::vector<VdbGridInfo> out;
+    try {
+        openvdb::io::File file(path.string());
+        file.open(false);
+        auto grids = file.readAllGridMetadata();
+        file.close();
+        for (const auto& g : *grids) {
+            VdbGridInfo info;
+            info.name = g->getName();
+            const std::string t = g->valueType();
+            info.type = t == "bool" ? "bool" : t;
+            for (auto it = g->beginMeta(); it != g->endMeta(); ++it) {
+                const std::string type = it->second->typeName();
+                if (type == "double" || type == "float" || type == "int32" || type == "int64")
+                    info.metadata.numbers[it->first] = std::stod(it->second->str());
+                else
+                    info.metadata.strings[it->first] = it->second->str();
+            }
+            out.push_back(std::move(info));
+        }
+    } catch (const openvdb::Exception& e) {
+        throw InputError("'" + path.string() + "': not a readable VDB file (" + e.what() + ")");
+    }
+    return out;
+}
+
+Volume<float> read_vdb_gray(const fs::path& path, const std::string& name) {
+    return grid_to_dense<float, openvdb::FloatGrid>(path, name, "float");
+}
+
+Volume<std::uint8_t> read_vdb_mask(const fs::path& path, const std::string& name) {
+    return grid_to_dense<std::uint8_t, openvdb::BoolGrid>(path, name, "bool");
+}
+
+Volume<std::uint8_t> read_vdb_labels(const fs::path& path, const std::string& name) {
+    auto base = open_grid(path, name);
+    auto grid = openvdb::gridPtrCast<openvdb::Int32Grid>(base);
+    if (!grid)
+        bad(path, fmt::format("grid '{}' is a {} grid, expected int32", name, base->valueType()));
+    const auto labels = grid_to_dense<std::int32_t, openvdb::Int32Grid>(path, name, "int32");
+    Volume<std::uint8_t> v;
+    v.dims = labels.dims;
+    v.voxel_size_m = labels.voxel_size_m;
+    v.values.resize(labels.values.size());
+    for (std::size_t i = 0; i < labels.values.size(); ++i) {
+        const auto x = labels.values[i];
+        if (x < 0 || x > 255)
+            bad(path, fmt::format("grid '{}' holds label {} outside 0..255", name, x));
+        v.values[i] = static_cast<std::uint8_t>(x);
+    }
+    return v;
+}
+
+} // namespace tomodem::volume

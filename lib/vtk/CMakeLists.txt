@@ -1,0 +1,1 @@
+tomodem_module(vtk SOURCES vtk_xml.cpp)

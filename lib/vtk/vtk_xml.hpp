@@ -1,0 +1,58 @@
+#pragma once
+// ParaView-readable VTK XML files (.vtp, .vtu, .pvd) with raw appended binary data, written by
+// hand so the project does not depend on the VTK library. Provenance goes in an XML comment.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace tomodem::vtk {
+
+using ArrayValues = std::variant<std::vector<double>, std::vector<float>, std::vector<std::int32_t>,
+                                 std::vector<std::int64_t>, std::vector<std::uint8_t>>;
+
+struct DataArray {
+    std::string name;
+    int components = 1;
+    ArrayValues values;
+};
+
+/// Points (x, y, z per point). Without lines every point is a vertex cell, so point data can be
+/// drawn as glyphs (ParaView: Glyph -> Sphere, scale by "radius"); with lines, cell data
+/// belongs to the lines.
+struct PolyData {
+    std::vector<double> points;
+    std::vector<std::int64_t> lines; // two point indices per line
+    std::vector<DataArray> point_data;
+    std::vector<DataArray> cell_data;
+};
+
+/// VTK cell type codes used here.
+enum CellType : std::uint8_t { tetra = 10, polyhedron = 42 };
+
+struct UnstructuredGrid {
+    std::vector<double> points;
+    std::vector<std::int64_t> connectivity;
+    std::vector<std::int64_t> offsets; // end of each cell in connectivity
+    std::vector<std::uint8_t> types;
+    // Polyhedron cells only: per cell [n_faces, n0, ids..., n1, ids...], and its end offsets.
+    std::vector<std::int64_t> faces;
+    std::vector<std::int64_t> face_offsets;
+    std::vector<DataArray> point_data;
+    std::vector<DataArray> cell_data;
+};
+
+struct PvdEntry {
+    double time;
+    std::string file; // relative to the .pvd
+};
+
+void write_vtp(const std::filesystem::path& path, const PolyData& data,
+               const std::string& provenance_json = "");
+void write_vtu(const std::filesystem::path& path, const UnstructuredGrid& grid,
+               const std::string& provenance_json = "");
+void write_pvd(const std::filesystem::path& path, const std::vector<PvdEntry>& entries,
+               const std::string& provenance_json = "");
+
+} // namespace tomodem::vtk

@@ -1,0 +1,1 @@
+tomodem_test(test_core SOURCES test_text.cpp DEPS tomodem::core LABELS core)

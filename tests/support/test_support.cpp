@@ -1,0 +1,75 @@
+#include "test_support.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace tomodem::test {
+
+namespace fs = std::filesystem;
+
+fs::path scratch_dir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "global";
+    for (char& c : name)
+        if (c == '/')
+            c = '_';
+    const fs::path dir = fs::current_path() / "scratch" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+namespace {
+
+std::string quote(const std::string& s) {
+    std::string out = "'";
+    for (char c : s)
+        out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+} // namespace
+
+CommandResult run_tool(const std::string& tool, const std::vector<std::string>& args) {
+    static int counter = 0;
+    const fs::path base = fs::temp_directory_path() / ("tomodem-cmd-" + std::to_string(::getpid()) +
+                                                       "-" + std::to_string(counter++));
+    std::string cmd = quote(std::string(TOMODEM_BIN_DIR) + "/" + tool);
+    for (const auto& a : args)
+        cmd += " " + quote(a);
+    cmd += " >" + quote(base.string() + ".out") + " 2>" + quote(base.string() + ".err") +
+           " </dev/null";
+    const int status = std::system(cmd.c_str());
+    CommandResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.out = slurp(base.string() + ".out");
+    r.err = slurp(base.string() + ".err");
+    fs::remove(base.string() + ".out");
+    fs::remove(base.string() + ".err");
+    return r;
+}
+
+std::vector<std::string> leftover_temporaries(const fs::path& dir) {
+    std::vector<std::string> out;
+    if (!fs::is_directory(dir))
+        return out;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        if (name.find(".tmp-") != std::string::npos)
+            out.push_back(name);
+    }
+    return out;
+}
+
+} // namespace tomodem::test

@@ -1,0 +1,3 @@
+# One thin main per executable: parse arguments, call the library, report.
+tomodem_tool(make-phantom SOURCES make_phantom.cpp DEPS tomodem::cli tomodem::phantom)
+tomodem_tool(import-packing SOURCES import_packing.cpp DEPS tomodem::cli tomodem::packing)
