@@ -1,3 +1,5 @@
 # One thin main per executable: parse arguments, call the library, report.
 tomodem_tool(make-phantom SOURCES make_phantom.cpp DEPS tomodem::cli tomodem::phantom)
 tomodem_tool(import-packing SOURCES import_packing.cpp DEPS tomodem::cli tomodem::packing)
+tomodem_tool(convert-scan SOURCES convert_scan.cpp DEPS tomodem::cli tomodem::volume)
+tomodem_tool(tomodem-info SOURCES tomodem_info.cpp DEPS tomodem::cli tomodem::volume tomodem::packing)

@@ -278,8 +278,8 @@ std::string File::string_attribute(const std::string& object, const std::string&
     if (H5Tget_class(type.get()) != H5T_STRING)
         fail("attribute '" + name + "' on '" + object + "' is not a string");
     if (H5Tis_variable_str(type.get()) > 0) {
-        Id mem(H5Tcopy(H5T_C_S1), H5Tclose);
-        H5Tset_size(mem.get(), H5T_VARIABLE);
+        // Read with the file's own type: HDF5 will not convert between ASCII and UTF-8.
+        Id mem(H5Tcopy(type.get()), H5Tclose);
         char* p = nullptr;
         if (H5Aread(a.get(), mem.get(), &p) < 0 || !p)
             fail("cannot read attribute '" + name + "'");

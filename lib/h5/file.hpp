@@ -51,10 +51,12 @@ public:
     void write(const std::string& dataset, const std::vector<T>& data,
                const std::vector<std::size_t>& dims, const std::string& unit = "",
                bool compress = false);
+    /// 1-D convenience. The unit is a C string so that a braced shape such as {n, 3} can only
+    /// select the overload above.
     template <class T>
-    void write(const std::string& dataset, const std::vector<T>& data, const std::string& unit = "",
+    void write(const std::string& dataset, const std::vector<T>& data, const char* unit = "",
                bool compress = false) {
-        write(dataset, data, {data.size()}, unit, compress);
+        write(dataset, data, {data.size()}, std::string(unit), compress);
     }
 
     /// The shape of a dataset; throws InputError naming it if it is missing.

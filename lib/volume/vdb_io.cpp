@@ -220,10 +220,6 @@ Volume<std::uint8_t> read_vdb_mask(const fs::path& path, const std::string& name
 }
 
 Volume<std::uint8_t> read_vdb_labels(const fs::path& path, const std::string& name) {
-    auto base = open_grid(path, name);
-    auto grid = openvdb::gridPtrCast<openvdb::Int32Grid>(base);
-    if (!grid)
-        bad(path, fmt::format("grid '{}' is a {} grid, expected int32", name, base->valueType()));
     const auto labels = grid_to_dense<std::int32_t, openvdb::Int32Grid>(path, name, "int32");
     Volume<std::uint8_t> v;
     v.dims = labels.dims;

@@ -1,0 +1,151 @@
+// Every name documented in docs/formats.md must be present in a file the tools produce.
+#include "h5/file.hpp"
+#include "test_support.hpp"
+#include "volume/vdb_io.hpp"
+
+#include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+using namespace tomodem;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The rows of the first Markdown table after the first line containing `marker` (a heading or
+/// a paragraph), each split into cells with surrounding blanks and backticks removed.
+std::vector<std::vector<std::string>> table_after(const std::string& marker) {
+    std::ifstream in(test::source_dir() / "docs" / "formats.md");
+    std::string line;
+    bool found = false, in_table = false;
+    std::vector<std::vector<std::string>> rows;
+    while (std::getline(in, line)) {
+        if (!found) {
+            found = line.find(marker) != std::string::npos;
+            continue;
+        }
+        if (line.rfind("|", 0) != 0) {
+            if (in_table)
+                break;
+            continue;
+        }
+        if (line.find("---") != std::string::npos) {
+            in_table = true;
+            continue;
+        }
+        if (!in_table)
+            continue; // the header row
+        std::vector<std::string> cells;
+        std::stringstream ss(line.substr(1));
+        std::string cell;
+        while (std::getline(ss, cell, '|'))
+            cells.push_back(std::regex_replace(cell, std::regex("^\\s+|\\s+$|`"), ""));
+        rows.push_back(cells);
+    }
+    return rows;
+}
+
+/// Backticked names on the line that starts with `prefix` (e.g. "Root attributes:") in a section.
+std::vector<std::string> names_on_line(const std::string& heading, const std::string& prefix) {
+    std::ifstream in(test::source_dir() / "docs" / "formats.md");
+    std::string line, text;
+    bool in_section = false, collecting = false;
+    while (std::getline(in, line)) {
+        if (line.rfind("#", 0) == 0)
+            in_section = line.find(heading) != std::string::npos;
+        if (in_section && line.rfind(prefix, 0) == 0)
+            collecting = true;
+        else if (collecting && line.empty())
+            break;
+        if (collecting)
+            text += line + " ";
+    }
+    std::vector<std::string> names;
+    const std::regex tick("`([A-Za-z_/]+)`");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), tick);
+         it != std::sregex_iterator(); ++it)
+        names.push_back((*it)[1]);
+    return names;
+}
+
+struct Produced {
+    fs::path dir;
+    Produced() : dir(fs::current_path() / "scratch" / "formats-doc") {
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        auto r = test::run_tool("make-phantom", {"--size", "32", "-o", (dir / "scan").string(),
+                                                 "-t", (dir / "truth.vdb").string(), "-q"});
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        std::ofstream(dir / "p.txt") << "0 0 0 1\n3 0 0 1\n";
+        r = test::run_tool("import-packing",
+                           {(dir / "p.txt").string(), (dir / "packing.h5").string(), "-q"});
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+    }
+};
+
+const Produced& produced() {
+    static const Produced p;
+    return p;
+}
+
+} // namespace
+
+TEST(FormatsDoc, ScanSidecarKeysArePresent) {
+    std::ifstream in(produced().dir / "scan" / "scan.json");
+    const auto j = nlohmann::json::parse(in);
+    const auto rows = table_after("Slice-directory sidecar");
+    ASSERT_GE(rows.size(), 3u);
+    for (const auto& row : rows)
+        EXPECT_TRUE(j.contains(row.at(0))) << row.at(0);
+}
+
+TEST(FormatsDoc, PackingDatasetsAndAttributesArePresent) {
+    const auto f = h5::File::open_read(produced().dir / "packing.h5");
+    const auto rows = table_after("## Sphere packing");
+    ASSERT_GE(rows.size(), 6u);
+    for (const auto& row : rows) {
+        // "`/box/min`, `/box/max`" documents two datasets in one row.
+        std::stringstream names(row.at(0));
+        std::string name;
+        while (std::getline(names, name, ',')) {
+            name = std::regex_replace(name, std::regex("^\\s+|\\s+$"), "");
+            if (name == "/spheres/aggregate_id")
+                continue; // written by tag-phases only
+            EXPECT_TRUE(f.exists(name)) << name << " is documented but not written";
+        }
+    }
+    const auto attributes = names_on_line("Sphere packing", "Root attributes:");
+    ASSERT_GE(attributes.size(), 4u);
+    for (const auto& a : attributes)
+        EXPECT_TRUE(f.has_attribute("/", a)) << a << " is documented but not written";
+}
+
+TEST(FormatsDoc, VdbGridsOfTheToolsThatExistArePresent) {
+    const auto rows = table_after("## VDB volumes");
+    ASSERT_GE(rows.size(), 1u);
+    const std::map<std::string, fs::path> producers = {
+        {"make-phantom truth", produced().dir / "truth.vdb"}};
+    std::size_t checked = 0;
+    for (const auto& row : rows) {
+        const auto it = producers.find(row.at(0));
+        if (it == producers.end()) {
+            std::cout << "formats.md: VDB row '" << row.at(0) << " / " << row.at(1)
+                      << "' has no producer in this test yet\n";
+            continue;
+        }
+        const auto grids = volume::list_vdb_grids(it->second);
+        const auto g =
+            std::find_if(grids.begin(), grids.end(),
+                         [&](const volume::VdbGridInfo& info) { return info.name == row.at(1); });
+        ASSERT_NE(g, grids.end()) << row.at(1);
+        const std::map<std::string, std::string> types = {
+            {"BoolGrid", "bool"}, {"Int32Grid", "int32"}, {"FloatGrid", "float"}};
+        EXPECT_EQ(g->type, types.at(row.at(2)));
+        for (const char* meta : {"volume_dims", "voxel_size_unit", "provenance"})
+            EXPECT_TRUE(g->metadata.strings.count(meta) || g->metadata.numbers.count(meta)) << meta;
+        ++checked;
+    }
+    EXPECT_GE(checked, 1u);
+}

@@ -1,0 +1,1 @@
+tomodem_test(test_h5 SOURCES test_h5_file.cpp DEPS tomodem::h5 LABELS h5)

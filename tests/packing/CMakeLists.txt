@@ -1,0 +1,2 @@
+tomodem_test(test_packing SOURCES test_packing_file.cpp test_text_packing.cpp
+  DEPS tomodem::packing LABELS packing)

@@ -1,0 +1,120 @@
+#include "core/error.hpp"
+#include "phantom/phantom.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+
+using namespace tomodem;
+using namespace tomodem::phantom;
+using volume::Phase;
+
+namespace {
+
+const Phantom& default_phantom() {
+    static const Phantom ph = make_phantom(PhantomOptions{});
+    return ph;
+}
+
+/// Mean local standard deviation over 3^3 windows centred on voxels whose window is one phase.
+double mean_local_std(const Phantom& ph, Phase phase) {
+    const auto& d = ph.labels.dims;
+    double total = 0;
+    std::size_t n = 0;
+    for (std::int64_t z = 1; z < d.nz - 1; z += 2)
+        for (std::int64_t y = 1; y < d.ny - 1; y += 2)
+            for (std::int64_t x = 1; x < d.nx - 1; x += 2) {
+                bool uniform = true;
+                double s = 0, s2 = 0;
+                for (int k = -1; k <= 1 && uniform; ++k)
+                    for (int j = -1; j <= 1 && uniform; ++j)
+                        for (int i = -1; i <= 1; ++i) {
+                            if (ph.labels(x + i, y + j, z + k) != phase) {
+                                uniform = false;
+                                break;
+                            }
+                            const double g = ph.gray(x + i, y + j, z + k);
+                            s += g;
+                            s2 += g * g;
+                        }
+                if (!uniform)
+                    continue;
+                total += std::sqrt(std::max(0.0, s2 / 27 - (s / 27) * (s / 27)));
+                ++n;
+            }
+    return n ? total / static_cast<double>(n) : 0;
+}
+
+} // namespace
+
+TEST(Phantom, FractionsWithinHalfAPercentOfTheRequestAt128) {
+    const auto& s = default_phantom().stats;
+    const PhantomOptions o;
+    EXPECT_NEAR(s.mortar_fraction, o.mortar_fraction, 0.005);
+    EXPECT_NEAR(s.aggregate_fraction, o.aggregate_fraction, 0.005);
+    EXPECT_NEAR(s.pore_fraction, o.pore_fraction, 0.005);
+    EXPECT_NEAR(s.mortar_fraction + s.aggregate_fraction + s.pore_fraction, 1.0, 1e-12);
+    EXPECT_GT(s.aggregate_count, 50u);
+    EXPECT_GT(s.pore_count, 20u);
+}
+
+TEST(Phantom, OtherFractionsAreReachedToo) {
+    PhantomOptions o;
+    o.dims = {96, 96, 64};
+    o.mortar_fraction = 0.68;
+    o.aggregate_fraction = 0.30;
+    o.pore_fraction = 0.02;
+    o.seed = 5;
+    const auto s = make_phantom(o).stats;
+    EXPECT_NEAR(s.aggregate_fraction, 0.30, 0.005);
+    EXPECT_NEAR(s.pore_fraction, 0.02, 0.005);
+}
+
+TEST(Phantom, GrayLevelsHaveTheFeaturesTheSegmentationRelies) {
+    const auto& ph = default_phantom();
+    const auto& s = ph.stats;
+    // Pores and air are dark; aggregates slightly brighter than mortar on average...
+    EXPECT_LT(s.gray_mean[Phase::pore], s.gray_mean[Phase::mortar] / 2);
+    EXPECT_LT(s.gray_mean[Phase::background], s.gray_mean[Phase::mortar] / 2);
+    EXPECT_GT(s.gray_mean[Phase::aggregate], s.gray_mean[Phase::mortar]);
+    // ...but the two histograms overlap (a global threshold cannot separate them)...
+    EXPECT_LT(s.gray_mean[Phase::aggregate] - s.gray_mean[Phase::mortar],
+              s.gray_std[Phase::mortar] + s.gray_std[Phase::aggregate]);
+    // ...while aggregates are far more homogeneous locally than the textured mortar.
+    EXPECT_GT(mean_local_std(ph, Phase::mortar), 2.0 * mean_local_std(ph, Phase::aggregate));
+}
+
+TEST(Phantom, DeterministicForASeedAndDifferentAcrossSeeds) {
+    PhantomOptions o;
+    o.dims = {48, 48, 32};
+    const auto a = make_phantom(o);
+    const auto b = make_phantom(o);
+    EXPECT_EQ(a.gray.values, b.gray.values);
+    EXPECT_EQ(a.labels.values, b.labels.values);
+    o.seed = 99;
+    EXPECT_NE(make_phantom(o).labels.values, a.labels.values);
+}
+
+TEST(Phantom, BackgroundIsOutsideTheCylinderOnly) {
+    const auto& ph = default_phantom();
+    const auto& d = ph.labels.dims;
+    const double r = 0.9 * static_cast<double>(d.nx) / 2;
+    for (std::int64_t z = 0; z < d.nz; z += 17)
+        for (std::int64_t y = 0; y < d.ny; ++y)
+            for (std::int64_t x = 0; x < d.nx; ++x) {
+                const double dx = x + 0.5 - d.nx / 2.0, dy = y + 0.5 - d.ny / 2.0;
+                const bool inside = dx * dx + dy * dy <= r * r;
+                EXPECT_EQ(ph.labels(x, y, z) != Phase::background, inside);
+            }
+}
+
+TEST(Phantom, InconsistentOptionsAreInputErrors) {
+    PhantomOptions o;
+    o.pore_fraction = 0.1;
+    EXPECT_THROW(make_phantom(o), InputError);
+    o = PhantomOptions{};
+    o.aggregate_min_diameter_m = 1e-2;
+    EXPECT_THROW(make_phantom(o), InputError);
+    o = PhantomOptions{};
+    o.dims = {4, 4, 4};
+    EXPECT_THROW(make_phantom(o), InputError);
+}

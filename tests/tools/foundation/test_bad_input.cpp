@@ -1,0 +1,134 @@
+// Bad input to the foundation's readers, through the tools: each case checks the exit status,
+// the one-line message, and that no output (not even a temporary) is left behind.
+#include "packing/packing.hpp"
+#include "test_support.hpp"
+#include "volume/scan_io.hpp"
+
+#include <fstream>
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <opencv2/imgcodecs.hpp>
+
+using namespace tomodem;
+namespace fs = std::filesystem;
+
+namespace {
+
+void expect_rejected(const std::string& tool, const std::vector<std::string>& args,
+                     const fs::path& output, const std::string& fragment) {
+    const auto r = test::run_tool(tool, args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err.rfind(tool + ": error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(output)) << output;
+    EXPECT_TRUE(test::leftover_temporaries(output.parent_path()).empty());
+}
+
+void write_slice(const fs::path& p, int width, int type) {
+    cv::imwrite(p.string(), cv::Mat(4, width, type, cv::Scalar(7)));
+}
+
+} // namespace
+
+TEST(BadInput, MissingFile) {
+    const auto dir = test::scratch_dir();
+    expect_rejected("convert-scan", {(dir / "absent").string(), (dir / "o.mhd").string()},
+                    dir / "o.mhd", "does not exist");
+}
+
+TEST(BadInput, EmptyDirectory) {
+    const auto dir = test::scratch_dir();
+    fs::create_directory(dir / "empty");
+    expect_rejected("convert-scan", {(dir / "empty").string(), (dir / "o.mhd").string()},
+                    dir / "o.mhd", "holds no .tif");
+}
+
+TEST(BadInput, SlicesOfDifferentSizes) {
+    const auto dir = test::scratch_dir();
+    fs::create_directory(dir / "s");
+    write_slice(dir / "s" / "a1.tif", 5, CV_16UC1);
+    write_slice(dir / "s" / "a2.tif", 6, CV_16UC1);
+    expect_rejected("convert-scan",
+                    {(dir / "s").string(), (dir / "o.mhd").string(), "--voxel-size", "1e-4"},
+                    dir / "o.mhd", "a2.tif' is 6x4 pixels");
+}
+
+TEST(BadInput, MixedBitDepths) {
+    const auto dir = test::scratch_dir();
+    fs::create_directory(dir / "s");
+    write_slice(dir / "s" / "a1.tif", 5, CV_16UC1);
+    write_slice(dir / "s" / "a2.tif", 5, CV_8UC1);
+    expect_rejected("convert-scan",
+                    {(dir / "s").string(), (dir / "o.mhd").string(), "--voxel-size", "1e-4"},
+                    dir / "o.mhd", "is 8-bit but the first slice is 16-bit");
+}
+
+TEST(BadInput, TruncatedRaw) {
+    const auto dir = test::scratch_dir();
+    volume::Volume<std::uint16_t> v({8, 8, 8}, {1e-4, 1e-4, 1e-4}, 100);
+    volume::write_mhd(dir / "v.mhd", dir / "v.raw", "v.raw", v, 16);
+    fs::resize_file(dir / "v.raw", 1000);
+    expect_rejected("convert-scan", {(dir / "v.mhd").string(), (dir / "o.vdb").string()},
+                    dir / "o.vdb", "is truncated: 1024 bytes");
+}
+
+TEST(BadInput, WrongMhdKey) {
+    const auto dir = test::scratch_dir();
+    std::ofstream(dir / "v.mhd") << "NDims = 3\nDimSize = 2 2 2\nElementTyp = MET_UCHAR\n"
+                                    "ElementDataFile = v.raw\n";
+    expect_rejected("convert-scan", {(dir / "v.mhd").string(), (dir / "o.vdb").string()},
+                    dir / "o.vdb", "line 3: unknown MetaImage key 'ElementTyp'");
+}
+
+TEST(BadInput, CorruptVdb) {
+    const auto dir = test::scratch_dir();
+    std::ofstream(dir / "v.vdb") << "garbage that is no VDB";
+    expect_rejected("convert-scan", {(dir / "v.vdb").string(), (dir / "o.mhd").string()},
+                    dir / "o.mhd", "not a readable VDB file");
+}
+
+TEST(BadInput, Hdf5WithoutARequiredDataset) {
+    const auto dir = test::scratch_dir();
+    packing::Packing p;
+    p.box = {{0, 0, 0}, {1, 1, 1}};
+    p.add({0.5, 0.5, 0.5}, 0.1);
+    packing::write_packing(dir / "p.h5", p, "{}");
+    const hid_t f = H5Fopen((dir / "p.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Ldelete(f, "/spheres/id", H5P_DEFAULT);
+    H5Fclose(f);
+    expect_rejected("import-packing", {(dir / "p.h5").string(), (dir / "o.csv").string()},
+                    dir / "o.csv", "missing dataset '/spheres/id'");
+}
+
+TEST(BadInput, NanAndNegativeRadii) {
+    const auto dir = test::scratch_dir();
+    std::ofstream(dir / "neg.txt") << "0 0 0 1\n1 1 1 -0.5\n";
+    expect_rejected("import-packing", {(dir / "neg.txt").string(), (dir / "o.h5").string()},
+                    dir / "o.h5", "line 2: radius -0.5 is not positive");
+    std::ofstream(dir / "nan.txt") << "0 0 0 nan\n";
+    expect_rejected("import-packing", {(dir / "nan.txt").string(), (dir / "o.h5").string()},
+                    dir / "o.h5", "line 1: 'nan' is not a finite number");
+}
+
+TEST(BadInput, UnwritableOutput) {
+    const auto dir = test::scratch_dir();
+    std::ofstream(dir / "p.txt") << "0 0 0 1\n";
+    const auto r = test::run_tool("import-packing",
+                                  {(dir / "p.txt").string(), (dir / "no/such/dir/o.h5").string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("directory '" + (dir / "no/such/dir").string() + "' does not exist"),
+              std::string::npos)
+        << r.err;
+    fs::create_directory(dir / "taken");
+    expect_rejected("import-packing", {(dir / "p.txt").string(), (dir / "taken").string()},
+                    dir / "taken" / "nothing", "it is a directory");
+}
+
+TEST(BadInput, ScanWithoutVoxelSize) {
+    const auto dir = test::scratch_dir();
+    fs::create_directory(dir / "s");
+    write_slice(dir / "s" / "a1.tif", 5, CV_16UC1);
+    expect_rejected("convert-scan", {(dir / "s").string(), (dir / "o.mhd").string()}, dir / "o.mhd",
+                    "pass --voxel-size");
+}

@@ -1,0 +1,85 @@
+#include "test_support.hpp"
+#include "vtk/vtk_xml.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sstream>
+
+using namespace tomodem;
+
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+/// Decodes the appended block of a file we wrote: (UInt64 size, bytes) per array, in order.
+std::vector<std::string> appended_arrays(const std::string& file) {
+    const auto start = file.find("<AppendedData encoding=\"raw\">");
+    auto pos = file.find('_', start) + 1;
+    std::vector<std::string> out;
+    while (pos + 8 <= file.size()) {
+        std::uint64_t n = 0;
+        std::memcpy(&n, file.data() + pos, 8);
+        if (pos + 8 + n > file.size())
+            break;
+        out.push_back(file.substr(pos + 8, n));
+        pos += 8 + n;
+        if (file.compare(pos, 1, "\n") == 0)
+            break;
+    }
+    return out;
+}
+
+} // namespace
+
+TEST(VtkXml, PolyDataOffsetsMatchTheAppendedBlock) {
+    vtk::PolyData d;
+    d.points = {0, 0, 0, 1, 0, 0, 0, 2, 0};
+    d.point_data.push_back({"radius", 1, std::vector<double>{0.5, 0.25, 0.125}});
+    d.point_data.push_back({"phase", 1, std::vector<std::uint8_t>{1, 2, 1}});
+    const auto path = test::scratch_dir() / "s.vtp";
+    vtk::write_vtp(path, d, R"({"a":"x--y"})");
+    const auto file = slurp(path);
+    EXPECT_NE(file.find("NumberOfPoints=\"3\" NumberOfVerts=\"3\""), std::string::npos);
+    EXPECT_NE(file.find("Name=\"radius\""), std::string::npos);
+    EXPECT_EQ(file.find("x--y"), std::string::npos) << "'--' must not appear in a comment";
+    const auto arrays = appended_arrays(file);
+    // Points, connectivity, offsets, radius, phase.
+    ASSERT_EQ(arrays.size(), 5u);
+    EXPECT_EQ(arrays[0].size(), 9 * sizeof(double));
+    double r[3];
+    std::memcpy(r, arrays[3].data(), sizeof r);
+    EXPECT_DOUBLE_EQ(r[2], 0.125);
+    EXPECT_EQ(arrays[4], std::string("\x01\x02\x01", 3));
+}
+
+TEST(VtkXml, LinesCarryCellData) {
+    vtk::PolyData d;
+    d.points = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    d.lines = {0, 1, 1, 2};
+    d.cell_data.push_back({"force", 1, std::vector<float>{1.f, 2.f}});
+    const auto path = test::scratch_dir() / "l.vtp";
+    vtk::write_vtp(path, d);
+    const auto file = slurp(path);
+    EXPECT_NE(file.find("NumberOfVerts=\"0\" NumberOfLines=\"2\""), std::string::npos);
+    EXPECT_NE(file.find("<CellData>"), std::string::npos);
+}
+
+TEST(VtkXml, UnstructuredGridAndCollection) {
+    vtk::UnstructuredGrid g;
+    g.points = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    g.connectivity = {0, 1, 2, 3};
+    g.offsets = {4};
+    g.types = {vtk::tetra};
+    g.cell_data.push_back({"quality", 1, std::vector<double>{0.8}});
+    const auto dir = test::scratch_dir();
+    vtk::write_vtu(dir / "m.vtu", g);
+    EXPECT_NE(slurp(dir / "m.vtu").find("NumberOfCells=\"1\""), std::string::npos);
+    vtk::write_pvd(dir / "s.pvd", {{0.0, "a.vtp"}, {0.5, "b.vtp"}});
+    EXPECT_NE(slurp(dir / "s.pvd").find("timestep=\"0.5\" file=\"b.vtp\""), std::string::npos);
+}

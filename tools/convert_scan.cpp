@@ -1,0 +1,77 @@
+// convert-scan: a CT scan from one supported form to another (slices, multipage TIFF, .mhd,
+// .vdb), keeping gray levels and voxel size, so scans from other software enter the pipeline.
+#include "cli/atomic_output.hpp"
+#include "cli/tool.hpp"
+#include "core/error.hpp"
+#include "core/text.hpp"
+#include "volume/scan_io.hpp"
+#include "volume/vdb_io.hpp"
+
+#include <fmt/format.h>
+
+using namespace tomodem;
+namespace fs = std::filesystem;
+
+int main(int argc, char** argv) {
+    cli::Tool tool("convert-scan",
+                   "Convert a CT scan between a slice directory, a multipage TIFF, a MetaImage "
+                   ".mhd + .raw and a VDB FloatGrid 'gray'. The output form follows the output "
+                   "name: .tif/.tiff, .mhd, .vdb, anything else is a slice directory.");
+    std::string input, output;
+    std::vector<double> voxel_size;
+    auto& app = tool.app();
+    app.add_option("input", input, "Scan: slice directory, .tif/.tiff, .mhd or .vdb")->required();
+    app.add_option("output", output, "Converted scan")->required();
+    app.add_option("--voxel-size", voxel_size,
+                   "Voxel size in m (one value, or three for x y z); required when the input "
+                   "does not carry it")
+        ->expected(1, 3);
+
+    return tool.run(argc, argv, [&](cli::Run& run) {
+        volume::ScanReadOptions options;
+        if (voxel_size.size() == 1)
+            options.voxel_size_m = {{voxel_size[0], voxel_size[0], voxel_size[0]}};
+        else if (voxel_size.size() == 3)
+            options.voxel_size_m = {{voxel_size[0], voxel_size[1], voxel_size[2]}};
+        else if (!voxel_size.empty())
+            throw InputError("--voxel-size takes one or three values");
+
+        const std::string ext = to_lower(fs::path(output).extension().string());
+        const bool to_mhd = ext == ".mhd", to_tiff = ext == ".tif" || ext == ".tiff",
+                   to_vdb = ext == ".vdb";
+        const bool to_slices = !to_mhd && !to_tiff && !to_vdb;
+        cli::AtomicOutput out(output, to_slices);
+        std::optional<cli::AtomicOutput> raw_out;
+        const std::string raw_name = fs::path(output).stem().string() + ".raw";
+        if (to_mhd)
+            raw_out.emplace(fs::path(output).parent_path() / raw_name);
+
+        run.add_input(input);
+        const auto scan = volume::read_scan(input, options);
+        if (!scan.voxel_size_known)
+            throw InputError("'" + input + "' does not say its voxel size: pass --voxel-size");
+        const std::string prov = run.provenance().to_json_string();
+        if (to_mhd) {
+            volume::write_mhd(out.temp_path(), raw_out->temp_path(), raw_name, scan.gray,
+                              scan.bit_depth);
+            raw_out->commit();
+        } else if (to_tiff) {
+            volume::write_multipage_tiff(out.temp_path(), scan.gray, scan.bit_depth);
+            run.warn("a multipage TIFF does not store the voxel size: pass --voxel-size " +
+                     fmt::format("{:g}", scan.gray.voxel_size_m[0]) + " when reading it");
+        } else if (to_vdb) {
+            volume::VdbWriter vdb(prov);
+            vdb.add_gray("gray", scan.gray, {{{"bit_depth", scan.bit_depth}}, {}});
+            vdb.write(out.temp_path());
+        } else {
+            volume::write_tiff_slices(out.temp_path(), scan.gray, scan.bit_depth, prov);
+        }
+        out.commit();
+        const auto& d = scan.gray.dims;
+        run.report()["dims"] = {d.nx, d.ny, d.nz};
+        run.report()["bit_depth"] = scan.bit_depth;
+        run.report()["voxel_size_m"] = scan.gray.voxel_size_m;
+        run.info(fmt::format("wrote {} ({}x{}x{} voxels, {}-bit)", output, d.nx, d.ny, d.nz,
+                             scan.bit_depth));
+    });
+}
