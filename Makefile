@@ -6,6 +6,7 @@
 BUILD_DIR ?= build
 JOBS      ?= 2
 CMAKE_FLAGS ?=
+MAKEFLAGS += --no-print-directory
 
 .PHONY: all deps configure build test demo bench format clean help
 
