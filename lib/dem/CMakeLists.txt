@@ -1,0 +1,7 @@
+# The discrete model (paper §3): laws/ (pure laws), model/ (parameters, links, the concrete
+# interaction model), engine/ (arrays, neighbour search, integrator, time step), loading/ (walls,
+# servo, scenes), io/ (scene file, result file, ParaView snapshots).
+tomodem_module(dem SOURCES
+  model/parameters.cpp model/cohesive_links.cpp model/concrete_model.cpp
+  engine/neighbour_grid.cpp engine/engine.cpp
+  DEPS tomodem::core Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)

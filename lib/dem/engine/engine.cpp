@@ -1,0 +1,493 @@
+#include "dem/engine/engine.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <omp.h>
+#include <stdexcept>
+
+namespace tomodem::dem::engine {
+
+namespace {
+
+double sign(double v) {
+    return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0);
+}
+
+/// Per-thread partial sums added in thread order, so a sum does not depend on which thread
+/// finishes first.
+struct OrderedSums {
+    explicit OrderedSums(int count)
+        : values(static_cast<std::size_t>(omp_get_max_threads()) * 8 *
+                     static_cast<std::size_t>(count),
+                 0.0),
+          stride(8 * count) {}
+    double* of(int thread) { return values.data() + static_cast<std::size_t>(thread * stride); }
+    double total(int i) const {
+        double s = 0;
+        for (std::size_t t = 0; t < values.size(); t += static_cast<std::size_t>(stride))
+            s += values[t + static_cast<std::size_t>(i)];
+        return s;
+    }
+    std::vector<double> values;
+    int stride; // padded to keep threads on separate cache lines
+};
+
+} // namespace
+
+Engine::Engine(Particles particles, std::unique_ptr<InteractionModel> model, EngineOptions options)
+    : p_(std::move(particles)), model_(std::move(model)), o_(options) {
+    const std::size_t n = p_.size();
+    if (model_->transmits_shear()) {
+        if (p_.angular_velocity.size() != n)
+            p_.angular_velocity.assign(n, Vec3::Zero());
+    } else {
+        p_.angular_velocity.clear();
+    }
+    if (p_.damping_work.size() != n)
+        p_.damping_work.assign(n, 0.0);
+    if (p_.clamp.size() != n)
+        p_.clamp.assign(n, free_motion);
+    if (p_.initial_position.size() != n)
+        p_.initial_position = p_.position;
+    for (int w = 0; w < 6; ++w) {
+        walls_[static_cast<std::size_t>(w)].axis = w / 2;
+        walls_[static_cast<std::size_t>(w)].side = w % 2 ? 1 : -1;
+    }
+}
+
+void Engine::measure_state(StepMeasures& out) const {
+    out.step = steps_;
+    out.time = time_;
+    out.time_step = dt_;
+    out.interactions = model_->energies(p_);
+    out.counts = model_->counts(p_);
+    for (const auto& w : walls_)
+        out.wall_elastic += w.active ? w.energy : 0.0;
+    out.stress_moment = stress_moment();
+    out.fitted_strain = fitted_strain();
+    for (std::size_t w = 0; w < 6; ++w) {
+        out.wall_position[w] = walls_[w].position;
+        out.wall_force[w] = walls_[w].force;
+    }
+}
+
+void Engine::rebuild_gather() {
+    const auto& l = model_->list();
+    const std::size_t n = p_.size(), m = l.size();
+    first_start_.assign(n + 1, 0);
+    second_start_.assign(n + 1, 0);
+    for (std::size_t k = 0; k < m; ++k) {
+        ++first_start_[static_cast<std::size_t>(l.first[k]) + 1];
+        ++second_start_[static_cast<std::size_t>(l.second[k]) + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        first_start_[i + 1] += first_start_[i];
+        second_start_[i + 1] += second_start_[i];
+    }
+    second_items_.resize(m);
+    std::vector<std::int32_t> fill(second_start_.begin(), second_start_.end() - 1);
+    for (std::size_t k = 0; k < m; ++k)
+        second_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(l.second[k])]++)] =
+            static_cast<std::int32_t>(k);
+    gathered_version_ = model_->structure_version();
+}
+
+void Engine::rebuild_neighbours() {
+    const std::size_t n = p_.size();
+    const double skin = o_.verlet_skin;
+    if (steps_ == 0 && reference_position_.empty()) {
+        // The smallest gap between spheres that are not linked, searched up to the skin: until a
+        // link breaks or spheres travel that far, no new contact can appear.
+        const auto& l = model_->list();
+        const auto close = find_close_pairs(p_.position, p_.radius, 1.0, skin);
+        std::size_t k = 0;
+        dormant_gap_ = skin;
+        for (const auto& c : close) {
+            while (k < l.size() && Pair{l.first[k], l.second[k]} < c.pair)
+                ++k;
+            if (k < l.size() && Pair{l.first[k], l.second[k]} == c.pair)
+                continue;
+            const double sum = p_.radius[static_cast<std::size_t>(c.pair.first)] +
+                               p_.radius[static_cast<std::size_t>(c.pair.second)];
+            dormant_gap_ = std::min(dormant_gap_, (c.ratio - 1.0) * sum);
+        }
+    } else {
+        dormant_travel_ += max_displacement_;
+    }
+    if (!detection_active_ && 2 * dormant_travel_ >= dormant_gap_)
+        detection_active_ = true;
+
+    if (detection_active_) {
+        const auto close = find_close_pairs(p_.position, p_.radius, 1.0, skin);
+        const auto& l = model_->list();
+        std::vector<Pair> fresh;
+        std::size_t k = 0;
+        for (const auto& c : close) {
+            while (k < l.size() && Pair{l.first[k], l.second[k]} < c.pair)
+                ++k;
+            if (k < l.size() && Pair{l.first[k], l.second[k]} == c.pair)
+                continue;
+            fresh.push_back(c.pair);
+        }
+        model_->remove_separated_contacts(p_, skin);
+        model_->add_contacts(fresh, p_);
+    }
+
+    near_walls_.assign(n, 0);
+    for (int w = 0; w < 6; ++w) {
+        auto& wall = walls_[static_cast<std::size_t>(w)];
+        auto& list = wall_candidates_[static_cast<std::size_t>(w)];
+        list.clear();
+        reference_wall_position_[static_cast<std::size_t>(w)] = wall.position;
+        if (!wall.active)
+            continue;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double gap =
+                wall.side * (wall.position - p_.position[i][wall.axis]) - p_.radius[i];
+            if (gap < skin) {
+                list.push_back(static_cast<std::int32_t>(i));
+                near_walls_[i] |= static_cast<std::uint8_t>(1u << w);
+            }
+        }
+    }
+    for (auto& c : clamped_)
+        c.clear();
+    for (std::size_t i = 0; i < n; ++i)
+        if (p_.clamp[i] != free_motion)
+            clamped_[p_.clamp[i] - 1].push_back(static_cast<std::int32_t>(i));
+    if (clamp_force_.size() != n && (!clamped_[0].empty() || !clamped_[1].empty()))
+        clamp_force_.assign(n, 0.0);
+    reference_position_ = p_.position;
+    max_displacement_ = 0;
+}
+
+void Engine::update_time_step() {
+    if (gathered_version_ != model_->structure_version())
+        rebuild_gather();
+    std::vector<double> kn, ks;
+    model_->tangent_stiffness(p_, kn, ks);
+    const auto& l = model_->list();
+    const std::size_t n = p_.size();
+    const bool rotations = p_.has_rotations();
+    double smallest = INFINITY;
+#pragma omp parallel for schedule(static) reduction(min : smallest)
+    for (std::size_t i = 0; i < n; ++i) {
+        Vec3 kt = Vec3::Zero(), kr = Vec3::Zero();
+        auto add = [&](std::size_t k) {
+            if (kn[k] <= 0 && ks[k] <= 0)
+                return;
+            const auto a = static_cast<std::size_t>(l.first[k]);
+            const auto b = static_cast<std::size_t>(l.second[k]);
+            const Vec3 d = p_.position[b] - p_.position[a];
+            const double D = d.norm();
+            const Vec3 n2 = (d / D).cwiseAbs2();
+            kt += (kn[k] - ks[k]) * n2 + Vec3::Constant(ks[k]);
+            if (rotations) {
+                const double arm = D * p_.radius[i] / (p_.radius[a] + p_.radius[b]);
+                kr += arm * arm * ks[k] * (Vec3::Ones() - n2);
+            }
+        };
+        for (auto k = first_start_[i]; k < first_start_[i + 1]; ++k)
+            add(static_cast<std::size_t>(k));
+        for (auto j = second_start_[i]; j < second_start_[i + 1]; ++j)
+            add(static_cast<std::size_t>(second_items_[static_cast<std::size_t>(j)]));
+        for (int w = 0; w < 6; ++w)
+            if (near_walls_.empty() ? false : (near_walls_[i] >> w) & 1u)
+                kt[w / 2] += p_.wall_stiffness[i];
+        double local = INFINITY;
+        for (int a = 0; a < 3; ++a) {
+            if (kt[a] > 0)
+                local = std::min(local, std::sqrt(p_.mass[i] / kt[a]));
+            if (rotations && kr[a] > 0)
+                local = std::min(local, std::sqrt(1.0 / (p_.inverse_inertia[i] * kr[a])));
+        }
+        if (!std::isfinite(local)) // a free sphere: bound it as if it touched a wall
+            local = std::sqrt(p_.mass[i] / p_.wall_stiffness[i]);
+        smallest = std::min(smallest, local);
+    }
+    dt_critical_ = std::sqrt(2.0) * smallest;
+    if (o_.forced_time_step) {
+        if (*o_.forced_time_step > dt_critical_)
+            throw std::runtime_error(fmt::format(
+                "the time step {:.4g} s (numerics.time_step) exceeds the critical time step "
+                "{:.4g} s at step {}; the run would be unstable",
+                *o_.forced_time_step, dt_critical_, steps_));
+        dt_ = *o_.forced_time_step;
+    } else {
+        const double target = o_.time_step_safety * dt_critical_;
+        // Decreases at once, grows by at most 5 % per update (as YADE's
+        // GlobalStiffnessTimeStepper).
+        dt_ = dt_ > 0 ? std::min(target, 1.05 * dt_) : target;
+    }
+    next_time_step_update_ = steps_ + o_.time_step_interval;
+}
+
+void Engine::wall_pass() {
+    for (int w = 0; w < 6; ++w) {
+        auto& wall = walls_[static_cast<std::size_t>(w)];
+        if (!wall.active)
+            continue;
+        double f = 0, k = 0, e = 0;
+        for (auto i32 : wall_candidates_[static_cast<std::size_t>(w)]) {
+            const auto i = static_cast<std::size_t>(i32);
+            const double overlap =
+                p_.radius[i] - wall.side * (wall.position - p_.position[i][wall.axis]);
+            if (overlap > 0) {
+                f += p_.wall_stiffness[i] * overlap;
+                k += p_.wall_stiffness[i];
+                e += 0.5 * p_.wall_stiffness[i] * overlap * overlap;
+            }
+        }
+        // Work of the wall on the spheres over the last move (trapezoid rule).
+        const auto ws = static_cast<std::size_t>(w);
+        boundary_work_ +=
+            -wall.side * 0.5 * (wall_previous_force_[ws] + f) * wall_previous_move_[ws];
+        wall_previous_force_[ws] = f;
+        wall.force = f;
+        wall.stiffness = k;
+        wall.energy = e;
+    }
+}
+
+StepMeasures Engine::step(bool measure) {
+    if (steps_ == 0 && reference_position_.empty()) {
+        rebuild_neighbours();
+        rebuild_gather();
+        update_time_step();
+        dt_previous_ = dt_;
+    }
+    const auto events = model_->compute_forces(p_, dt_previous_);
+    if (events.broke && !detection_active_) {
+        detection_active_ = true;
+        rebuild_neighbours();
+    }
+    if (gathered_version_ != model_->structure_version())
+        rebuild_gather();
+    wall_pass();
+    StepMeasures out;
+    if (measure)
+        measure_state(out);
+
+    const auto& l = model_->list();
+    const std::size_t n = p_.size();
+    const bool rotations = p_.has_rotations();
+    const double dt = dt_, lambda = o_.damping;
+    const int axis = o_.loading_axis;
+    const Vec3* force = l.force.data();
+    const Vec3* moment = l.moment.data();
+    double max_d2 = 0;
+    bool escaped = false;
+    OrderedSums sums(4); // kinetic before, kinetic after, Σ|F| free spheres, free spheres
+#pragma omp parallel reduction(max : max_d2) reduction(|| : escaped)
+    {
+        double* s = sums.of(omp_get_thread_num());
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            Vec3 f = Vec3::Zero(), m = Vec3::Zero();
+            for (auto k = first_start_[i]; k < first_start_[i + 1]; ++k) {
+                f -= force[k];
+                m += moment[k];
+            }
+            for (auto j = second_start_[i]; j < second_start_[i + 1]; ++j) {
+                const auto k = static_cast<std::size_t>(second_items_[static_cast<std::size_t>(j)]);
+                f += force[k];
+                m += moment[k];
+            }
+            if (near_walls_[i]) {
+                for (int w = 0; w < 6; ++w) {
+                    if (!((near_walls_[i] >> w) & 1u))
+                        continue;
+                    const auto& wall = walls_[static_cast<std::size_t>(w)];
+                    const double overlap =
+                        p_.radius[i] - wall.side * (wall.position - p_.position[i][wall.axis]);
+                    if (overlap > 0)
+                        f[wall.axis] -= wall.side * p_.wall_stiffness[i] * overlap;
+                }
+            }
+            Vec3& v = p_.velocity[i];
+            const double inv_m = p_.inverse_mass[i];
+            const int fixed_axis = p_.clamp[i] != free_motion ? axis : -1;
+            double dissipated = 0, ke_before = 0, ke_after = 0;
+            for (int a = 0; a < 3; ++a) {
+                if (a == fixed_axis) {
+                    clamp_force_[i] = f[a];
+                    v[a] = platen_velocity_[p_.clamp[i] - 1];
+                    continue;
+                }
+                const double v_mid = v[a] + 0.5 * f[a] * inv_m * dt;
+                const double fd = f[a] - lambda * std::abs(f[a]) * sign(v_mid);
+                const double v_new = v[a] + fd * inv_m * dt;
+                dissipated += (f[a] - fd) * 0.5 * (v[a] + v_new) * dt;
+                ke_before += v[a] * v[a];
+                ke_after += v_new * v_new;
+                v[a] = v_new;
+            }
+            double mass_scale = 0.5 / inv_m;
+            ke_before *= mass_scale;
+            ke_after *= mass_scale;
+            if (rotations) {
+                Vec3& w = p_.angular_velocity[i];
+                const Vec3 t = -p_.radius[i] * m;
+                const double inv_i = p_.inverse_inertia[i];
+                for (int a = 0; a < 3; ++a) {
+                    const double w_mid = w[a] + 0.5 * t[a] * inv_i * dt;
+                    const double td = t[a] - lambda * std::abs(t[a]) * sign(w_mid);
+                    const double w_new = w[a] + td * inv_i * dt;
+                    dissipated += (t[a] - td) * 0.5 * (w[a] + w_new) * dt;
+                    ke_before += 0.5 * w[a] * w[a] / inv_i;
+                    ke_after += 0.5 * w_new * w_new / inv_i;
+                    w[a] = w_new;
+                }
+            }
+            p_.damping_work[i] += dissipated;
+            Vec3& x = p_.position[i];
+            x += v * dt;
+            max_d2 = std::max(max_d2, (x - reference_position_[i]).squaredNorm());
+            escaped = escaped || !(x.array() > o_.escape_low.array()).all() ||
+                      !(x.array() < o_.escape_high.array()).all();
+            if (measure) {
+                s[0] += ke_before;
+                s[1] += ke_after;
+                if (p_.clamp[i] == free_motion) {
+                    s[2] += f.norm();
+                    s[3] += 1;
+                }
+            }
+        }
+    }
+    if (escaped) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const Vec3& x = p_.position[i];
+            if (!x.allFinite())
+                throw std::runtime_error(fmt::format(
+                    "the run went unstable at step {}: sphere {} has a non-finite position (time "
+                    "step {:.4g} s)",
+                    steps_, p_.id[i], dt_));
+            if (!(x.array() > o_.escape_low.array()).all() ||
+                !(x.array() < o_.escape_high.array()).all())
+                throw std::runtime_error(fmt::format(
+                    "the run went unstable at step {}: sphere {} left the box (time step {:.4g} s)",
+                    steps_, p_.id[i], dt_));
+        }
+    }
+
+    // Platens: reaction of the clamped layers and the work done on them.
+    for (int side = 0; side < 2; ++side) {
+        if (clamped_[static_cast<std::size_t>(side)].empty())
+            continue;
+        double r = 0;
+        for (auto i : clamped_[static_cast<std::size_t>(side)])
+            r += clamp_force_[static_cast<std::size_t>(i)];
+        const auto s = static_cast<std::size_t>(side);
+        boundary_work_ -= 0.5 * (platen_previous_reaction_[s] + r) * platen_previous_move_[s];
+        platen_previous_reaction_[s] = r;
+        platen_reaction_[s] = r;
+    }
+    if (measure) {
+        out.boundary_work = boundary_work_;
+        out.platen_reaction = platen_reaction_;
+        out.platen_displacement = platen_displacement_;
+    }
+    for (std::size_t s = 0; s < 2; ++s) {
+        platen_previous_move_[s] = platen_velocity_[s] * dt;
+        platen_displacement_[s] += platen_previous_move_[s];
+    }
+    double wall_travel = 0;
+    for (int w = 0; w < 6; ++w) {
+        auto& wall = walls_[static_cast<std::size_t>(w)];
+        const auto ws = static_cast<std::size_t>(w);
+        wall_previous_move_[ws] = wall.active ? wall.velocity * dt : 0.0;
+        wall.position += wall_previous_move_[ws];
+        wall_travel = std::max(wall_travel, std::abs(wall.position - reference_wall_position_[ws]));
+    }
+
+    if (measure) {
+        out.kinetic = 0.5 * (sums.total(0) + sums.total(1));
+        for (double d : p_.damping_work)
+            out.damping += d;
+        double mean_force = 0, count = 0;
+        for (std::size_t k = 0; k < l.size(); ++k) {
+            const double f = l.force[k].norm();
+            if (f > 0) {
+                mean_force += f;
+                count += 1;
+            }
+        }
+        const double free_count = sums.total(3);
+        out.unbalanced_force_ratio = count > 0 && mean_force > 0 && free_count > 0
+                                         ? (sums.total(2) / free_count) / (mean_force / count)
+                                         : 0.0;
+    }
+
+    time_ += dt;
+    ++steps_;
+    dt_previous_ = dt;
+    max_displacement_ = std::sqrt(max_d2);
+    const double skin = o_.verlet_skin;
+    bool rebuilt = false;
+    if (2 * max_displacement_ >= skin || max_displacement_ + wall_travel >= skin) {
+        rebuild_neighbours();
+        rebuilt = true;
+    }
+    if (events.stiffened || rebuilt || steps_ >= next_time_step_update_)
+        update_time_step();
+    return out;
+}
+
+Eigen::Matrix3d Engine::stress_moment() const {
+    const auto& l = model_->list();
+    Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+    for (std::size_t k = 0; k < l.size(); ++k) {
+        const Vec3 branch = p_.position[static_cast<std::size_t>(l.second[k])] -
+                            p_.position[static_cast<std::size_t>(l.first[k])];
+        s -= l.force[k] * branch.transpose();
+    }
+    for (int w = 0; w < 6; ++w) {
+        const auto& wall = walls_[static_cast<std::size_t>(w)];
+        if (!wall.active)
+            continue;
+        for (auto i32 : wall_candidates_[static_cast<std::size_t>(w)]) {
+            const auto i = static_cast<std::size_t>(i32);
+            const double overlap =
+                p_.radius[i] - wall.side * (wall.position - p_.position[i][wall.axis]);
+            if (overlap > 0)
+                s(wall.axis, wall.axis) -=
+                    p_.wall_stiffness[i] * overlap * (p_.radius[i] - overlap);
+        }
+    }
+    return 0.5 * (s + s.transpose());
+}
+
+Eigen::Matrix3d Engine::fitted_strain() const {
+    const std::size_t n = p_.size();
+    Vec3 mean = Vec3::Zero();
+    double count = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        if (p_.clamp[i] == free_motion) {
+            mean += p_.initial_position[i];
+            count += 1;
+        }
+    if (count < 4)
+        return Eigen::Matrix3d::Zero();
+    mean /= count;
+    Eigen::Matrix3d xx = Eigen::Matrix3d::Zero(), ux = Eigen::Matrix3d::Zero();
+    Vec3 mean_u = Vec3::Zero();
+    for (std::size_t i = 0; i < n; ++i)
+        if (p_.clamp[i] == free_motion)
+            mean_u += p_.position[i] - p_.initial_position[i];
+    mean_u /= count;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (p_.clamp[i] != free_motion)
+            continue;
+        const Vec3 X = p_.initial_position[i] - mean;
+        const Vec3 u = p_.position[i] - p_.initial_position[i] - mean_u;
+        xx += X * X.transpose();
+        ux += u * X.transpose();
+    }
+    const Eigen::Matrix3d grad = ux * xx.inverse();
+    return 0.5 * (grad + grad.transpose());
+}
+
+} // namespace tomodem::dem::engine

@@ -1,0 +1,119 @@
+#pragma once
+// The explicit time stepping of rigid spheres (physics.md §6): a force pass through the
+// interaction model, a gather of forces and torques per sphere (in a fixed order, so results do
+// not depend on the number of threads), frictionless walls, Cundall non-viscous damping and a
+// leap-frog update of translations and, when some law transmits shear, rotations. The time step
+// follows the current tangent stiffnesses (links, contacts in their K_N3 branch, walls) with a
+// safety factor; contacts are searched on a cell grid with a Verlet skin, and not at all while no
+// link has broken and no unlinked pair can have closed its gap.
+#include "dem/engine/interaction_model.hpp"
+#include "dem/engine/walls.hpp"
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <optional>
+
+namespace tomodem::dem::engine {
+
+struct EngineOptions {
+    double damping = 0.3;                   // Cundall λ_d
+    double time_step_safety = 0.4;          // s in dt = s √2 min √(m/K)
+    std::optional<double> forced_time_step; // s; checked against the critical step
+    int time_step_interval = 10;            // steps between time-step updates
+    double verlet_skin = 0;                 // m
+    int loading_axis = 2;                   // axis of the clamped platens
+    Vec3 escape_low = Vec3::Constant(-INFINITY), escape_high = Vec3::Constant(INFINITY);
+};
+
+/// The state at the start of a step (positions x_n, forces F_n), gathered when asked.
+struct StepMeasures {
+    std::int64_t step = 0;
+    double time = 0;      // s
+    double time_step = 0; // s
+    double kinetic = 0;   // J, mean of the half-step values around this step
+    double unbalanced_force_ratio =
+        0; // mean |net force| on free spheres / mean |interaction force|
+    InteractionEnergies interactions;
+    InteractionCounts counts;
+    double wall_elastic = 0;  // J, in the wall contacts
+    double boundary_work = 0; // J, by walls and platens so far
+    double damping = 0;       // J, dissipated by numerical damping so far
+    // −Σ_pairs F ⊗ (x_b − x_a) + Σ_wall contacts f ⊗ (x_c − x_p), symmetrised, N·m: divided by the
+    // specimen volume, the Love–Weber mean stress, tension positive.
+    Eigen::Matrix3d stress_moment = Eigen::Matrix3d::Zero();
+    // Least-squares homogeneous strain (symmetric displacement gradient) of the free spheres.
+    Eigen::Matrix3d fitted_strain = Eigen::Matrix3d::Zero();
+    std::array<double, 6> wall_position{}, wall_force{};
+    std::array<double, 2> platen_reaction{}, platen_displacement{};
+};
+
+class Engine {
+public:
+    Engine(Particles particles, std::unique_ptr<InteractionModel> model, EngineOptions options);
+
+    /// One step; throws std::runtime_error if the motion went unstable (non-finite position, or a
+    /// sphere outside the escape box).
+    StepMeasures step(bool measure);
+
+    const Particles& particles() const { return p_; }
+    Particles& particles() { return p_; }
+    const InteractionModel& model() const { return *model_; }
+    WallSet& walls() { return walls_; }
+    const WallSet& walls() const { return walls_; }
+    /// Axial velocities of the two clamped platens (low, high), m/s.
+    std::array<double, 2>& platen_velocity() { return platen_velocity_; }
+    /// Axial force the specimen exerts on each platen's clamped spheres, N (sum of the
+    /// interaction forces on them along the loading axis).
+    const std::array<double, 2>& platen_reaction() const { return platen_reaction_; }
+    const std::array<double, 2>& platen_displacement() const { return platen_displacement_; }
+
+    double time() const { return time_; }
+    double time_step() const { return dt_; }
+    double critical_time_step() const { return dt_critical_; }
+    std::int64_t steps() const { return steps_; }
+    double boundary_work() const { return boundary_work_; }
+    bool contact_detection_active() const { return detection_active_; }
+
+    /// Recomputes the critical time step and the step used (called by the engine itself).
+    void update_time_step();
+
+private:
+    void rebuild_gather();
+    void rebuild_neighbours();
+    void wall_pass();
+    void measure_state(StepMeasures& out) const;
+    Eigen::Matrix3d stress_moment() const;
+    Eigen::Matrix3d fitted_strain() const;
+
+    Particles p_;
+    std::unique_ptr<InteractionModel> model_;
+    EngineOptions o_;
+    WallSet walls_;
+    std::array<double, 6> wall_previous_force_{}, wall_previous_move_{};
+    std::array<double, 2> platen_velocity_{0, 0}, platen_reaction_{0, 0},
+        platen_previous_reaction_{0, 0}, platen_previous_move_{0, 0}, platen_displacement_{0, 0};
+
+    double time_ = 0, dt_ = 0, dt_previous_ = 0, dt_critical_ = 0;
+    std::int64_t steps_ = 0, next_time_step_update_ = 0;
+    double boundary_work_ = 0;
+
+    // Gather: interactions are sorted by `first`, so each sphere's first-side interactions are a
+    // range; the second side is a CSR list.
+    std::uint64_t gathered_version_ = ~std::uint64_t(0);
+    std::vector<std::int32_t> first_start_, second_start_, second_items_;
+
+    // Verlet lists: positions at the last build, walls each sphere is near, clamped spheres.
+    std::vector<Vec3> reference_position_;
+    std::array<double, 6> reference_wall_position_{};
+    std::vector<std::uint8_t> near_walls_; // bit w: within the skin of wall w
+    std::array<std::vector<std::int32_t>, 6> wall_candidates_;
+    std::array<std::vector<std::int32_t>, 2> clamped_;
+    std::vector<double> clamp_force_; // axial net force on clamped spheres, N
+    bool detection_active_ = false;
+    double dormant_gap_ = INFINITY; // smallest unlinked gap at the start, m
+    double dormant_travel_ = 0;     // bound on any sphere's travel since the start, m
+    double max_displacement_ = 0;   // since the last build, m
+};
+
+} // namespace tomodem::dem::engine

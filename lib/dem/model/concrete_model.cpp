@@ -1,0 +1,391 @@
+#include "dem/model/concrete_model.hpp"
+
+#include "dem/engine/pair_kinematics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace tomodem::dem::model {
+
+using engine::Vec3;
+
+namespace {
+
+PairLaw make_law(const InteractionMaterial& m, laws::CohesionReading reading) {
+    PairLaw l;
+    l.shear_ratio = m.shear_normal_stiffness_ratio;
+    l.kn2_ratio = m.compaction_stiffness_ratio;
+    l.kn3_ratio = m.consolidation_stiffness_ratio;
+    l.compaction_onset_strain = m.compaction_onset_strain;
+    l.consolidation_strain = m.consolidation_strain;
+    l.tensile_strength = m.tensile_strength;
+    l.softening = m.softening;
+    l.cohesion = m.cohesion;
+    l.residual_cohesion = m.residual_cohesion;
+    l.tan_link_friction = std::tan(m.link_friction_angle);
+    l.tan_contact_friction = std::tan(m.contact_friction_angle);
+    l.reading = reading;
+    return l;
+}
+
+double interaction_cross_section(double ra, double rb) {
+    const double r = std::min(ra, rb);
+    return M_PI * r * r;
+}
+
+} // namespace
+
+ConcreteModel::ConcreteModel(const ModelParameters& parameters, const engine::Particles& p,
+                             const std::vector<engine::Pair>& links)
+    : parameters_(parameters) {
+    for (int t = 0; t < pair_type_count; ++t) {
+        const auto& m = parameters.pair[static_cast<std::size_t>(t)];
+        laws_[static_cast<std::size_t>(t)] = make_law(m, parameters.cohesion_reading);
+        shear_ = shear_ || m.shear_normal_stiffness_ratio > 0;
+        compaction_ = compaction_ || std::isfinite(m.compaction_onset_strain);
+        breakable_ = breakable_ || std::isfinite(m.tensile_strength);
+    }
+    for (const auto& m : parameters.pair)
+        breakable_ = breakable_ || (shear_ && std::isfinite(m.cohesion));
+    for (const auto& [a, b] : links) {
+        const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
+        append(a, b, link, (p.position[ib] - p.position[ia]).norm(), p);
+    }
+    sort_by_pair();
+}
+
+void ConcreteModel::append(std::int32_t a, std::int32_t b, InteractionState s, double d_ref,
+                           const engine::Particles& p) {
+    const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
+    const auto t = classify_pair(p.phase[ia], p.aggregate_id[ia], p.phase[ib], p.aggregate_id[ib]);
+    const double area = interaction_cross_section(p.radius[ia], p.radius[ib]);
+    list_.first.push_back(std::min(a, b));
+    list_.second.push_back(std::max(a, b));
+    list_.force.emplace_back(Vec3::Zero());
+    list_.moment.emplace_back(Vec3::Zero());
+    type_.push_back(t);
+    state_.push_back(s);
+    d_ref_.push_back(d_ref);
+    kn_.push_back(parameters_.pair[t].micro_young_modulus * area / d_ref);
+    area_.push_back(area);
+    delta_max_.push_back(0);
+    u_max_.push_back(0);
+    shear_force_.emplace_back(Vec3::Zero());
+    friction_work_.push_back(0);
+    rupture_release_.push_back(0);
+}
+
+void ConcreteModel::sort_by_pair() {
+    const std::size_t n = list_.size();
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+        return std::tie(list_.first[x], list_.second[x]) <
+               std::tie(list_.first[y], list_.second[y]);
+    });
+    auto permute = [&](auto& v) {
+        auto copy = v;
+        for (std::size_t k = 0; k < n; ++k)
+            v[k] = copy[order[k]];
+    };
+    permute(list_.first);
+    permute(list_.second);
+    permute(list_.force);
+    permute(list_.moment);
+    permute(type_);
+    permute(state_);
+    permute(d_ref_);
+    permute(kn_);
+    permute(area_);
+    permute(delta_max_);
+    permute(u_max_);
+    permute(shear_force_);
+    permute(friction_work_);
+    permute(rupture_release_);
+    ++version_;
+}
+
+engine::ForcePassEvents ConcreteModel::compute_forces(const engine::Particles& p, double dt) {
+    if (shear_)
+        return breakable_ ? (compaction_ ? compute<true, true, true>(p, dt)
+                                         : compute<true, true, false>(p, dt))
+                          : (compaction_ ? compute<true, false, true>(p, dt)
+                                         : compute<true, false, false>(p, dt));
+    return breakable_ ? (compaction_ ? compute<false, true, true>(p, dt)
+                                     : compute<false, true, false>(p, dt))
+                      : (compaction_ ? compute<false, false, true>(p, dt)
+                                     : compute<false, false, false>(p, dt));
+}
+
+template <bool Shear, bool Breakable, bool Compaction>
+engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, double dt) {
+    const auto n = static_cast<std::ptrdiff_t>(list_.size());
+    const Vec3* x = p.position.data();
+    const Vec3* v = p.velocity.data();
+    const Vec3* w = p.has_rotations() ? p.angular_velocity.data() : nullptr;
+    const double* radius = p.radius.data();
+    bool broke = false, stiffened = false;
+#pragma omp parallel for schedule(static) reduction(|| : broke, stiffened)
+    for (std::ptrdiff_t sk = 0; sk < n; ++sk) {
+        const auto k = static_cast<std::size_t>(sk);
+        const auto a = static_cast<std::size_t>(list_.first[k]);
+        const auto b = static_cast<std::size_t>(list_.second[k]);
+        const PairLaw& law = laws_[type_[k]];
+        const auto g = engine::pair_geometry(x[a], x[b]);
+        const double kn = kn_[k], d_ref = d_ref_[k];
+        std::uint8_t st = state_[k];
+
+        // Normal force, compression positive.
+        laws::CompressionParameters cp{kn, kn, kn, INFINITY, INFINITY};
+        if constexpr (Compaction)
+            cp = law.compression(kn, d_ref);
+        laws::CompressionState cs{delta_max_[k]};
+        const double old_delta_max = cs.delta_max;
+        double fn;
+        laws::TensionParameters tp{};
+        laws::LinkNormalState ls{};
+        bool tensile_rupture = false;
+        if (st == link) {
+            if constexpr (!Breakable && !Compaction) {
+                fn = kn * (d_ref - g.distance);
+            } else {
+                tp = law.tension(kn, area_[k]);
+                ls = {cs, {u_max_[k], false}};
+                const auto r = laws::link_normal_force(cp, tp, ls, d_ref, g.distance);
+                fn = r.force;
+                cs = ls.compression;
+                u_max_[k] = ls.tension.u_max;
+                tensile_rupture = r.broke;
+            }
+        } else {
+            fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
+        }
+        if constexpr (Compaction) {
+            stiffened =
+                stiffened || (old_delta_max <= cp.delta_cons && cs.delta_max > cp.delta_cons);
+            delta_max_[k] = cs.delta_max;
+        }
+        if constexpr (Breakable) {
+            if (tensile_rupture) {
+                st = broken_in_tension;
+                broke = true;
+                fn = 0;
+            }
+        }
+
+        Vec3 force = fn * g.normal;
+        Vec3 fs = shear_force_[k];
+        if constexpr (Shear) {
+            // A separated contact with no shear force has nothing to update.
+            if (st == link || fn > 0 || fs.squaredNorm() > 0) {
+                const Vec3* wa = w ? w + a : nullptr;
+                const Vec3* wb = w ? w + b : nullptr;
+                const auto kin =
+                    engine::shear_kinematics(g, radius[a], radius[b], v[a], v[b], wa, wb, dt);
+                if (fs.squaredNorm() > 0)
+                    fs = engine::rotate_shear_force(fs, kin.previous_normal, g.normal,
+                                                    kin.mid_normal, wa, wb, dt);
+                const laws::ShearParameters sp = law.shear(kn, area_[k]);
+                const Vec3 rotated = fs;
+                fs -= sp.ks * kin.displacement;
+                const double trial = fs.norm();
+                if (st == link) {
+                    if constexpr (Breakable) {
+                        if (trial > laws::link_shear_strength(sp, fn)) {
+                            // Shear rupture: the link becomes a contact at D_init.
+                            const double before = laws::link_normal_stored_energy(cp, tp, ls, fn) +
+                                                  laws::shear_stored_energy(sp, trial * trial);
+                            fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
+                            const double limit = laws::contact_shear_strength(sp, fn);
+                            if (trial > limit)
+                                fs *= std::max(limit, 0.0) / trial;
+                            rupture_release_[k] += before -
+                                                   laws::compression_stored_energy(cp, cs, fn) -
+                                                   laws::shear_stored_energy(sp, fs.squaredNorm());
+                            st = broken_in_shear;
+                            broke = true;
+                            force = fn * g.normal;
+                        }
+                    }
+                } else if (tensile_rupture) {
+                    rupture_release_[k] += laws::shear_stored_energy(sp, trial * trial);
+                    fs.setZero();
+                } else {
+                    const auto rm = laws::shear_return_mapping(
+                        trial, rotated.dot(fs), laws::contact_shear_strength(sp, fn), sp.ks);
+                    fs *= rm.scale;
+                    friction_work_[k] += rm.dissipated;
+                }
+                shear_force_[k] = fs;
+                force += fs;
+                list_.moment[k] = (g.distance / (radius[a] + radius[b])) * g.normal.cross(fs);
+            }
+        }
+        state_[k] = st;
+        list_.force[k] = force;
+    }
+    return {broke, stiffened};
+}
+
+double ConcreteModel::normal_force(const engine::Particles& p, std::size_t k) const {
+    const auto a = static_cast<std::size_t>(list_.first[k]);
+    const auto b = static_cast<std::size_t>(list_.second[k]);
+    const double distance = (p.position[b] - p.position[a]).norm();
+    const PairLaw& law = laws_[type_[k]];
+    const auto cp = law.compression(kn_[k], d_ref_[k]);
+    laws::CompressionState cs{delta_max_[k]};
+    if (state_[k] == link) {
+        laws::LinkNormalState ls{cs, {u_max_[k], false}};
+        return laws::link_normal_force(cp, law.tension(kn_[k], area_[k]), ls, d_ref_[k], distance)
+            .force;
+    }
+    return laws::compression_force(cp, cs, d_ref_[k] - distance).force;
+}
+
+double ConcreteModel::tensile_damage(std::size_t k) const {
+    if (state_[k] == broken_in_tension)
+        return 1.0;
+    const auto tp = laws_[type_[k]].tension(kn_[k], area_[k]);
+    if (!std::isfinite(tp.f_max))
+        return 0.0;
+    const double ue = laws::tension_elastic_limit(tp);
+    const double ur = laws::tension_rupture_opening(tp);
+    if (u_max_[k] <= ue)
+        return 0.0;
+    return ur > ue ? std::min(1.0, (u_max_[k] - ue) / (ur - ue)) : 1.0;
+}
+
+void ConcreteModel::tangent_stiffness(const engine::Particles& p, std::vector<double>& normal,
+                                      std::vector<double>& shear) const {
+    const std::size_t n = list_.size();
+    normal.resize(n);
+    shear.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) {
+        const PairLaw& law = laws_[type_[k]];
+        const auto cp = law.compression(kn_[k], d_ref_[k]);
+        const double fn = normal_force(p, k);
+        const bool carries = state_[k] == link || fn > 0;
+        // The unloading slope of a consolidated interaction is K_N3; otherwise K_N bounds every
+        // branch it can follow next (K_N2 < K_N, softening unloads with K_N).
+        const double consolidated = delta_max_[k] > cp.delta_cons ? cp.kn3 : cp.kn;
+        normal[k] = carries ? std::max(consolidated, cp.kn) : 0.0;
+        shear[k] = carries ? law.shear_ratio * kn_[k] : 0.0;
+    }
+}
+
+void ConcreteModel::add_contacts(const std::vector<engine::Pair>& pairs,
+                                 const engine::Particles& p) {
+    if (pairs.empty())
+        return;
+    for (const auto& [a, b] : pairs) {
+        const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
+        const double touching = p.radius[ia] + p.radius[ib];
+        const double distance = (p.position[ib] - p.position[ia]).norm();
+        append(a, b, contact, std::min(touching, distance), p);
+    }
+    sort_by_pair();
+}
+
+void ConcreteModel::remove_separated_contacts(const engine::Particles& p, double gap) {
+    std::size_t out = 0;
+    const std::size_t n = list_.size();
+    auto keep = [&](std::size_t k) {
+        if (state_[k] != contact || shear_force_[k].squaredNorm() > 0)
+            return true;
+        const auto a = static_cast<std::size_t>(list_.first[k]);
+        const auto b = static_cast<std::size_t>(list_.second[k]);
+        return (p.position[b] - p.position[a]).norm() - d_ref_[k] <= gap;
+    };
+    for (std::size_t k = 0; k < n; ++k) {
+        if (!keep(k)) {
+            retired_friction_ += friction_work_[k];
+            retired_compaction_ += laws::compression_dissipated_energy(
+                laws_[type_[k]].compression(kn_[k], d_ref_[k]), {delta_max_[k]});
+            continue;
+        }
+        auto move = [&](auto& v) { v[out] = v[k]; };
+        move(list_.first);
+        move(list_.second);
+        move(list_.force);
+        move(list_.moment);
+        move(type_);
+        move(state_);
+        move(d_ref_);
+        move(kn_);
+        move(area_);
+        move(delta_max_);
+        move(u_max_);
+        move(shear_force_);
+        move(friction_work_);
+        move(rupture_release_);
+        ++out;
+    }
+    if (out == n)
+        return;
+    auto shrink = [&](auto& v) { v.resize(out); };
+    shrink(list_.first);
+    shrink(list_.second);
+    shrink(list_.force);
+    shrink(list_.moment);
+    shrink(type_);
+    shrink(state_);
+    shrink(d_ref_);
+    shrink(kn_);
+    shrink(area_);
+    shrink(delta_max_);
+    shrink(u_max_);
+    shrink(shear_force_);
+    shrink(friction_work_);
+    shrink(rupture_release_);
+    ++version_;
+}
+
+engine::InteractionEnergies ConcreteModel::energies(const engine::Particles& p) const {
+    engine::InteractionEnergies e;
+    e.friction = retired_friction_;
+    e.compaction = retired_compaction_;
+    for (std::size_t k = 0; k < list_.size(); ++k) {
+        const PairLaw& law = laws_[type_[k]];
+        const auto cp = law.compression(kn_[k], d_ref_[k]);
+        const auto tp = law.tension(kn_[k], area_[k]);
+        const laws::LinkNormalState ls{{delta_max_[k]},
+                                       {u_max_[k], state_[k] == broken_in_tension}};
+        const double fn = normal_force(p, k);
+        e.elastic += state_[k] == link ? laws::link_normal_stored_energy(cp, tp, ls, fn)
+                                       : laws::compression_stored_energy(cp, ls.compression, fn);
+        if (law.shear_ratio > 0)
+            e.elastic += 0.5 * shear_force_[k].squaredNorm() / (law.shear_ratio * kn_[k]);
+        e.friction += friction_work_[k];
+        e.compaction += laws::compression_dissipated_energy(cp, ls.compression);
+        if (state_[k] != contact && std::isfinite(tp.f_max))
+            e.fracture += laws::tension_dissipated_energy(tp, ls.tension);
+        e.fracture += rupture_release_[k];
+    }
+    return e;
+}
+
+engine::InteractionCounts ConcreteModel::counts(const engine::Particles& p) const {
+    engine::InteractionCounts c;
+    for (std::size_t k = 0; k < list_.size(); ++k) {
+        switch (state_[k]) {
+        case link:
+            ++c.links_intact;
+            continue;
+        case broken_in_tension:
+            ++c.links_broken_tension;
+            break;
+        case broken_in_shear:
+            ++c.links_broken_shear;
+            break;
+        default:
+            break;
+        }
+        if (normal_force(p, k) > 0)
+            ++c.contacts;
+    }
+    return c;
+}
+
+} // namespace tomodem::dem::model

@@ -1,0 +1,78 @@
+#pragma once
+// Parameters of the discrete model per interaction type (paper §3.3 and §5.1; physics.md §10).
+// A phase material gives micro-parameters; each interaction then derives its stiffnesses from
+// its own geometry: K_N = E_micro · S_int / D_init, K_S = (K_S/K_N) · K_N, F_max = T · S_int.
+// Interface interactions (mortar–aggregate, and aggregates of two different aggregates) take
+// K_N and K_S as the harmonic mean of the two phases (eq. 5), T and C0 of the mortar divided by
+// the ITZ degradation factor, the other values of the mortar; any of them may be overridden.
+#include "dem/laws/shear_mohr_coulomb.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace tomodem::dem::model {
+
+/// Micro-parameters of one interaction type, SI units, angles in radians.
+struct InteractionMaterial {
+    double micro_young_modulus = 0;            // E_micro, Pa
+    double shear_normal_stiffness_ratio = 0;   // K_S / K_N
+    double compaction_stiffness_ratio = 1;     // K_N2 / K_N
+    double consolidation_stiffness_ratio = 1;  // K_N3 / K_N
+    double compaction_onset_strain = INFINITY; // ε_el = (D_init − D_el) / D_init
+    double consolidation_strain = INFINITY;    // ε_cons = (D_init − D_cons) / D_init
+    double tensile_strength = INFINITY;        // T, Pa
+    double softening = 0;                      // ζ
+    double cohesion = INFINITY;                // C0, Pa
+    double residual_cohesion = 0;              // C1, Pa
+    double link_friction_angle = 0;            // φ_i, rad
+    double contact_friction_angle = 0;         // φ_c, rad
+};
+
+/// The values an [interface] table may set; unset ones follow the mixing rules.
+struct InterfaceOverrides {
+    double degradation_factor = 1; // ITZ factor dividing the mortar's T and C0
+    std::optional<double> micro_young_modulus, shear_normal_stiffness_ratio,
+        compaction_stiffness_ratio, consolidation_stiffness_ratio, compaction_onset_strain,
+        consolidation_strain, tensile_strength, softening, cohesion, residual_cohesion,
+        link_friction_angle, contact_friction_angle;
+};
+
+/// Interaction types, by the phases of the two spheres (paper §3.3, §5).
+enum PairType : std::uint8_t { mortar_mortar = 0, aggregate_aggregate = 1, interface = 2 };
+inline constexpr int pair_type_count = 3;
+const char* pair_type_name(PairType t);
+
+/// Phase codes of the packing (docs/formats.md): untagged spheres count as mortar.
+inline constexpr std::uint8_t phase_untagged = 0, phase_mortar = 1, phase_aggregate = 2;
+
+/// mortar–mortar, aggregate–aggregate of one aggregate, or interface. Spheres of aggregates with
+/// unknown ids (−1) count as one aggregate.
+inline PairType classify_pair(std::uint8_t phase_a, std::int32_t aggregate_a, std::uint8_t phase_b,
+                              std::int32_t aggregate_b) {
+    const bool agg_a = phase_a == phase_aggregate, agg_b = phase_b == phase_aggregate;
+    if (!agg_a && !agg_b)
+        return mortar_mortar;
+    if (agg_a && agg_b && (aggregate_a == aggregate_b || aggregate_a < 0 || aggregate_b < 0))
+        return aggregate_aggregate;
+    return interface;
+}
+
+/// The interface material of eq. 5 and §5.1 from the mortar and aggregate materials.
+InteractionMaterial interface_material(const InteractionMaterial& mortar,
+                                       const InteractionMaterial& aggregate,
+                                       const InterfaceOverrides& overrides);
+
+/// Checks ranges (positive stiffness, ε_el ≤ ε_cons, ...); throws InputError naming `where`.
+void validate(const InteractionMaterial& m, const std::string& where,
+              laws::CohesionReading reading);
+
+struct ModelParameters {
+    std::array<InteractionMaterial, pair_type_count> pair; // indexed by PairType
+    std::array<double, 3> density{0, 0, 0}; // particle density per phase code, kg/m³
+    laws::CohesionReading cohesion_reading = laws::CohesionReading::contact_cohesion;
+};
+
+} // namespace tomodem::dem::model
