@@ -3,3 +3,4 @@ tomodem_tool(make-phantom SOURCES make_phantom.cpp DEPS tomodem::cli tomodem::ph
 tomodem_tool(import-packing SOURCES import_packing.cpp DEPS tomodem::cli tomodem::packing)
 tomodem_tool(convert-scan SOURCES convert_scan.cpp DEPS tomodem::cli tomodem::volume)
 tomodem_tool(tomodem-info SOURCES tomodem_info.cpp DEPS tomodem::cli tomodem::volume tomodem::packing)
+tomodem_tool(extract-curves SOURCES extract_curves.cpp DEPS tomodem::cli tomodem::curves)

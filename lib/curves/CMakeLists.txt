@@ -1,0 +1,3 @@
+tomodem_module(curves
+  SOURCES units.cpp history.cpp curve.cpp smoothing.cpp limit_states.cpp curve_csv.cpp plot.cpp
+  DEPS tomodem::h5 tomodem::core Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,0 +1,272 @@
+#include "curves/curve_csv.hpp"
+
+#include "core/error.hpp"
+#include "core/text.hpp"
+#include "curves/units.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <limits>
+#include <map>
+
+namespace tomodem::curves {
+
+namespace {
+
+const char* axis_name(int axis) {
+    return axis == 0 ? "x" : axis == 1 ? "y" : "z";
+}
+
+std::string one_line(std::string s) {
+    for (char& c : s)
+        if (c == '\n' || c == '\r')
+            c = ' ';
+    return s;
+}
+
+} // namespace
+
+void write_curve_csv(std::ostream& out, const TestHistory& h, const Curve& c,
+                     std::size_t loading_start, const std::string& provenance) {
+    const int a = h.axial_axis;
+    out << "# tomodem test curves (extract-curves)\n"
+        << "# source: " << h.source << '\n'
+        << "# provenance: " << provenance << '\n';
+    if (!h.provenance.empty())
+        out << "# source_provenance: " << one_line(h.provenance) << '\n';
+    out << "# loading: " << loading_name(h.loading) << '\n'
+        << fmt::format("# confining_pressure_MPa: {:.9g}\n", h.confining_pressure_pa / 1e6)
+        << fmt::format("# strain_rate_per_s: {:.9g}\n", h.strain_rate_per_s)
+        << "# status: " << h.status
+        << (h.stop_reason.empty() ? "" : " (" + one_line(h.stop_reason) + ")") << '\n'
+        << "# stress: " << stress_dataset(h.stress_source) << '\n'
+        << "# sign_convention: compression positive (dem-run stores tension positive)\n"
+        << fmt::format("# axes: axial = {}, transverse = mean of {} and {}; eps_v = eps_a + 2 "
+                       "eps_t; p = (sigma_a + 2 sigma_l)/3; q = sigma_a - sigma_l\n",
+                       axis_name(a), axis_name((a + 1) % 3), axis_name((a + 2) % 3))
+        << "# units: strains dimensionless, measured from the first row; stresses MPa; time s\n"
+        << "# stage: 0 hydrostatic ramp, 1 axial loading (from row " << loading_start << ")\n"
+        << curve_csv_columns << '\n';
+    for (std::size_t i = 0; i < c.size(); ++i)
+        out << fmt::format("{},{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+                           h.step[i], h.time_s[i], i >= loading_start ? 1 : 0, c.eps_a[i],
+                           c.eps_t[i], c.eps_v[i], c.sigma_a[i] / 1e6, c.sigma_l[i] / 1e6,
+                           c.p[i] / 1e6, c.q[i] / 1e6);
+}
+
+namespace {
+
+std::vector<std::string_view> split_commas(std::string_view line) {
+    std::vector<std::string_view> out;
+    std::size_t start = 0;
+    while (true) {
+        const auto comma = line.find(',', start);
+        out.push_back(trim(line.substr(start, comma - start)));
+        if (comma == std::string_view::npos)
+            return out;
+        start = comma + 1;
+    }
+}
+
+enum class Quantity { eps_a, eps_t, eps_v, q, p, sigma_a, sigma_l, stage };
+
+struct Column {
+    Quantity quantity;
+    double factor; // to SI
+};
+
+/// The quantity and unit factor a header name stands for; nothing for columns we ignore.
+std::optional<Column> recognise(const std::string& path, std::string_view name) {
+    static const std::pair<const char*, Quantity> strains[] = {
+        {"eps_a", Quantity::eps_a}, {"eps_t", Quantity::eps_t}, {"eps_v", Quantity::eps_v}};
+    static const std::pair<const char*, Quantity> stresses[] = {{"sigma_a", Quantity::sigma_a},
+                                                                {"sigma_l", Quantity::sigma_l},
+                                                                {"q", Quantity::q},
+                                                                {"p", Quantity::p}};
+    if (name == "stage")
+        return Column{Quantity::stage, 1.0};
+    const auto suffix_of = [&](const char* base) -> std::optional<std::string_view> {
+        const std::string_view b(base);
+        if (name == b)
+            return std::string_view();
+        if (name.size() > b.size() + 1 && name.substr(0, b.size()) == b && name[b.size()] == '_')
+            return name.substr(b.size() + 1);
+        return std::nullopt;
+    };
+    for (const auto& [base, quantity] : strains)
+        if (const auto suffix = suffix_of(base)) {
+            const auto factor = strain_unit_to_ratio(*suffix);
+            if (!factor)
+                throw InputError(fmt::format("'{}': column '{}' has an unknown strain unit '{}' "
+                                             "(use no suffix for a ratio, or _pct)",
+                                             path, name, *suffix));
+            return Column{quantity, *factor};
+        }
+    for (const auto& [base, quantity] : stresses)
+        if (const auto suffix = suffix_of(base)) {
+            const auto factor = stress_unit_to_pa(*suffix);
+            if (!factor)
+                throw InputError(fmt::format("'{}': column '{}' needs a stress unit suffix "
+                                             "(_Pa, _kPa, _MPa or _GPa)",
+                                             path, name));
+            return Column{quantity, *factor};
+        }
+    return std::nullopt;
+}
+
+} // namespace
+
+ReferenceCurve read_reference_csv(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    if (!in)
+        throw InputError("cannot read experimental curve '" + path.string() + "'");
+    ReferenceCurve r;
+    r.source = path.string();
+    r.label = path.stem().string();
+    const std::string& src = r.source;
+
+    std::string line;
+    std::size_t line_no = 0;
+    std::vector<std::string> header;
+    std::vector<std::optional<Column>> columns;
+    std::map<Quantity, std::vector<double>> values;
+    std::map<Quantity, std::string> seen; // quantity -> column name, to refuse duplicates
+    while (std::getline(in, line)) {
+        ++line_no;
+        const std::string_view t = trim(line);
+        if (t.empty())
+            continue;
+        if (t.front() == '#') {
+            const std::string_view meta = trim(t.substr(1));
+            const auto colon = meta.find(':');
+            if (colon == std::string_view::npos)
+                continue;
+            const std::string_view key = trim(meta.substr(0, colon));
+            const std::string_view value = trim(meta.substr(colon + 1));
+            double v = 0;
+            if (key == "label")
+                r.label = std::string(value);
+            else if (key == "confining_pressure_MPa" && parse_double(value, v))
+                r.confining_pressure_pa = v * 1e6;
+            continue;
+        }
+        const auto fields = split_commas(t);
+        if (header.empty()) {
+            for (const auto f : fields) {
+                header.emplace_back(f);
+                columns.push_back(recognise(src, f));
+                if (columns.back()) {
+                    auto [it, fresh] = seen.emplace(columns.back()->quantity, std::string(f));
+                    if (!fresh)
+                        throw InputError(fmt::format("'{}': columns '{}' and '{}' give the same "
+                                                     "quantity",
+                                                     src, it->second, f));
+                }
+            }
+            continue;
+        }
+        if (fields.size() != header.size())
+            throw InputError(fmt::format("'{}' line {}: {} fields, but the header has {}", src,
+                                         line_no, fields.size(), header.size()));
+        for (std::size_t k = 0; k < fields.size(); ++k) {
+            if (!columns[k])
+                continue;
+            double v = 0;
+            if (!parse_double(fields[k], v) || !std::isfinite(v))
+                throw InputError(fmt::format("'{}' line {}: '{}' in column '{}' is not a finite "
+                                             "number",
+                                             src, line_no, fields[k], header[k]));
+            values[columns[k]->quantity].push_back(v * columns[k]->factor);
+        }
+    }
+    const auto has = [&](Quantity q) { return values.count(q) > 0; };
+    if (!has(Quantity::q) && has(Quantity::sigma_a) && has(Quantity::sigma_l)) {
+        const auto& sa = values[Quantity::sigma_a];
+        const auto& sl = values[Quantity::sigma_l];
+        auto& q = values[Quantity::q];
+        for (std::size_t i = 0; i < sa.size(); ++i)
+            q.push_back(sa[i] - sl[i]);
+        if (!has(Quantity::p)) {
+            auto& p = values[Quantity::p];
+            for (std::size_t i = 0; i < sa.size(); ++i)
+                p.push_back((sa[i] + 2 * sl[i]) / 3);
+        }
+    }
+    const bool deviatoric = has(Quantity::eps_a) && has(Quantity::q);
+    const bool volumetric = has(Quantity::eps_v) && has(Quantity::p);
+    if (!deviatoric && !volumetric) {
+        std::string found;
+        for (const auto& h : header)
+            found += (found.empty() ? "" : ", ") + h;
+        throw InputError(fmt::format(
+            "'{}': columns [{}] give no curve: expected eps_a and q_<unit> (deviatoric tests) or "
+            "eps_v and p_<unit> (hydrostatic tests), stress units Pa, kPa, MPa or GPa",
+            src, header.empty() ? "none" : found));
+    }
+    if (values.begin()->second.size() < 2)
+        throw InputError("'" + src + "': fewer than two data rows");
+
+    // Our own curve CSVs carry the hydrostatic ramp too: keep the axial loading only.
+    std::size_t first = 0;
+    if (has(Quantity::stage)) {
+        const auto& stage = values[Quantity::stage];
+        while (first < stage.size() && stage[first] < 0.5)
+            ++first;
+        if (first == stage.size())
+            throw InputError("'" + src + "': no row of stage 1 (axial loading)");
+    }
+    const auto take = [&](Quantity q, bool shift) {
+        std::vector<double> out;
+        if (!has(q))
+            return out;
+        const auto& v = values[q];
+        for (std::size_t i = first; i < v.size(); ++i)
+            out.push_back(v[i] - (shift && first > 0 ? v[first] : 0.0));
+        return out;
+    };
+    r.eps_a = take(Quantity::eps_a, true);
+    r.eps_t = take(Quantity::eps_t, true);
+    r.eps_v = take(Quantity::eps_v, true);
+    r.q = take(Quantity::q, false);
+    r.p = take(Quantity::p, false);
+    return r;
+}
+
+void write_summary_csv(std::ostream& out, const std::vector<SummaryRow>& rows,
+                       const std::string& provenance) {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    out << "# tomodem limit states against confinement (extract-curves)\n"
+        << "# provenance: " << provenance << '\n'
+        << "# sign_convention: compression positive; strains from the start of the axial "
+           "loading\n"
+        << "# units: stresses MPa, moduli GPa, strains dimensionless; nan = does not apply\n"
+        << "test,loading,confining_pressure_MPa,status,young_modulus_GPa,poisson_ratio,"
+           "bulk_modulus_GPa,limit_kind,q_limit_MPa,p_limit_MPa,eps_a_limit,eps_t_limit,"
+           "eps_v_limit,q_transition_MPa,p_transition_MPa,eps_a_transition,eps_v_transition,"
+           "q_residual_MPa,residual_stabilised,warnings\n";
+    for (const auto& row : rows) {
+        const LimitStates& s = *row.states;
+        const bool hydro = s.loading == Loading::hydrostatic;
+        const auto el = [&](double ElasticFit::*field, double scale, bool applies) {
+            return s.elastic && applies ? (*s.elastic).*field / scale : nan;
+        };
+        const auto tr = [&](double StatePoint::*field, double scale) {
+            return s.transition ? (*s.transition).*field / scale : nan;
+        };
+        out << fmt::format(
+            "{},{},{:.6g},{},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
+            "{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n",
+            row.test, loading_name(s.loading), s.confining_pressure_pa / 1e6, row.history->status,
+            el(&ElasticFit::young_modulus_pa, 1e9, !hydro),
+            el(&ElasticFit::poisson_ratio, 1, !hydro), el(&ElasticFit::bulk_modulus_pa, 1e9, hydro),
+            limit_kind_name(s.limit_kind), s.limit.q / 1e6, s.limit.p / 1e6, s.limit.eps_a,
+            s.limit.eps_t, s.limit.eps_v, tr(&StatePoint::q, 1e6), tr(&StatePoint::p, 1e6),
+            tr(&StatePoint::eps_a, 1), tr(&StatePoint::eps_v, 1),
+            s.residual ? s.residual->q / 1e6 : nan,
+            s.residual ? (s.residual_stabilised ? "yes" : "no") : "nan",
+            s.warnings.size() + row.history->warnings.size());
+    }
+}
+
+} // namespace tomodem::curves

@@ -1,0 +1,159 @@
+#include "curves/history.hpp"
+
+#include "core/error.hpp"
+#include "curves/units.hpp"
+#include "h5/file.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace tomodem::curves {
+
+const char* loading_name(Loading loading) {
+    switch (loading) {
+    case Loading::uniaxial_compression:
+        return "uniaxial_compression";
+    case Loading::uniaxial_tension:
+        return "uniaxial_tension";
+    case Loading::hydrostatic:
+        return "hydrostatic";
+    case Loading::triaxial:
+        return "triaxial";
+    }
+    return "?";
+}
+
+Loading parse_loading(const std::string& name) {
+    for (Loading l : {Loading::uniaxial_compression, Loading::uniaxial_tension,
+                      Loading::hydrostatic, Loading::triaxial})
+        if (name == loading_name(l))
+            return l;
+    throw InputError("loading '" + name +
+                     "' is not uniaxial_compression, uniaxial_tension, hydrostatic or triaxial");
+}
+
+const char* stress_dataset(StressSource source) {
+    return source == StressSource::walls ? "/history/stress_walls" : "/history/stress_internal";
+}
+
+namespace {
+
+constexpr const char* result_format = "tomodem-result";
+constexpr int result_format_version = 1;
+
+class ResultReader {
+public:
+    ResultReader(const std::filesystem::path& path, TestHistory& h)
+        : file_(h5::File::open_read(path)), h_(h) {}
+
+    [[noreturn]] void bad(const std::string& what) const {
+        throw InputError("'" + file_.path() + "': " + what);
+    }
+
+    std::string text(const char* name) const { return file_.string_attribute("/", name); }
+    double number(const char* name) const { return file_.double_attribute("/", name); }
+
+    /// The factor converting `dataset` to SI, from its "unit" attribute.
+    double unit_factor(const std::string& dataset, bool is_stress) {
+        const bool has = file_.has_attribute(dataset, "unit");
+        if (!has && is_stress)
+            bad(dataset + " has no 'unit' attribute (expected Pa)");
+        const std::string unit = has ? file_.string_attribute(dataset, "unit") : "";
+        const auto factor = is_stress ? stress_unit_to_pa(unit) : strain_unit_to_ratio(unit);
+        if (!factor)
+            bad(fmt::format("{} has unit '{}'; expected {}", dataset, unit,
+                            is_stress ? "Pa (or kPa, MPa, GPa)" : "1 (or %)"));
+        if (*factor != 1.0)
+            h_.warnings.push_back(fmt::format("{}: {} is in {}, not {}; converted", file_.path(),
+                                              dataset, unit, is_stress ? "Pa" : "1"));
+        return *factor;
+    }
+
+    std::vector<Voigt> tensors(const std::string& dataset, bool is_stress) {
+        std::vector<std::size_t> dims;
+        const auto flat = file_.read<double>(dataset, &dims);
+        if (dims.size() != 2 || dims[1] != 6)
+            bad(dataset + " must have shape [T][6] (Voigt xx, yy, zz, yz, xz, xy)");
+        const double f = unit_factor(dataset, is_stress);
+        std::vector<Voigt> out(dims[0]);
+        for (std::size_t t = 0; t < dims[0]; ++t)
+            for (int c = 0; c < 6; ++c) {
+                const double v = flat[6 * t + c];
+                if (!std::isfinite(v))
+                    bad(fmt::format("{} row {} is not finite", dataset, t));
+                out[t][c] = f * v;
+            }
+        return out;
+    }
+
+    void read() {
+        if (!file_.has_attribute("/", "format") || text("format") != result_format)
+            bad(fmt::format(
+                "not a dem-run result (root attribute format must be '{}'{})", result_format,
+                file_.has_attribute("/", "format") ? ", not '" + text("format") + "'" : ""));
+        const double version = number("format_version");
+        if (version != result_format_version)
+            bad(fmt::format("format_version {} is not supported (this reader knows {})", version,
+                            result_format_version));
+        h_.loading = parse_loading(text("loading"));
+        const double axis = number("axial_axis");
+        if (axis != 0 && axis != 1 && axis != 2)
+            bad(fmt::format("axial_axis {} is not 0, 1 or 2", axis));
+        h_.axial_axis = static_cast<int>(axis);
+        h_.confining_pressure_pa = number("confining_pressure");
+        if (!std::isfinite(h_.confining_pressure_pa) || h_.confining_pressure_pa < 0)
+            bad(fmt::format("confining_pressure {} Pa is not a non-negative magnitude",
+                            h_.confining_pressure_pa));
+        if (h_.loading == Loading::triaxial && h_.confining_pressure_pa <= 0)
+            bad("a triaxial test needs a positive confining_pressure");
+        h_.strain_rate_per_s = number("strain_rate");
+        h_.status = text("status");
+        h_.stop_reason = file_.has_attribute("/", "stop_reason") ? text("stop_reason") : "";
+        if (file_.has_attribute("/", "provenance"))
+            h_.provenance = text("provenance");
+        if (h_.status == "interrupted") {
+            h_.interrupted = true;
+        } else if (h_.status != "completed") {
+            bad("status '" + h_.status + "' is not 'completed' or 'interrupted'");
+        }
+
+        h_.step = file_.read<std::int64_t>("/history/step");
+        h_.time_s = file_.read<double>("/history/time");
+        h_.strain = tensors("/history/strain", false);
+        h_.stress_pa = tensors(stress_dataset(h_.stress_source), true);
+        const std::size_t n = h_.step.size();
+        for (const auto& [name, size] :
+             {std::pair<const char*, std::size_t>{"/history/time", h_.time_s.size()},
+              {"/history/strain", h_.strain.size()},
+              {stress_dataset(h_.stress_source), h_.stress_pa.size()}})
+            if (size != n)
+                bad(fmt::format("{} has {} rows but /history/step has {}", name, size, n));
+        if (n < 3)
+            bad(fmt::format("the history has {} sample(s); at least 3 are needed", n));
+        for (std::size_t t = 1; t < n; ++t)
+            if (!(h_.time_s[t] >= h_.time_s[t - 1]))
+                bad(fmt::format("/history/time decreases at row {}", t));
+        if (h_.interrupted)
+            h_.warnings.push_back(fmt::format(
+                "{}: the run was interrupted ({}) after {} samples (step {}): the curves stop "
+                "early and limit states beyond that point are missing",
+                file_.path(), h_.stop_reason.empty() ? "no reason given" : h_.stop_reason, n,
+                h_.step.back()));
+    }
+
+private:
+    h5::File file_;
+    TestHistory& h_;
+};
+
+} // namespace
+
+TestHistory read_result(const std::filesystem::path& path, StressSource stress_source) {
+    TestHistory h;
+    h.source = path.string();
+    h.stress_source = stress_source;
+    ResultReader(path, h).read();
+    return h;
+}
+
+} // namespace tomodem::curves

@@ -1,0 +1,54 @@
+#pragma once
+// The loading history of one dem-run result file (docs/formats.md, "DEM result"), as stored:
+// SI units, tension-positive Voigt components (xx, yy, zz, yz, xz, xy).
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace tomodem::curves {
+
+enum class Loading { uniaxial_compression, uniaxial_tension, hydrostatic, triaxial };
+
+/// "uniaxial_compression", ... as in the result's `loading` attribute.
+const char* loading_name(Loading loading);
+/// Throws InputError for a name that is not one of the four loadings.
+Loading parse_loading(const std::string& name);
+
+/// Which stress the curves use: the walls' (force over current face area, what a press
+/// measures) or the internal one (Love-Weber average over the contacts).
+enum class StressSource { walls, internal };
+const char* stress_dataset(StressSource source);
+
+using Voigt = std::array<double, 6>;
+
+struct TestHistory {
+    std::string source;     // the file it was read from
+    std::string provenance; // the result's own provenance (JSON text)
+    Loading loading = Loading::uniaxial_compression;
+    int axial_axis = 2;               // 0 x, 1 y, 2 z
+    double confining_pressure_pa = 0; // magnitude, >= 0
+    double strain_rate_per_s = 0;
+    bool interrupted = false; // status "interrupted": the history stops early
+    std::string status, stop_reason;
+    StressSource stress_source = StressSource::walls;
+
+    std::vector<std::int64_t> step;
+    std::vector<double> time_s;
+    std::vector<Voigt> strain;    // tension-positive, dimensionless
+    std::vector<Voigt> stress_pa; // tension-positive
+
+    /// Things the reader converted or noticed (non-SI units, an interrupted run).
+    std::vector<std::string> warnings;
+
+    std::size_t size() const { return step.size(); }
+};
+
+/// Reads and checks a dem-run result. Stresses or strains stored in other known units (kPa,
+/// MPa, GPa; %) are converted to SI with a warning; unknown units, a wrong format, mismatched
+/// lengths, non-finite values or fewer than 3 samples are InputErrors naming the file and
+/// dataset.
+TestHistory read_result(const std::filesystem::path& path, StressSource stress_source);
+
+} // namespace tomodem::curves

@@ -1,0 +1,314 @@
+#include "curves/limit_states.hpp"
+
+#include "core/error.hpp"
+#include "core/text.hpp"
+#include "curves/smoothing.hpp"
+#include "curves/units.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace tomodem::curves {
+
+const char* limit_kind_name(LimitKind kind) {
+    switch (kind) {
+    case LimitKind::peak:
+        return "peak";
+    case LimitKind::plateau:
+        return "plateau";
+    case LimitKind::end_of_history:
+        return "end_of_history";
+    case LimitKind::maximum_pressure:
+        return "maximum_pressure";
+    }
+    return "?";
+}
+
+FitRange parse_fit_range(const std::string& text) {
+    const auto bad = [&] {
+        return InputError("fit range '" + text +
+                          "' is not FROM:TO with fractions (0.1:0.4) or stresses (5MPa:40MPa)");
+    };
+    const auto colon = text.find(':');
+    if (colon == std::string::npos)
+        throw bad();
+    // A bound is a number, optionally followed by a stress unit.
+    const auto bound = [&](std::string_view s, bool& absolute) {
+        s = trim(s);
+        std::size_t split = s.size();
+        while (split > 0 && std::isalpha(static_cast<unsigned char>(s[split - 1])))
+            --split;
+        double v = 0;
+        if (!parse_double(trim(s.substr(0, split)), v) || !std::isfinite(v))
+            throw bad();
+        absolute = split < s.size();
+        if (!absolute)
+            return v;
+        const auto factor = stress_unit_to_pa(s.substr(split));
+        if (!factor)
+            throw bad();
+        return v * *factor;
+    };
+    FitRange r;
+    bool abs_from = false, abs_to = false;
+    r.from = bound(std::string_view(text).substr(0, colon), abs_from);
+    r.to = bound(std::string_view(text).substr(colon + 1), abs_to);
+    if (abs_from != abs_to)
+        throw InputError("fit range '" + text + "' mixes a fraction and a stress");
+    r.absolute = abs_from;
+    if (!(r.from >= 0 && r.to > r.from) || (!r.absolute && r.to > 1))
+        throw InputError("fit range '" + text + "' must satisfy 0 <= FROM < TO" +
+                         (r.absolute ? "" : " <= 1"));
+    return r;
+}
+
+namespace {
+
+std::size_t automatic_window(const std::vector<double>& y) {
+    double scale = 0;
+    for (double v : y)
+        scale = std::max(scale, std::abs(v));
+    if (noise_level(y) <= 1e-4 * scale)
+        return 1;
+    const std::size_t w = std::clamp<std::size_t>(y.size() / 25, 5, 201);
+    return w | 1;
+}
+
+std::size_t argmax(const std::vector<double>& v, double sign) {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < v.size(); ++k)
+        if (sign * v[k] > sign * v[best])
+            best = k;
+    return best;
+}
+
+/// The curve from the start of the axial loading on, raw and smoothed with one window.
+struct LoadingStage {
+    std::size_t start = 0;
+    Curve raw, smooth;
+
+    std::size_t size() const { return raw.size(); }
+    StatePoint point(std::size_t k) const {
+        const Curve& s = smooth;
+        return {start + k,    s.eps_a[k],   s.eps_t[k], s.eps_v[k],
+                s.sigma_a[k], s.sigma_l[k], s.p[k],     s.q[k]};
+    }
+};
+
+Curve smoothed(const Curve& c, std::size_t w) {
+    return {savitzky_golay(c.eps_a, w),   savitzky_golay(c.eps_t, w),   savitzky_golay(c.eps_v, w),
+            savitzky_golay(c.sigma_a, w), savitzky_golay(c.sigma_l, w), savitzky_golay(c.p, w),
+            savitzky_golay(c.q, w)};
+}
+
+std::vector<std::size_t> tail_rows(std::size_t n) {
+    const std::size_t count = std::min(n, std::max<std::size_t>(5, n / 10));
+    std::vector<std::size_t> rows(count);
+    for (std::size_t i = 0; i < count; ++i)
+        rows[i] = n - count + i;
+    return rows;
+}
+
+} // namespace
+
+LimitStates find_limit_states(const TestHistory& h, const Curve& c, const LimitStateOptions& o) {
+    LimitStates r;
+    r.loading = h.loading;
+    r.confining_pressure_pa = h.confining_pressure_pa;
+    r.loading_start_row = axial_loading_start(h, c, o.confinement_tolerance);
+    LoadingStage st{r.loading_start_row, slice_from(c, r.loading_start_row), {}};
+    const std::size_t n = st.size();
+    if (n < 5)
+        throw InputError(fmt::format("'{}': the axial loading has only {} sample(s); at least 5 "
+                                     "are needed{}",
+                                     h.source, n,
+                                     h.interrupted ? " (the run was interrupted)" : ""));
+    const auto warn = [&](const std::string& what) {
+        r.warnings.push_back(h.source + ": " + what);
+    };
+
+    const bool hydrostatic = h.loading == Loading::hydrostatic;
+    const double sign = loading_sign(h.loading);
+    const Curve& raw = st.raw;
+    const std::vector<double>& y = hydrostatic ? raw.p : raw.q; // the test's stress measure
+    const std::vector<double>& x = hydrostatic ? raw.eps_v : raw.eps_a;
+
+    std::size_t w = o.smoothing_window ? o.smoothing_window : automatic_window(y);
+    w |= 1;
+    if (w > n)
+        w = (n % 2 == 1) ? n : n - 1;
+    r.smoothing_window = w;
+    st.smooth = smoothed(raw, w);
+    const Curve& sm = st.smooth;
+    const std::vector<double>& ys = hydrostatic ? sm.p : sm.q;
+
+    const std::size_t imax = argmax(ys, sign);
+    const double ymax = sign * ys[imax];
+    if (!(ymax > 0))
+        throw InputError(
+            fmt::format("'{}': the {} never grows during the axial loading ({} "
+                        "{:.4g} MPa at most): not a {} curve",
+                        h.source, hydrostatic ? "mean stress p" : "deviatoric stress q",
+                        sign > 0 ? "compression" : "tension", ymax / 1e6, loading_name(h.loading)));
+    const bool has_peak =
+        !hydrostatic && imax + 1 < n && ymax - sign * ys[n - 1] >= o.peak_drop * ymax;
+
+    // Elastic constants over the fitting range of the loading branch (up to the maximum).
+    const double lo = o.fit_range.absolute ? o.fit_range.from : o.fit_range.from * ymax;
+    const double hi = o.fit_range.absolute ? o.fit_range.to : o.fit_range.to * ymax;
+    if (hi > ymax)
+        warn(fmt::format("the fitting range ends at {:.4g} MPa, above the largest stress "
+                         "{:.4g} MPa of the curve",
+                         hi / 1e6, ymax / 1e6));
+    std::vector<std::size_t> rows;
+    for (std::size_t k = 0; k <= imax && sign * ys[k] <= hi; ++k)
+        if (sign * ys[k] >= lo)
+            rows.push_back(k);
+    if (rows.size() >= 3) {
+        ElasticFit e;
+        const LinearFit stress = fit_line(x, y, rows);
+        e.r2_stress = stress.r2;
+        e.points = rows.size();
+        e.from_pa = lo;
+        e.to_pa = hi;
+        if (hydrostatic) {
+            e.bulk_modulus_pa = stress.slope;
+        } else {
+            const LinearFit lateral = fit_line(raw.eps_a, raw.eps_t, rows);
+            e.young_modulus_pa = stress.slope;
+            e.poisson_ratio = -lateral.slope;
+            e.r2_poisson = lateral.r2;
+        }
+        r.elastic = e;
+    } else {
+        warn(fmt::format("only {} sample(s) between {:.4g} and {:.4g} MPa on the loading branch: "
+                         "no elastic constants (widen --fit-range or record more often)",
+                         rows.size(), lo / 1e6, hi / 1e6));
+    }
+
+    if (hydrostatic) {
+        r.limit_kind = LimitKind::maximum_pressure;
+        r.limit = st.point(imax);
+        return r;
+    }
+
+    // Stiffness the end-of-history slope is compared with: E, or the secant to the maximum.
+    const double stiffness =
+        r.elastic ? r.elastic->young_modulus_pa : ys[imax] / std::max(std::abs(x[imax]), 1e-300);
+    const LinearFit tail = fit_line(x, y, tail_rows(n));
+    if (has_peak) {
+        r.limit_kind = LimitKind::peak;
+        r.limit = st.point(imax);
+        r.residual = st.point(n - 1);
+        r.residual_stabilised = std::abs(tail.slope) <= o.plateau_slope * std::abs(stiffness);
+        if (!r.residual_stabilised)
+            warn(fmt::format("the residual strength is not reached: q still changes by {:.3g} % "
+                             "of E at the end of the history",
+                             100 * tail.slope / stiffness));
+    } else if (sign * tail.slope <= o.plateau_slope * std::abs(stiffness)) {
+        r.limit_kind = LimitKind::plateau;
+        std::size_t onset = 0;
+        while (sign * ys[onset] < (1 - o.plateau_level) * ymax)
+            ++onset;
+        r.limit = st.point(onset);
+    } else {
+        r.limit_kind = LimitKind::end_of_history;
+        r.limit = st.point(n - 1);
+        warn(fmt::format("no peak or plateau: q still rises at the end of the history (slope "
+                         "{:.3g} % of E); the limit state is the last sample, so the strength "
+                         "is at least {:.4g} MPa",
+                         100 * tail.slope / stiffness, ys[n - 1] / 1e6));
+    }
+
+    if (h.loading != Loading::uniaxial_tension) {
+        const std::size_t jmax = argmax(sm.eps_v, 1.0);
+        const double rise = sm.eps_v[jmax] - sm.eps_v[0];
+        const double fall = sm.eps_v[jmax] - sm.eps_v[n - 1];
+        if (rise > 0 && jmax + 1 < n && fall >= o.transition_drop * rise)
+            r.transition = st.point(jmax);
+        else if (rise <= 0)
+            warn("the volumetric strain decreases from the start of the axial loading: no "
+                 "contractant phase, no contractancy-dilatancy transition");
+        else
+            warn("no contractancy-dilatancy transition: the volumetric strain still increases "
+                 "at the end of the history");
+    }
+
+    if (h.loading == Loading::triaxial) {
+        // Over the deviatoric loading proper: the first rows may still be closing the ramp.
+        const double sc = h.confining_pressure_pa;
+        for (std::size_t k = 0; k < n; ++k)
+            if (std::abs(sm.q[k]) > o.confinement_tolerance * sc)
+                r.lateral_stress_deviation =
+                    std::max(r.lateral_stress_deviation, std::abs(sm.sigma_l[k] - sc) / sc);
+        if (r.lateral_stress_deviation > 0.05)
+            warn(fmt::format("the lateral stress departs from the confining pressure by up to "
+                             "{:.3g} % during the axial loading",
+                             100 * r.lateral_stress_deviation));
+    }
+    return r;
+}
+
+namespace {
+
+nlohmann::json point_json(const StatePoint& s) {
+    return {{"row", s.row},
+            {"eps_a", s.eps_a},
+            {"eps_t", s.eps_t},
+            {"eps_v", s.eps_v},
+            {"sigma_a_MPa", s.sigma_a / 1e6},
+            {"sigma_l_MPa", s.sigma_l / 1e6},
+            {"p_MPa", s.p / 1e6},
+            {"q_MPa", s.q / 1e6}};
+}
+
+} // namespace
+
+nlohmann::json to_json(const LimitStates& r, const FitRange& range) {
+    nlohmann::json j;
+    j["loading"] = loading_name(r.loading);
+    j["confining_pressure_MPa"] = r.confining_pressure_pa / 1e6;
+    j["strain_origin"] = "start of the axial loading";
+    j["loading_start_row"] = r.loading_start_row;
+    j["smoothing_window_samples"] = r.smoothing_window;
+    if (r.elastic) {
+        const ElasticFit& e = *r.elastic;
+        nlohmann::json fit = {
+            {"from_MPa", e.from_pa / 1e6}, {"to_MPa", e.to_pa / 1e6}, {"points", e.points}};
+        if (!range.absolute) {
+            fit["from_fraction"] = range.from;
+            fit["to_fraction"] = range.to;
+            fit["fraction_of"] = r.loading == Loading::hydrostatic ? "maximum p" : "limit |q|";
+        }
+        nlohmann::json el;
+        if (r.loading == Loading::hydrostatic) {
+            el["bulk_modulus_GPa"] = e.bulk_modulus_pa / 1e9;
+            el["r2_bulk"] = e.r2_stress;
+        } else {
+            el["young_modulus_GPa"] = e.young_modulus_pa / 1e9;
+            el["poisson_ratio"] = e.poisson_ratio;
+            el["r2_young"] = e.r2_stress;
+            el["r2_poisson"] = e.r2_poisson;
+        }
+        el["fit_range"] = fit;
+        j["elastic"] = el;
+    } else {
+        j["elastic"] = nullptr;
+    }
+    j["limit"] = point_json(r.limit);
+    j["limit"]["kind"] = limit_kind_name(r.limit_kind);
+    j["transition"] = r.transition ? point_json(*r.transition) : nlohmann::json();
+    if (r.residual) {
+        j["residual"] = point_json(*r.residual);
+        j["residual"]["stabilised"] = r.residual_stabilised;
+    } else {
+        j["residual"] = nullptr;
+    }
+    if (r.loading == Loading::triaxial)
+        j["lateral_stress_deviation"] = r.lateral_stress_deviation;
+    return j;
+}
+
+} // namespace tomodem::curves

@@ -1,0 +1,188 @@
+#include "curves/plot.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <fstream>
+#include <spawn.h>
+#include <sstream>
+#include <stdexcept>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace tomodem::curves {
+
+PlotSeries decimate(PlotSeries s, std::size_t max_points) {
+    const std::size_t n = s.stress_mpa.size();
+    if (n <= max_points || max_points < 2)
+        return s;
+    const auto thin = [&](std::vector<double>& v) {
+        if (v.empty())
+            return;
+        std::vector<double> out(max_points);
+        for (std::size_t k = 0; k < max_points; ++k)
+            out[k] = v[k * (n - 1) / (max_points - 1)];
+        v.swap(out);
+    };
+    for (auto* v : {&s.eps_a, &s.eps_t, &s.eps_v, &s.stress_mpa})
+        thin(*v);
+    return s;
+}
+
+namespace {
+
+// Okabe-Ito colours: distinguishable with the common colour-vision deficiencies.
+constexpr const char* palette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                   "#E69F00", "#56B4E9", "#000000", "#F0E442"};
+constexpr const char* unmatched_reference_colour = "#555555";
+
+std::string quoted(const std::string& s) {
+    std::string out = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\')
+            out += '\\';
+        out += (c == '\n' || c == '\r') ? ' ' : c;
+    }
+    return out + "\"";
+}
+
+std::string value(const std::vector<double>& v, std::size_t i) {
+    return v.empty() ? "NaN" : fmt::format("{:.7g}", v[i]);
+}
+
+} // namespace
+
+std::string gnuplot_script(const Figure& fig, const std::string& png_name,
+                           const std::string& svg_name) {
+    // Colours: simulations in palette order; a measured curve takes the colour of the
+    // simulation at the same confining pressure (within 1 %), else grey.
+    std::vector<std::string> colour(fig.series.size(), unmatched_reference_colour);
+    std::size_t next = 0;
+    for (std::size_t i = 0; i < fig.series.size(); ++i)
+        if (!fig.series[i].experimental)
+            colour[i] = palette[next++ % std::size(palette)];
+    for (std::size_t i = 0; i < fig.series.size(); ++i) {
+        const auto& e = fig.series[i];
+        if (!e.experimental || !e.confining_pressure_pa)
+            continue;
+        for (std::size_t j = 0; j < fig.series.size(); ++j) {
+            const auto& s = fig.series[j];
+            if (!s.experimental && s.confining_pressure_pa &&
+                std::abs(*s.confining_pressure_pa - *e.confining_pressure_pa) <=
+                    0.01 * std::max(1e6, *s.confining_pressure_pa)) {
+                colour[i] = colour[j];
+                break;
+            }
+        }
+    }
+
+    std::ostringstream g;
+    g << "# Written by extract-curves. Redraw with `gnuplot <this file>` in its folder; it writes\n"
+      << "# png_out and svg_out (set them with -e to write elsewhere).\n"
+      << "if (!exists(\"png_out\")) png_out = " << quoted(png_name) << "\n"
+      << "if (!exists(\"svg_out\")) svg_out = " << quoted(svg_name) << "\n"
+      << "set encoding utf8\n";
+    for (std::size_t i = 0; i < fig.series.size(); ++i) {
+        const auto& s = fig.series[i];
+        g << "# " << s.label << (s.experimental ? " (measured)" : "") << "\n"
+          << "$s" << i << " << EOD\n# eps_a eps_t eps_v " << (fig.hydrostatic ? "p" : "q")
+          << "_MPa\n";
+        for (std::size_t k = 0; k < s.stress_mpa.size(); ++k)
+            g << value(s.eps_a, k) << ' ' << value(s.eps_t, k) << ' ' << value(s.eps_v, k) << ' '
+              << value(s.stress_mpa, k) << '\n';
+        g << "EOD\n";
+    }
+
+    const std::string y_label = fig.hydrostatic ? "mean stress p = (σ_a + 2σ_l)/3 (MPa)"
+                                                : "deviatoric stress q = σ_a − σ_l (MPa)";
+    // Panel (a): the transverse strain (negative when the specimen swells) on the left of the
+    // axial one; panel (b): the volumetric strain.
+    std::string plot_a, plot_b;
+    for (std::size_t i = 0; i < fig.series.size(); ++i) {
+        const auto& s = fig.series[i];
+        const std::string style =
+            fmt::format("with lines lw {} dt {} lc rgb \"{}\"", s.experimental ? 1.5 : 2,
+                        s.experimental ? 2 : 1, colour[i]);
+        const std::string title = "title " + quoted(s.label) + " noenhanced";
+        const auto add = [&](std::string& plot, const std::string& item) {
+            plot += (plot.empty() ? "plot " : ", \\\n     ") + item;
+        };
+        bool titled = false;
+        if (!s.eps_a.empty()) {
+            add(plot_a, fmt::format("$s{} using 1:4 {} {}", i, style, title));
+            titled = true;
+        }
+        if (!s.eps_t.empty())
+            add(plot_a, fmt::format("$s{} using 2:4 {} {}", i, style, titled ? "notitle" : title));
+        if (!s.eps_v.empty())
+            add(plot_b, fmt::format("$s{} using 3:4 {} {}", i, style, title));
+    }
+
+    g << "do for [term = 1:2] {\n"
+      << "  if (term == 1) {\n"
+      << "    set terminal pngcairo size 1500,640 enhanced font \"Sans,11\"\n"
+      << "    set output png_out\n"
+      << "  } else {\n"
+      << "    set terminal svg size 1500,640 dynamic enhanced font \"Sans,11\"\n"
+      << "    set output svg_out\n"
+      << "  }\n"
+      << "  set multiplot layout 1,2 title " << quoted(fig.title) << " font \",14\"\n"
+      << "  set grid\n  set xzeroaxis lt -1\n  set yzeroaxis lt -1\n"
+      << "  set key below maxrows 3\n"
+      << "  set ylabel " << quoted(y_label) << "\n"
+      << "  set xlabel \"strain, compression positive:  ε_t (left)   ε_a (right)\"\n"
+      << "  set label 1 \"(a)\" at graph 0.02, graph 0.95 font \",13\"\n"
+      << "  " << (plot_a.empty() ? "set multiplot next" : plot_a) << "\n"
+      << "  set xlabel \"volumetric strain ε_v = ε_a + 2ε_t (compression positive)\"\n"
+      << "  set label 1 \"(b)\" at graph 0.02, graph 0.95 font \",13\"\n"
+      << "  " << (plot_b.empty() ? "set multiplot next" : plot_b) << "\n"
+      << "  unset multiplot\n  unset label 1\n  set output\n"
+      << "}\n";
+    return g.str();
+}
+
+void run_gnuplot(const std::filesystem::path& script, const std::filesystem::path& png,
+                 const std::filesystem::path& svg) {
+    const std::filesystem::path log =
+        std::filesystem::temp_directory_path() /
+        fmt::format("tomodem-gnuplot-{}-{}.log", ::getpid(), script.filename().string());
+    const std::string assign =
+        fmt::format("png_out='{}'; svg_out='{}'", png.string(), svg.string());
+    const std::string script_s = script.string();
+    std::vector<char*> argv = {const_cast<char*>("gnuplot"), const_cast<char*>("-e"),
+                               const_cast<char*>(assign.c_str()),
+                               const_cast<char*>(script_s.c_str()), nullptr};
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    pid_t pid = 0;
+    const int spawn_error = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawn_error != 0) {
+        std::filesystem::remove(log);
+        throw std::runtime_error("cannot run gnuplot (install gnuplot-nox, or leave out --plot)");
+    }
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    std::string message;
+    {
+        std::ifstream in(log);
+        std::string line;
+        while (std::getline(in, line))
+            if (line.find_first_not_of(" \t^") != std::string::npos)
+                message = line; // gnuplot's last non-blank line says what went wrong
+    }
+    std::filesystem::remove(log);
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!ok || !std::filesystem::exists(png) || !std::filesystem::exists(svg))
+        throw std::runtime_error("gnuplot failed on '" + script_s +
+                                 "': " + (message.empty() ? "no output" : message));
+}
+
+} // namespace tomodem::curves

@@ -1,0 +1,42 @@
+#pragma once
+// Figures in the paper's layout (Figures 8-12): (a) deviatoric stress against axial and
+// transverse strain, (b) deviatoric stress against volumetric strain (mean stress for a
+// hydrostatic test), several tests on one figure, measured curves overlaid dashed. Drawn by
+// gnuplot from a self-contained script (data inline) kept beside the PNG and SVG, so a figure
+// can be restyled and redrawn without rerunning anything.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tomodem::curves {
+
+struct PlotSeries {
+    std::string label;
+    std::vector<double> eps_a, eps_t, eps_v; // from the start of the axial loading
+    std::vector<double> stress_mpa;          // q, or p on a hydrostatic figure
+    std::optional<double> confining_pressure_pa;
+    bool experimental = false;
+};
+
+struct Figure {
+    std::string title;
+    bool hydrostatic = false; // y axes show p instead of q
+    std::vector<PlotSeries> series;
+};
+
+/// At most `max_points` evenly spaced samples of each series (first and last kept): a figure
+/// needs no more, and an SVG of every DEM sample would be huge.
+PlotSeries decimate(PlotSeries series, std::size_t max_points = 2000);
+
+/// The gnuplot script; it writes the variables png_out and svg_out, defaulting to the given
+/// names.
+std::string gnuplot_script(const Figure& figure, const std::string& png_name,
+                           const std::string& svg_name);
+
+/// Runs gnuplot on `script` with the outputs redirected to the given paths; throws
+/// std::runtime_error with gnuplot's message if it is missing or fails.
+void run_gnuplot(const std::filesystem::path& script, const std::filesystem::path& png,
+                 const std::filesystem::path& svg);
+
+} // namespace tomodem::curves

@@ -1,0 +1,14 @@
+if(NOT TARGET tomodem_curves)
+  return() # left out of this developer build (TOMODEM_SKIP_MODULES)
+endif()
+# Synthetic dem-run results with known slopes, peaks and transitions, shared with the tool and
+# pipeline tests.
+add_library(tomodem_curves_test_support STATIC synthetic_result.cpp)
+target_include_directories(tomodem_curves_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(tomodem_curves_test_support PRIVATE ${TOMODEM_WARNINGS})
+target_link_libraries(tomodem_curves_test_support PUBLIC tomodem::curves tomodem::h5)
+
+tomodem_test(test_curves
+  SOURCES test_smoothing.cpp test_history.cpp test_limit_states.cpp test_curve_csv.cpp
+          test_plot.cpp
+  DEPS tomodem::curves tomodem_curves_test_support LABELS curves)

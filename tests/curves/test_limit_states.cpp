@@ -1,0 +1,246 @@
+#include "core/error.hpp"
+#include "curves/curve.hpp"
+#include "curves/history.hpp"
+#include "curves/limit_states.hpp"
+#include "synthetic_result.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace tomodem;
+using namespace tomodem::curves;
+using tomodem::test::CurveShape;
+using tomodem::test::SyntheticTest;
+using tomodem::test::SyntheticTruth;
+
+namespace {
+
+struct Analysis {
+    TestHistory history;
+    LimitStates states;
+    SyntheticTruth truth;
+};
+
+Analysis analyse(const SyntheticTest& spec, const LimitStateOptions& o = {},
+                 StressSource source = StressSource::walls) {
+    const auto path = test::scratch_dir() / "result.h5";
+    Analysis a;
+    a.truth = test::write_synthetic_result(path, spec);
+    a.history = read_result(path, source);
+    a.states = find_limit_states(a.history, to_compression_positive(a.history), o);
+    return a;
+}
+
+bool mentions(const std::vector<std::string>& warnings, const std::string& text) {
+    for (const auto& w : warnings)
+        if (w.find(text) != std::string::npos)
+            return true;
+    return false;
+}
+
+SyntheticTest uniaxial() {
+    SyntheticTest s;
+    s.loading = Loading::uniaxial_compression;
+    s.confining_pressure_pa = 0;
+    s.peak_q_pa = 30e6;
+    return s;
+}
+
+} // namespace
+
+TEST(LimitStates, UniaxialCompressionGivesTheKnownSlopesPeakTransitionAndResidual) {
+    const auto a = analyse(uniaxial());
+    const auto& s = a.states;
+    EXPECT_EQ(s.smoothing_window, 1u); // no noise, no smoothing
+    ASSERT_TRUE(s.elastic);
+    EXPECT_NEAR(s.elastic->young_modulus_pa, 30e9, 1e-6 * 30e9);
+    EXPECT_NEAR(s.elastic->poisson_ratio, 0.2, 1e-6);
+    EXPECT_NEAR(s.elastic->from_pa, 0.1 * 30e6, 1e3);
+    EXPECT_NEAR(s.elastic->to_pa, 0.4 * 30e6, 1e3);
+    EXPECT_EQ(s.limit_kind, LimitKind::peak);
+    EXPECT_NEAR(s.limit.q, a.truth.peak_q, 1e-4 * a.truth.peak_q);
+    EXPECT_NEAR(s.limit.eps_a, a.truth.peak_eps_a, 0.01 * a.truth.peak_eps_a);
+    ASSERT_TRUE(s.transition);
+    EXPECT_NEAR(s.transition->eps_a, a.truth.transition_eps_a, 0.01 * a.truth.transition_eps_a);
+    EXPECT_NEAR(s.transition->eps_v, a.truth.transition_eps_v, 0.01 * a.truth.transition_eps_v);
+    ASSERT_TRUE(s.residual);
+    EXPECT_TRUE(s.residual_stabilised);
+    EXPECT_NEAR(s.residual->q, a.truth.residual_q, 1e-3 * a.truth.peak_q);
+    EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(LimitStates, TriaxialStrainsCountFromTheEndOfTheHydrostaticRamp) {
+    SyntheticTest spec; // triaxial at 50 MPa
+    const auto a = analyse(spec);
+    const auto& s = a.states;
+    EXPECT_GE(s.loading_start_row + 2, a.truth.loading_start_row + 1);
+    EXPECT_LE(s.loading_start_row, a.truth.loading_start_row);
+    ASSERT_TRUE(s.elastic);
+    EXPECT_NEAR(s.elastic->young_modulus_pa, 30e9, 1e-3 * 30e9);
+    EXPECT_NEAR(s.elastic->poisson_ratio, 0.2, 1e-3);
+    EXPECT_EQ(s.limit_kind, LimitKind::peak);
+    EXPECT_NEAR(s.limit.q, 150e6, 1e-4 * 150e6);
+    EXPECT_NEAR(s.limit.sigma_l, 50e6, 1e-6 * 50e6);
+    EXPECT_NEAR(s.limit.p, 50e6 + 150e6 / 3, 1e-4 * 100e6);
+    EXPECT_NEAR(s.limit.eps_a, a.truth.peak_eps_a, 0.01 * a.truth.peak_eps_a);
+    ASSERT_TRUE(s.transition);
+    EXPECT_NEAR(s.transition->eps_a, a.truth.transition_eps_a, 0.01 * a.truth.transition_eps_a);
+    EXPECT_LT(s.lateral_stress_deviation, 1e-6);
+}
+
+TEST(LimitStates, NoisyCurvesAreSmoothedAndStillGiveTheKnownValues) {
+    SyntheticTest spec;
+    spec.stress_noise_pa = 0.01 * spec.peak_q_pa; // 1 % of the peak on every component
+    spec.strain_noise = 2e-6;
+    const auto a = analyse(spec);
+    const auto& s = a.states;
+    EXPECT_GT(s.smoothing_window, 1u);
+    ASSERT_TRUE(s.elastic);
+    EXPECT_NEAR(s.elastic->young_modulus_pa, 30e9, 0.02 * 30e9);
+    EXPECT_NEAR(s.elastic->poisson_ratio, 0.2, 0.02);
+    EXPECT_EQ(s.limit_kind, LimitKind::peak);
+    EXPECT_NEAR(s.limit.q, a.truth.peak_q, 0.01 * a.truth.peak_q);
+    EXPECT_NEAR(s.limit.eps_a, a.truth.peak_eps_a, 0.05 * a.truth.peak_eps_a);
+    ASSERT_TRUE(s.transition);
+    EXPECT_NEAR(s.transition->eps_a, a.truth.transition_eps_a, 0.05 * a.truth.transition_eps_a);
+    ASSERT_TRUE(s.residual);
+    EXPECT_NEAR(s.residual->q, a.truth.residual_q, 0.02 * a.truth.peak_q);
+}
+
+TEST(LimitStates, TheRawMaximumOfANoisyCurveOverestimatesThePeak) {
+    // The reason the peak is taken on the smoothed curve: without smoothing the largest noise
+    // excursion near the peak is reported.
+    SyntheticTest spec;
+    spec.stress_noise_pa = 0.01 * spec.peak_q_pa;
+    LimitStateOptions raw;
+    raw.smoothing_window = 1;
+    const auto a = analyse(spec, raw);
+    EXPECT_GT(a.states.limit.q - a.truth.peak_q, 0.015 * a.truth.peak_q);
+}
+
+TEST(LimitStates, ACurveWithoutAPeakHasAPlateau) {
+    SyntheticTest spec;
+    spec.shape = CurveShape::plateau;
+    spec.confining_pressure_pa = 400e6;
+    spec.peak_q_pa = 700e6;
+    const auto a = analyse(spec);
+    const auto& s = a.states;
+    EXPECT_EQ(s.limit_kind, LimitKind::plateau);
+    EXPECT_NEAR(s.limit.q, 0.98 * a.truth.plateau_q, 2e-3 * a.truth.plateau_q);
+    EXPECT_NEAR(s.limit.eps_a, a.truth.plateau_onset_eps_a, 0.01 * a.truth.plateau_onset_eps_a);
+    EXPECT_FALSE(s.residual);
+}
+
+TEST(LimitStates, AStillHardeningCurveReportsItsLastPointWithAWarning) {
+    SyntheticTest spec;
+    spec.shape = CurveShape::hardening;
+    spec.transition = 5; // beyond the end: eps_v keeps increasing
+    const auto a = analyse(spec);
+    const auto& s = a.states;
+    EXPECT_EQ(s.limit_kind, LimitKind::end_of_history);
+    EXPECT_EQ(s.limit.row, a.history.size() - 1);
+    EXPECT_TRUE(mentions(s.warnings, "no peak or plateau"));
+    EXPECT_FALSE(s.transition);
+    EXPECT_TRUE(mentions(s.warnings, "no contractancy-dilatancy transition"));
+}
+
+TEST(LimitStates, AnInterruptedRunStopsBeforeThePeakWithWarnings) {
+    SyntheticTest spec = uniaxial();
+    spec.status = "interrupted";
+    spec.keep_fraction = 0.25; // stops before the peak (at a third of the history)
+    const auto a = analyse(spec);
+    EXPECT_TRUE(a.history.interrupted);
+    EXPECT_EQ(a.states.limit_kind, LimitKind::end_of_history);
+    EXPECT_TRUE(mentions(a.states.warnings, "no peak or plateau"));
+    ASSERT_TRUE(a.states.elastic); // the fit range is relative to what was reached
+    EXPECT_NEAR(a.states.elastic->young_modulus_pa, 30e9, 0.02 * 30e9);
+}
+
+TEST(LimitStates, ARunInterruptedDuringTheRampIsAClearError) {
+    SyntheticTest spec;
+    spec.status = "interrupted";
+    spec.keep_fraction = 0.02; // inside the hydrostatic ramp
+    try {
+        analyse(spec);
+        FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("never reached"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("interrupted"), std::string::npos) << e.what();
+    }
+}
+
+TEST(LimitStates, TensionIsAnalysedWithItsOwnSign) {
+    SyntheticTest spec;
+    spec.loading = Loading::uniaxial_tension;
+    spec.confining_pressure_pa = 0;
+    spec.peak_q_pa = 3e6;
+    const auto a = analyse(spec);
+    const auto& s = a.states;
+    ASSERT_TRUE(s.elastic);
+    EXPECT_NEAR(s.elastic->young_modulus_pa, 30e9, 1e-3 * 30e9);
+    EXPECT_NEAR(s.elastic->poisson_ratio, 0.2, 1e-3);
+    EXPECT_EQ(s.limit_kind, LimitKind::peak);
+    EXPECT_LT(s.limit.q, 0); // compression positive
+    EXPECT_NEAR(s.limit.q, a.truth.peak_q, 1e-4 * 3e6);
+    EXPECT_FALSE(s.transition);
+}
+
+TEST(LimitStates, HydrostaticTestsGiveTheBulkModulusOverAnAbsoluteRange) {
+    SyntheticTest spec;
+    spec.loading = Loading::hydrostatic;
+    spec.confining_pressure_pa = 0;
+    LimitStateOptions o;
+    o.fit_range = parse_fit_range("5MPa:40MPa");
+    const auto a = analyse(spec, o);
+    const auto& s = a.states;
+    ASSERT_TRUE(s.elastic);
+    EXPECT_NEAR(s.elastic->bulk_modulus_pa, 15e9, 1e-3 * 15e9);
+    EXPECT_EQ(s.limit_kind, LimitKind::maximum_pressure);
+    EXPECT_NEAR(s.limit.p, 400e6, 1e-6 * 400e6);
+    EXPECT_FALSE(s.transition);
+    // The default, fractions of the maximum, spans the pore collapse: a softer secant.
+    const auto d = analyse(spec);
+    EXPECT_LT(d.states.elastic->bulk_modulus_pa, 0.5 * 15e9);
+}
+
+TEST(LimitStates, TheInternalStressCanBeChosen) {
+    SyntheticTest spec = uniaxial();
+    spec.internal_scale = 1.1;
+    const auto a = analyse(spec, {}, StressSource::internal);
+    EXPECT_NEAR(a.states.elastic->young_modulus_pa, 33e9, 1e-3 * 33e9);
+}
+
+TEST(LimitStates, TooFewSamplesInTheFitRangeLeaveOutTheElasticConstants) {
+    SyntheticTest spec = uniaxial();
+    spec.loading_samples = 40;
+    LimitStateOptions o;
+    o.fit_range = parse_fit_range("0.10:0.11");
+    const auto a = analyse(spec, o);
+    EXPECT_FALSE(a.states.elastic);
+    EXPECT_TRUE(mentions(a.states.warnings, "no elastic constants"));
+}
+
+TEST(FitRange, ParsesFractionsAndStressesAndRefusesNonsense) {
+    const auto f = parse_fit_range("0.2:0.5");
+    EXPECT_FALSE(f.absolute);
+    EXPECT_DOUBLE_EQ(f.from, 0.2);
+    const auto a = parse_fit_range("5MPa:0.04GPa");
+    EXPECT_TRUE(a.absolute);
+    EXPECT_DOUBLE_EQ(a.from, 5e6);
+    EXPECT_DOUBLE_EQ(a.to, 40e6);
+    for (const char* bad : {"0.4", "0.5:0.2", "0.1:2", "1MPa:0.5", "a:b", "1psi:2psi"})
+        EXPECT_THROW(parse_fit_range(bad), InputError) << bad;
+}
+
+TEST(LimitStates, JsonHasUnitSuffixedKeysAndNullsForMissingStates) {
+    SyntheticTest spec;
+    spec.shape = CurveShape::plateau;
+    const auto a = analyse(spec);
+    const auto j = to_json(a.states, {});
+    EXPECT_EQ(j["loading"], "triaxial");
+    EXPECT_DOUBLE_EQ(j["confining_pressure_MPa"].get<double>(), 50);
+    EXPECT_EQ(j["limit"]["kind"], "plateau");
+    EXPECT_TRUE(j["residual"].is_null());
+    EXPECT_NEAR(j["elastic"]["young_modulus_GPa"].get<double>(), 30, 0.03);
+    EXPECT_DOUBLE_EQ(j["elastic"]["fit_range"]["from_fraction"].get<double>(), 0.1);
+}

@@ -1,0 +1,93 @@
+#include "curves/plot.hpp"
+#include "test_support.hpp"
+
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sstream>
+
+using namespace tomodem;
+using namespace tomodem::curves;
+
+namespace {
+
+PlotSeries series(const std::string& label, double sc, bool experimental, std::size_t n = 50) {
+    PlotSeries s;
+    s.label = label;
+    s.confining_pressure_pa = sc;
+    s.experimental = experimental;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double x = 1e-4 * static_cast<double>(i);
+        s.eps_a.push_back(x);
+        s.eps_t.push_back(-0.2 * x);
+        s.eps_v.push_back(0.6 * x);
+        s.stress_mpa.push_back(3e4 * x);
+    }
+    return s;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+} // namespace
+
+TEST(Plot, DecimationKeepsTheEndsAndBoundsTheSize) {
+    const auto s = decimate(series("a", 0, false, 10001), 1000);
+    ASSERT_EQ(s.stress_mpa.size(), 1000u);
+    EXPECT_EQ(s.eps_a.size(), 1000u);
+    EXPECT_DOUBLE_EQ(s.eps_a.front(), 0);
+    EXPECT_DOUBLE_EQ(s.eps_a.back(), 1.0);
+    EXPECT_EQ(decimate(series("b", 0, false, 10), 1000).eps_a.size(), 10u);
+}
+
+TEST(Plot, MeasuredCurvesTakeTheColourOfTheSimulationAtTheSameConfinement) {
+    Figure fig;
+    fig.title = "Triaxial \"compression\"";
+    fig.series = {series("σc = 50 MPa", 50e6, false), series("σc = 100 MPa", 100e6, false),
+                  series("exp 100", 100e6, true), series("exp ?", 7e6, true)};
+    const std::string g = gnuplot_script(fig, "f.png", "f.svg");
+    EXPECT_NE(g.find("$s3 << EOD"), std::string::npos);
+    EXPECT_NE(g.find("Triaxial \\\"compression\\\""), std::string::npos);
+    // Series 1 and the measured curve at 100 MPa share the second palette colour, dashed.
+    EXPECT_NE(g.find("$s1 using 1:4 with lines lw 2 dt 1 lc rgb \"#D55E00\""), std::string::npos);
+    EXPECT_NE(g.find("$s2 using 1:4 with lines lw 1.5 dt 2 lc rgb \"#D55E00\""), std::string::npos);
+    EXPECT_NE(g.find("$s3 using 1:4 with lines lw 1.5 dt 2 lc rgb \"#555555\""), std::string::npos);
+}
+
+TEST(Plot, ASeriesWithoutVolumetricStrainIsLeftOutOfPanelB) {
+    Figure fig;
+    auto s = series("no eps_v", 0, true);
+    s.eps_v.clear();
+    fig.series = {series("sim", 0, false), s};
+    const std::string g = gnuplot_script(fig, "f.png", "f.svg");
+    EXPECT_NE(g.find("$s1 using 1:4"), std::string::npos);
+    EXPECT_EQ(g.find("$s1 using 3:4"), std::string::npos);
+    EXPECT_NE(g.find("$s0 using 3:4"), std::string::npos);
+}
+
+TEST(Plot, GnuplotDrawsAPngAndAnSvg) {
+    const auto dir = test::scratch_dir();
+    Figure fig;
+    fig.title = "Uniaxial compression";
+    fig.series = {series("uniaxial compression", 0, false), series("measured", 0, true)};
+    std::ofstream(dir / "fig.gnu") << gnuplot_script(fig, "fig.png", "fig.svg");
+    run_gnuplot(dir / "fig.gnu", dir / "out.png", dir / "out.svg");
+    const std::string png = slurp(dir / "out.png");
+    ASSERT_GT(png.size(), 1000u);
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+    EXPECT_NE(slurp(dir / "out.svg").find("<svg"), std::string::npos);
+}
+
+TEST(Plot, AFailingScriptReportsGnuplotsMessage) {
+    const auto dir = test::scratch_dir();
+    std::ofstream(dir / "bad.gnu") << "plot $nothing using 1:2\n";
+    try {
+        run_gnuplot(dir / "bad.gnu", dir / "out.png", dir / "out.svg");
+        FAIL() << "expected a failure";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("gnuplot failed"), std::string::npos) << e.what();
+    }
+}

@@ -1,0 +1,259 @@
+// extract-curves as a user runs it: outputs, warnings and errors on synthetic dem-run results.
+#include "synthetic_result.hpp"
+#include "test_support.hpp"
+
+#include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+using namespace tomodem;
+using tomodem::curves::Loading;
+using tomodem::test::CurveShape;
+using tomodem::test::SyntheticTest;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+nlohmann::json json_of(const fs::path& p) {
+    return nlohmann::json::parse(slurp(p));
+}
+
+fs::path result(const fs::path& dir, const std::string& name, const SyntheticTest& spec) {
+    const auto path = dir / name;
+    test::write_synthetic_result(path, spec);
+    return path;
+}
+
+SyntheticTest uniaxial() {
+    SyntheticTest s;
+    s.loading = Loading::uniaxial_compression;
+    s.confining_pressure_pa = 0;
+    s.peak_q_pa = 30e6;
+    s.loading_samples = 400;
+    return s;
+}
+
+SyntheticTest triaxial(double sc_mpa, double peak_mpa, CurveShape shape = CurveShape::peak) {
+    SyntheticTest s;
+    s.confining_pressure_pa = sc_mpa * 1e6;
+    s.peak_q_pa = peak_mpa * 1e6;
+    s.shape = shape;
+    s.loading_samples = 400;
+    return s;
+}
+
+std::size_t lines_with(const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line))
+        n += line.find(what) != std::string::npos;
+    return n;
+}
+
+} // namespace
+
+TEST(ExtractCurves, HelpAndVersion) {
+    const auto h = test::run_tool("extract-curves", {"--help"});
+    EXPECT_EQ(h.exit_code, 0);
+    for (const char* opt : {"--output", "--limits", "--plot", "--summary", "--experimental",
+                            "--fit-range", "--stress", "--smoothing"})
+        EXPECT_NE(h.out.find(opt), std::string::npos) << opt;
+    const auto v = test::run_tool("extract-curves", {"--version"});
+    EXPECT_EQ(v.exit_code, 0);
+    EXPECT_NE(v.out.find("extract-curves (tomodem)"), std::string::npos);
+}
+
+TEST(ExtractCurves, OneTestGivesCsvLimitsSummaryAndFigure) {
+    const auto dir = test::scratch_dir();
+    const auto in = result(dir, "uc.h5", uniaxial());
+    const auto r = test::run_tool("extract-curves",
+                                  {in.string(), "-o", (dir / "curves.csv").string(), "--limits",
+                                   (dir / "limits.json").string(), "--summary",
+                                   (dir / "summary.csv").string(), "--plot", (dir / "fig").string(),
+                                   "--report", (dir / "report.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(lines_with(r.err, "warning"), 0u) << r.err;
+    const std::string csv = slurp(dir / "curves.csv");
+    EXPECT_NE(
+        csv.find("\nstep,time_s,stage,eps_a,eps_t,eps_v,sigma_a_MPa,sigma_l_MPa,p_MPa,q_MPa\n"),
+        std::string::npos);
+    EXPECT_EQ(lines_with(csv, ",1,"), 401u); // every row is axial loading
+    const auto limits = json_of(dir / "limits.json");
+    ASSERT_EQ(limits["tests"].size(), 1u);
+    const auto& t = limits["tests"][0];
+    EXPECT_EQ(t["limit"]["kind"], "peak");
+    EXPECT_NEAR(t["limit"]["q_MPa"].get<double>(), 30, 0.01);
+    EXPECT_NEAR(t["elastic"]["young_modulus_GPa"].get<double>(), 30, 0.01);
+    EXPECT_NEAR(t["elastic"]["poisson_ratio"].get<double>(), 0.2, 1e-4);
+    EXPECT_TRUE(limits["provenance"].contains("inputs"));
+    EXPECT_EQ(json_of(dir / "report.json")["tests"].size(), 1u);
+    EXPECT_NE(slurp(dir / "summary.csv").find("\nuc,uniaxial_compression,0,completed,30"),
+              std::string::npos);
+    EXPECT_EQ(slurp(dir / "fig.png").substr(1, 3), "PNG");
+    EXPECT_NE(slurp(dir / "fig.svg").find("<svg"), std::string::npos);
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+
+    // The script beside the figure redraws it on its own.
+    fs::remove(dir / "fig.png");
+    const std::string redraw = "cd '" + dir.string() + "' && gnuplot fig.gnu 2>/dev/null";
+    ASSERT_EQ(std::system(redraw.c_str()), 0);
+    EXPECT_TRUE(fs::exists(dir / "fig.png"));
+}
+
+TEST(ExtractCurves, SeveralConfinementsShareOneFigureWithAMeasuredCurve) {
+    const auto dir = test::scratch_dir();
+    std::vector<std::string> args;
+    for (const auto& [sc, peak] : {std::pair{50.0, 150.0}, {100.0, 280.0}, {200.0, 450.0}})
+        args.push_back(
+            result(dir, "tx" + std::to_string(static_cast<int>(sc)) + ".h5", triaxial(sc, peak))
+                .string());
+    std::ofstream(dir / "exp100.csv")
+        << "# label: measured, 100 MPa\n# confining_pressure_MPa: 100\n"
+           "eps_a,eps_t,eps_v,q_MPa\n0,0,0,0\n0.005,-0.001,0.003,200\n"
+           "0.01,-0.004,0.002,270\n";
+    args.insert(args.end(),
+                {"--plot", (dir / "triaxial").string(), "--summary", (dir / "summary.csv").string(),
+                 "--experimental", (dir / "exp100.csv").string()});
+    const auto r = test::run_tool("extract-curves", args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string gnu = slurp(dir / "triaxial.gnu");
+    EXPECT_NE(gnu.find("σc = 50 MPa"), std::string::npos);
+    EXPECT_NE(gnu.find("σc = 200 MPa"), std::string::npos);
+    EXPECT_NE(gnu.find("measured, 100 MPa"), std::string::npos);
+    EXPECT_EQ(slurp(dir / "triaxial.png").substr(1, 3), "PNG");
+    const std::string summary = slurp(dir / "summary.csv");
+    EXPECT_EQ(lines_with(summary, ",triaxial,"), 3u);
+    EXPECT_NE(summary.find("tx100,triaxial,100,completed,30"), std::string::npos) << summary;
+}
+
+TEST(ExtractCurves, AnInterruptedRunGivesCurvesAndAWarning) {
+    const auto dir = test::scratch_dir();
+    auto spec = uniaxial();
+    spec.status = "interrupted";
+    spec.stop_reason = "wall-clock limit";
+    spec.keep_fraction = 0.6; // past the peak
+    const auto in = result(dir, "uc.h5", spec);
+    const auto r =
+        test::run_tool("extract-curves", {in.string(), "--limits", (dir / "limits.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(lines_with(r.err, "extract-curves: warning: "), lines_with(r.err, "warning"));
+    EXPECT_EQ(lines_with(r.err, "interrupted (wall-clock limit)"), 1u) << r.err;
+    const auto t = json_of(dir / "limits.json")["tests"][0];
+    EXPECT_EQ(t["status"], "interrupted");
+    EXPECT_EQ(t["limit"]["kind"], "peak");
+    EXPECT_FALSE(t["warnings"].empty());
+}
+
+TEST(ExtractCurves, ARunInterruptedBeforeTheDeviatoricStageIsAnError) {
+    const auto dir = test::scratch_dir();
+    auto spec = triaxial(200, 450);
+    spec.status = "interrupted";
+    spec.keep_fraction = 0.03;
+    const auto in = result(dir, "tx.h5", spec);
+    const auto r = test::run_tool("extract-curves", {in.string(), "-o", (dir / "c.csv").string(),
+                                                     "--plot", (dir / "fig").string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(lines_with(r.err, "extract-curves: error: "), 1u) << r.err;
+    EXPECT_NE(r.err.find("confining pressure 200 MPa is never reached"), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir / "c.csv"));
+    EXPECT_FALSE(fs::exists(dir / "fig.png"));
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+}
+
+TEST(ExtractCurves, AHistoryWithoutAPeakWarnsAndReportsTheLastPoint) {
+    const auto dir = test::scratch_dir();
+    const auto in = result(dir, "tx.h5", triaxial(650, 900, CurveShape::hardening));
+    const auto r =
+        test::run_tool("extract-curves", {in.string(), "--limits", (dir / "limits.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: "), std::string::npos);
+    EXPECT_NE(r.err.find("no peak or plateau"), std::string::npos) << r.err;
+    EXPECT_EQ(json_of(dir / "limits.json")["tests"][0]["limit"]["kind"], "end_of_history");
+}
+
+TEST(ExtractCurves, MixedUnitsAreConvertedWithAWarning) {
+    const auto dir = test::scratch_dir();
+    auto spec = uniaxial();
+    spec.stress_unit = "MPa"; // stress_internal stays in Pa
+    const auto in = result(dir, "uc.h5", spec);
+    const auto r =
+        test::run_tool("extract-curves", {in.string(), "--limits", (dir / "limits.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("/history/stress_walls is in MPa, not Pa; converted"), std::string::npos)
+        << r.err;
+    const auto t = json_of(dir / "limits.json")["tests"][0];
+    EXPECT_NEAR(t["elastic"]["young_modulus_GPa"].get<double>(), 30, 0.01);
+    EXPECT_NEAR(t["limit"]["q_MPa"].get<double>(), 30, 0.01);
+}
+
+TEST(ExtractCurves, AnExperimentalCsvWithWrongColumnsIsRefusedBeforeAnythingIsWritten) {
+    const auto dir = test::scratch_dir();
+    const auto in = result(dir, "uc.h5", uniaxial());
+    std::ofstream(dir / "exp.csv") << "strain,stress_MPa\n0,0\n0.001,20\n";
+    const auto r = test::run_tool("extract-curves", {in.string(), "-o", (dir / "c.csv").string(),
+                                                     "--plot", (dir / "fig").string(),
+                                                     "--experimental", (dir / "exp.csv").string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("columns [strain, stress_MPa] give no curve"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "c.csv"));
+    EXPECT_FALSE(fs::exists(dir / "fig.svg"));
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+}
+
+TEST(ExtractCurves, UsageErrorsExitWithTwo) {
+    const auto dir = test::scratch_dir();
+    const auto uc = result(dir, "uc.h5", uniaxial());
+    auto hydro_spec = uniaxial();
+    hydro_spec.loading = Loading::hydrostatic;
+    const auto hydro = result(dir, "hydro.h5", hydro_spec);
+    const auto tx = result(dir, "tx.h5", triaxial(50, 150));
+    std::ofstream(dir / "exp.csv") << "eps_a,q_MPa\n0,0\n0.001,20\n";
+    const std::string out = (dir / "x").string();
+    const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+        {{uc.string()}, "nothing to write"},
+        {{uc.string(), tx.string(), "-o", out + ".csv"}, "-o writes the curves of one result"},
+        {{hydro.string(), tx.string(), "--plot", out}, "cannot share a figure"},
+        {{uc.string(), "--limits", out + ".json", "--experimental", (dir / "exp.csv").string()},
+         "give --plot too"},
+        {{uc.string(), "--limits", out + ".json", "--fit-range", "0.4:0.1"}, "fit range"},
+        {{uc.string(), "--limits", out + ".json", "--smoothing", "4"}, "must be odd"},
+        {{uc.string(), "--limits", out + ".json", "--stress", "membrane"}, "--stress"},
+        {{uc.string(), "--limits", out + ".json", "--label", "a", "--label", "b"}, "--label"},
+        {{(dir / "missing.h5").string(), "--limits", out + ".json"}, "missing.h5"},
+        {{(dir / "exp.csv").string(), "--limits", out + ".json"}, "not an HDF5 file"},
+        {{uc.string(), "--limits", (dir / "no" / "such" / "dir.json").string()}, "dir.json"},
+    };
+    for (const auto& [args, message] : cases) {
+        const auto r = test::run_tool("extract-curves", args);
+        EXPECT_EQ(r.exit_code, 2) << args.front() << " ... " << message;
+        EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+        EXPECT_EQ(lines_with(r.err, "error"), 1u) << r.err;
+    }
+    EXPECT_FALSE(fs::exists(out + ".json"));
+}
+
+TEST(ExtractCurves, HydrostaticFiguresShowTheMeanStress) {
+    const auto dir = test::scratch_dir();
+    auto spec = uniaxial();
+    spec.loading = Loading::hydrostatic;
+    const auto in = result(dir, "hydro.h5", spec);
+    const auto r = test::run_tool("extract-curves",
+                                  {in.string(), "--plot", (dir / "h").string(), "--fit-range",
+                                   "5MPa:40MPa", "--limits", (dir / "l.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(slurp(dir / "h.gnu").find("mean stress p"), std::string::npos);
+    const auto t = json_of(dir / "l.json")["tests"][0];
+    EXPECT_NEAR(t["elastic"]["bulk_modulus_GPa"].get<double>(), 15, 0.02);
+    EXPECT_EQ(t["elastic"]["fit_range"]["from_MPa"], 5);
+}

@@ -1,0 +1,280 @@
+// extract-curves: stress-strain curves, limit states and figures from dem-run results.
+#include "cli/atomic_output.hpp"
+#include "cli/tool.hpp"
+#include "core/error.hpp"
+#include "curves/curve.hpp"
+#include "curves/curve_csv.hpp"
+#include "curves/history.hpp"
+#include "curves/limit_states.hpp"
+#include "curves/plot.hpp"
+
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+
+using namespace tomodem;
+using namespace tomodem::curves;
+
+namespace {
+
+struct Test {
+    TestHistory history;
+    Curve curve;
+    LimitStates states;
+    std::string label;
+};
+
+std::string default_label(const TestHistory& h) {
+    switch (h.loading) {
+    case Loading::uniaxial_compression:
+        return "uniaxial compression";
+    case Loading::uniaxial_tension:
+        return "uniaxial tension";
+    case Loading::hydrostatic:
+        return "hydrostatic";
+    case Loading::triaxial:
+        return fmt::format("σc = {:g} MPa", h.confining_pressure_pa / 1e6);
+    }
+    return "?";
+}
+
+std::string default_title(const std::vector<Test>& tests) {
+    std::set<Loading> kinds;
+    for (const auto& t : tests)
+        kinds.insert(t.history.loading);
+    if (kinds.size() > 1)
+        return "Compression tests";
+    switch (*kinds.begin()) {
+    case Loading::uniaxial_compression:
+        return "Uniaxial compression";
+    case Loading::uniaxial_tension:
+        return "Uniaxial tension";
+    case Loading::hydrostatic:
+        return "Hydrostatic compression";
+    case Loading::triaxial:
+        return "Triaxial compression";
+    }
+    return "";
+}
+
+/// A short name for the summary table: the result's folder if the file is result.h5 (one
+/// folder per test, as the pipelines write), else its stem.
+std::string test_name(const std::string& path) {
+    const std::filesystem::path p(path);
+    if (p.stem() == "result" && p.has_parent_path() && p.parent_path().has_filename())
+        return p.parent_path().filename().string();
+    return p.stem().string();
+}
+
+void write_text(const cli::AtomicOutput& out, const std::string& what,
+                const std::function<void(std::ostream&)>& body) {
+    std::ofstream f(out.temp_path());
+    body(f);
+    f.flush();
+    if (!f)
+        throw std::runtime_error("cannot write " + what + " '" + out.final_path().string() + "'");
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    cli::Tool tool("extract-curves",
+                   "Curves (CSV, compression positive, MPa), limit states (JSON: E, nu, peak or "
+                   "plateau, contractancy-dilatancy transition, residual strength) and figures "
+                   "(PNG + SVG in the paper's layout) from dem-run result files.");
+    std::vector<std::string> inputs, experimental, labels;
+    std::string output, limits, summary, plot, title, stress = "walls", fit_range = "0.1:0.4";
+    LimitStateOptions o;
+    auto& app = tool.app();
+    app.add_option("results", inputs, "dem-run result files (.h5)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    app.add_option("-o,--output", output,
+                   "Curve CSV of the (single) input: step, time, stage, eps_a, eps_t, eps_v, "
+                   "sigma_a, sigma_l, p, q");
+    app.add_option("--limits", limits, "Limit states of every input as JSON");
+    app.add_option("--summary", summary, "Limit states against confinement, one CSV row per input");
+    app.add_option(
+        "--plot", plot,
+        "Figure PREFIX: writes PREFIX.png, PREFIX.svg and the gnuplot script PREFIX.gnu");
+    app.add_option("--experimental", experimental,
+                   "Measured curve CSV(s) to overlay (eps_a, eps_t, eps_v, q_MPa, p_MPa, ...; "
+                   "see docs/formats.md)")
+        ->check(CLI::ExistingFile);
+    app.add_option("--label", labels, "Legend label of each input, in order");
+    app.add_option("--title", title, "Figure title (default: from the loading)");
+    app.add_option("--stress", stress,
+                   "walls: force over face area (what a press measures); internal: contact "
+                   "average")
+        ->check(CLI::IsMember({"walls", "internal"}))
+        ->capture_default_str();
+    app.add_option("--fit-range", fit_range,
+                   "Stress range of the elastic fit: fractions of the limit stress (0.1:0.4) or "
+                   "stresses (5MPa:40MPa)")
+        ->capture_default_str();
+    app.add_option("--smoothing", o.smoothing_window,
+                   "Savitzky-Golay window in samples, odd; 0 = from the noise level, 1 = none")
+        ->capture_default_str();
+    app.add_option("--peak-drop", o.peak_drop,
+                   "A peak is a maximum followed by a drop of at least this fraction of it")
+        ->capture_default_str();
+    app.add_option("--plateau-slope", o.plateau_slope,
+                   "Without a peak, a final slope below this fraction of E is a plateau")
+        ->capture_default_str();
+    app.add_option("--confinement-tolerance", o.confinement_tolerance,
+                   "Triaxial: the axial loading starts when the stresses reach (1 - this) "
+                   "sigma_c")
+        ->capture_default_str();
+
+    return tool.run(argc, argv, [&](cli::Run& run) {
+        if (output.empty() && limits.empty() && summary.empty() && plot.empty())
+            throw InputError("nothing to write: give -o, --limits, --summary or --plot");
+        if (!output.empty() && inputs.size() != 1)
+            throw InputError(fmt::format("-o writes the curves of one result; {} were given "
+                                         "(run once per result)",
+                                         inputs.size()));
+        if (!labels.empty() && labels.size() != inputs.size())
+            throw InputError(
+                fmt::format("{} --label for {} results", labels.size(), inputs.size()));
+        if (o.smoothing_window > 1 && o.smoothing_window % 2 == 0)
+            throw InputError("--smoothing must be odd");
+        o.fit_range = parse_fit_range(fit_range);
+        const StressSource source =
+            stress == "walls" ? StressSource::walls : StressSource::internal;
+
+        // Every output path is checked before the work.
+        std::optional<cli::AtomicOutput> csv_out, limits_out, summary_out, png_out, svg_out,
+            gnu_out;
+        if (!output.empty())
+            csv_out.emplace(output);
+        if (!limits.empty())
+            limits_out.emplace(limits);
+        if (!summary.empty())
+            summary_out.emplace(summary);
+        if (!plot.empty()) {
+            png_out.emplace(plot + ".png");
+            svg_out.emplace(plot + ".svg");
+            gnu_out.emplace(plot + ".gnu");
+        }
+
+        std::vector<Test> tests;
+        for (std::size_t i = 0; i < inputs.size(); ++i) {
+            run.add_input(inputs[i]);
+            Test t;
+            t.history = read_result(inputs[i], source);
+            t.curve = to_compression_positive(t.history);
+            t.states = find_limit_states(t.history, t.curve, o);
+            for (const auto& w : t.history.warnings)
+                run.warn(w);
+            for (const auto& w : t.states.warnings)
+                run.warn(w);
+            t.label = labels.empty() ? default_label(t.history) : labels[i];
+            tests.push_back(std::move(t));
+        }
+        if (labels.empty()) {
+            std::map<std::string, int> uses;
+            for (const auto& t : tests)
+                ++uses[t.label];
+            for (auto& t : tests)
+                if (uses[t.label] > 1)
+                    t.label += " (" + test_name(t.history.source) + ")";
+        }
+        const std::string prov = run.provenance().to_json_string();
+
+        if (csv_out) {
+            const Test& t = tests.front();
+            write_text(*csv_out, "curves", [&](std::ostream& f) {
+                write_curve_csv(f, t.history, t.curve, t.states.loading_start_row, prov);
+            });
+        }
+        nlohmann::json all = nlohmann::json::array();
+        for (const auto& t : tests) {
+            nlohmann::json j = {
+                {"source", t.history.source},       {"test", test_name(t.history.source)},
+                {"status", t.history.status},       {"stop_reason", t.history.stop_reason},
+                {"stress", stress_dataset(source)}, {"samples", t.history.size()}};
+            j.update(to_json(t.states, o.fit_range));
+            j["warnings"] = t.history.warnings;
+            for (const auto& w : t.states.warnings)
+                j["warnings"].push_back(w);
+            all.push_back(j);
+        }
+        if (limits_out)
+            write_text(*limits_out, "limit states", [&](std::ostream& f) {
+                nlohmann::json doc = {{"tool", "extract-curves"},
+                                      {"provenance", run.provenance().to_json()},
+                                      {"sign_convention", "compression positive"},
+                                      {"units", "stresses MPa, moduli GPa, strains dimensionless"},
+                                      {"tests", all}};
+                f << doc.dump(2) << '\n';
+            });
+        if (summary_out) {
+            std::vector<SummaryRow> rows;
+            for (const auto& t : tests)
+                rows.push_back({test_name(t.history.source), &t.history, &t.states});
+            write_text(*summary_out, "summary",
+                       [&](std::ostream& f) { write_summary_csv(f, rows, prov); });
+        }
+
+        if (gnu_out) {
+            Figure fig;
+            fig.title = title.empty() ? default_title(tests) : title;
+            std::size_t hydrostatic = 0;
+            for (const auto& t : tests)
+                hydrostatic += t.history.loading == Loading::hydrostatic;
+            if (hydrostatic != 0 && hydrostatic != tests.size())
+                throw InputError("hydrostatic and deviatoric tests cannot share a figure (its "
+                                 "axes show p for one and q for the other): plot them separately");
+            fig.hydrostatic = hydrostatic != 0;
+            for (const auto& t : tests) {
+                const Curve part = slice_from(t.curve, t.states.loading_start_row);
+                PlotSeries s{t.label,
+                             part.eps_a,
+                             part.eps_t,
+                             part.eps_v,
+                             fig.hydrostatic ? part.p : part.q,
+                             t.history.confining_pressure_pa,
+                             false};
+                for (double& v : s.stress_mpa)
+                    v /= 1e6;
+                fig.series.push_back(decimate(std::move(s)));
+            }
+            for (const auto& path : experimental) {
+                run.add_input(path);
+                ReferenceCurve r = read_reference_csv(path);
+                const auto& y = fig.hydrostatic ? r.p : r.q;
+                if (y.empty() || (fig.hydrostatic ? r.eps_v.empty() : r.eps_a.empty()))
+                    throw InputError(fmt::format("'{}' has no {} columns, which a {} figure needs",
+                                                 path,
+                                                 fig.hydrostatic ? "eps_v and p" : "eps_a and q",
+                                                 fig.hydrostatic ? "hydrostatic" : "deviatoric"));
+                PlotSeries s{r.label, r.eps_a, r.eps_t, r.eps_v, y, r.confining_pressure_pa, true};
+                for (double& v : s.stress_mpa)
+                    v /= 1e6;
+                fig.series.push_back(decimate(std::move(s)));
+            }
+            const std::string script =
+                gnuplot_script(fig, png_out->final_path().filename().string(),
+                               svg_out->final_path().filename().string());
+            write_text(*gnu_out, "gnuplot script", [&](std::ostream& f) { f << script; });
+            run_gnuplot(gnu_out->temp_path(), png_out->temp_path(), svg_out->temp_path());
+        } else if (!experimental.empty()) {
+            throw InputError("--experimental curves are drawn on a figure: give --plot too");
+        }
+
+        for (auto* out : {&csv_out, &limits_out, &summary_out, &png_out, &svg_out, &gnu_out})
+            if (*out)
+                (*out)->commit();
+
+        run.report()["tests"] = all;
+        run.info(fmt::format("{} test(s): {}", tests.size(), [&] {
+            std::string s;
+            for (const auto& t : tests)
+                s += fmt::format("{}{} {} {:.4g} MPa", s.empty() ? "" : "; ", t.label,
+                                 limit_kind_name(t.states.limit_kind), t.states.limit.q / 1e6);
+            return s;
+        }()));
+    });
+}
