@@ -257,3 +257,77 @@ TEST(ExtractCurves, HydrostaticFiguresShowTheMeanStress) {
     EXPECT_NEAR(t["elastic"]["bulk_modulus_GPa"].get<double>(), 15, 0.02);
     EXPECT_EQ(t["elastic"]["fit_range"]["from_MPa"], 5);
 }
+
+namespace {
+
+/// The "Curves" section of docs/formats.md.
+std::string curves_section() {
+    const std::string doc = slurp(test::source_dir() / "docs" / "formats.md");
+    const auto start = doc.find("## Curves");
+    const auto end = doc.find("\n## ", start + 1);
+    return doc.substr(start, end - start);
+}
+
+/// Backticked names at the start of table rows (`| `name` |`) or in a paragraph starting with
+/// `lead`.
+std::vector<std::string> documented(const std::string& section, const std::string& lead) {
+    std::vector<std::string> names;
+    if (lead.empty()) {
+        std::istringstream in(section);
+        std::string line;
+        while (std::getline(in, line))
+            if (line.rfind("| `", 0) == 0)
+                names.push_back(line.substr(3, line.find('`', 3) - 3));
+        return names;
+    }
+    const auto start = section.find(lead);
+    const std::string para = section.substr(start, section.find("\n\n", start) - start);
+    for (auto p = para.find('`'); p != std::string::npos; p = para.find('`', p + 1)) {
+        const auto q = para.find('`', p + 1);
+        names.push_back(para.substr(p + 1, q - p - 1));
+        p = q;
+    }
+    return names;
+}
+
+} // namespace
+
+TEST(ExtractCurves, FormatsDocNamesEveryColumnAndKeyItWrites) {
+    const auto dir = test::scratch_dir();
+    const auto in = result(dir, "tx.h5", triaxial(50, 150));
+    const auto r = test::run_tool("extract-curves", {in.string(), "-o", (dir / "c.csv").string(),
+                                                     "--limits", (dir / "l.json").string(),
+                                                     "--summary", (dir / "s.csv").string(), "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string section = curves_section();
+    const auto header_of = [&](const fs::path& p) {
+        std::istringstream csv(slurp(p));
+        std::string line;
+        while (std::getline(csv, line) && line.rfind("#", 0) == 0) {
+        }
+        return line;
+    };
+    const auto table = documented(section.substr(section.find("| name | unit |")), "");
+    std::string table_columns;
+    for (std::size_t i = 0; i < table.size() && table[i] != "source"; ++i)
+        table_columns += (table_columns.empty() ? "" : ",") + table[i];
+    EXPECT_EQ(table_columns, header_of(dir / "c.csv"));
+    // Every metadata key of the curve CSV is documented.
+    for (const auto& key : {"source", "provenance", "loading", "confining_pressure_MPa", "status",
+                            "stress", "sign_convention", "units", "stage"})
+        EXPECT_NE(slurp(dir / "c.csv").find("# " + std::string(key) + ": "), std::string::npos)
+            << key;
+    std::string summary_columns;
+    for (const auto& name : documented(section, "**Summary**"))
+        if (name != "--summary FILE" && name != "nan")
+            summary_columns += (summary_columns.empty() ? "" : ",") + name;
+    EXPECT_EQ(summary_columns, header_of(dir / "s.csv"));
+    const auto t = json_of(dir / "l.json")["tests"][0];
+    for (const char* key :
+         {"source", "test", "status", "stop_reason", "stress", "samples", "loading",
+          "confining_pressure_MPa", "loading_start_row", "elastic", "limit", "transition",
+          "residual", "lateral_stress_deviation", "warnings", "smoothing_window_samples"}) {
+        EXPECT_TRUE(t.contains(key)) << key;
+        EXPECT_NE(section.find(std::string("`") + key + "`"), std::string::npos) << key;
+    }
+}
