@@ -4,17 +4,15 @@
 #   make -f pipelines/demo.mk BIN=<abs build>/bin
 # Every concrete.mk parameter can still be overridden on the command line.
 
-DEMO_DIR := $(patsubst %/,%,$(dir $(lastword $(MAKEFILE_LIST))))
 OUT  ?= out/demo
-SCAN ?= $(abspath $(DEMO_DIR)/../sample_data/scan)
-
-include $(DEMO_DIR)/concrete.mk
+include $(dir $(lastword $(MAKEFILE_LIST)))concrete.mk
 
 .DEFAULT_GOAL := demo
 .PHONY: demo
-##   demo       the pipeline on sample_data/ at demo size; prints where the results are
+##   demo        the pipeline on sample_data/ at demo size; prints where the results are
 demo: all
 	@echo "demo: scan $(SCAN)"
 	@echo "demo: stages run: $(or $(AVAILABLE),none yet)"
 	@$(if $(MISSING),echo "demo: stages whose tool is not built yet: $(MISSING)",true)
-	@echo "demo: outputs under $(abspath $(OUT))/"
+	@$(if $(wildcard $(FIGURES_DIR)/*.png),echo "demo: figures in $(abspath $(FIGURES_DIR))/:" \
+	  $(notdir $(wildcard $(FIGURES_DIR)/*.png)),echo "demo: no figures yet (they need dem-run)")

@@ -86,6 +86,9 @@ int main(int argc, char** argv) {
                    "(PNG + SVG in the paper's layout) from dem-run result files.");
     std::vector<std::string> inputs, experimental, labels;
     std::string output, limits, summary, plot, title, stress = "walls", fit_range = "0.1:0.4";
+    // Concrete, mortar and rock stay linear under hydrostatic pressure up to about 50 MPa; past
+    // that pores collapse, so a range relative to a 650 MPa maximum would miss the slope.
+    std::string hydrostatic_fit_range = "5MPa:40MPa";
     LimitStateOptions o;
     auto& app = tool.app();
     app.add_option("results", inputs, "dem-run result files (.h5)")
@@ -114,6 +117,9 @@ int main(int argc, char** argv) {
                    "Stress range of the elastic fit: fractions of the limit stress (0.1:0.4) or "
                    "stresses (5MPa:40MPa)")
         ->capture_default_str();
+    app.add_option("--hydrostatic-fit-range", hydrostatic_fit_range,
+                   "The same for the bulk modulus of hydrostatic tests")
+        ->capture_default_str();
     app.add_option("--smoothing", o.smoothing_window,
                    "Savitzky-Golay window in samples, odd; 0 = from the noise level, 1 = none")
         ->capture_default_str();
@@ -141,6 +147,11 @@ int main(int argc, char** argv) {
         if (o.smoothing_window > 1 && o.smoothing_window % 2 == 0)
             throw InputError("--smoothing must be odd");
         o.fit_range = parse_fit_range(fit_range);
+        LimitStateOptions hydrostatic_options = o;
+        hydrostatic_options.fit_range = parse_fit_range(hydrostatic_fit_range);
+        const auto options_for = [&](const TestHistory& h) -> const LimitStateOptions& {
+            return h.loading == Loading::hydrostatic ? hydrostatic_options : o;
+        };
         const StressSource source =
             stress == "walls" ? StressSource::walls : StressSource::internal;
 
@@ -165,7 +176,7 @@ int main(int argc, char** argv) {
             Test t;
             t.history = read_result(inputs[i], source);
             t.curve = to_compression_positive(t.history);
-            t.states = find_limit_states(t.history, t.curve, o);
+            t.states = find_limit_states(t.history, t.curve, options_for(t.history));
             for (const auto& w : t.history.warnings)
                 run.warn(w);
             for (const auto& w : t.states.warnings)
@@ -195,7 +206,7 @@ int main(int argc, char** argv) {
                 {"source", t.history.source},       {"test", test_name(t.history.source)},
                 {"status", t.history.status},       {"stop_reason", t.history.stop_reason},
                 {"stress", stress_dataset(source)}, {"samples", t.history.size()}};
-            j.update(to_json(t.states, o.fit_range));
+            j.update(to_json(t.states, options_for(t.history).fit_range));
             j["warnings"] = t.history.warnings;
             for (const auto& w : t.states.warnings)
                 j["warnings"].push_back(w);

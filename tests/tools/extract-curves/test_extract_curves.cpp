@@ -248,14 +248,23 @@ TEST(ExtractCurves, HydrostaticFiguresShowTheMeanStress) {
     auto spec = uniaxial();
     spec.loading = Loading::hydrostatic;
     const auto in = result(dir, "hydro.h5", spec);
+    // The bulk modulus comes from its own range (default 5 to 40 MPa, below pore collapse);
+    // --fit-range, for the deviatoric tests, does not touch it.
     const auto r = test::run_tool("extract-curves",
                                   {in.string(), "--plot", (dir / "h").string(), "--fit-range",
-                                   "5MPa:40MPa", "--limits", (dir / "l.json").string()});
+                                   "0.2:0.3", "--limits", (dir / "l.json").string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(slurp(dir / "h.gnu").find("mean stress p"), std::string::npos);
     const auto t = json_of(dir / "l.json")["tests"][0];
     EXPECT_NEAR(t["elastic"]["bulk_modulus_GPa"].get<double>(), 15, 0.02);
     EXPECT_EQ(t["elastic"]["fit_range"]["from_MPa"], 5);
+    EXPECT_EQ(t["elastic"]["fit_range"]["to_MPa"], 40);
+    const auto wide =
+        test::run_tool("extract-curves", {in.string(), "--hydrostatic-fit-range", "0.1:0.4",
+                                          "--limits", (dir / "w.json").string()});
+    ASSERT_EQ(wide.exit_code, 0) << wide.err;
+    // 40 to 160 MPa spans the collapse: a much softer secant.
+    EXPECT_LT(json_of(dir / "w.json")["tests"][0]["elastic"]["bulk_modulus_GPa"].get<double>(), 8);
 }
 
 namespace {

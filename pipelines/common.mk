@@ -1,0 +1,35 @@
+# pipelines/common.mk: what every pipeline shares (included once by each of them).
+ifndef COMMON_MK_INCLUDED
+COMMON_MK_INCLUDED := 1
+
+SHELL := bash
+.SHELLFLAGS := -eu -o pipefail -c
+# A failed recipe never leaves its target behind; intermediate files are kept.
+.DELETE_ON_ERROR:
+.SECONDARY:
+.SUFFIXES:
+MAKEFLAGS += --no-builtin-rules
+
+PIPELINES := $(patsubst %/,%,$(dir $(lastword $(MAKEFILE_LIST))))
+ROOT      := $(abspath $(PIPELINES)/..)
+## Every pipeline:
+##   BIN=<dir>          the tomodem executables                    [build/bin]
+BIN ?= $(ROOT)/build/bin
+
+.PHONY: FORCE help
+
+# Recipe of a stage's parameter file: $(call write_params,WORDS) keeps the target equal to
+# WORDS, one per line, and touches it only when they change, so the stages that depend on it
+# rerun exactly when one of their parameters changed (here or on the command line).
+define write_params
+	@mkdir -p $(@D)
+	@printf '%s\n' $(1) > $@.new
+	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
+endef
+
+##   help               this list
+unique = $(if $(1),$(firstword $(1)) $(call unique,$(filter-out $(firstword $(1)),$(1))))
+help:
+	@sed -n 's/^## \{0,1\}//p' $(call unique,$(PIPELINES)/common.mk $(MAKEFILE_LIST))
+
+endif

@@ -1,0 +1,112 @@
+# pipelines/curves.mk: curves, limit states and figures from dem-run results.
+#
+#   make -f pipelines/curves.mk RESULTS_DIR=<dir> [OUT=<dir>] [BIN=<dir>] [PARAM=value ...]
+#
+# Reads <RESULTS_DIR>/<test>/result.h5 for every test in TESTS; a test's name gives its type:
+#   uc  uniaxial compression     ut     uniaxial tension
+#   hydro  hydrostatic           tx<N>  triaxial at N MPa (tx50, tx650, ...)
+# and writes
+#   $(CURVES_DIR)/<test>/   curves.csv, limits.json, curves.{png,svg,gnu}   (one test)
+#   $(FIGURES_DIR)/         <type>.{png,svg,gnu} (every test of a type on one figure),
+#                           limit-states.csv/.json (against confinement), limit-states.png
+# concrete.mk includes it with RESULTS_DIR = its 06-tests folder; alone it draws results
+# made by hand or elsewhere.
+
+ifndef CURVES_MK_INCLUDED
+CURVES_MK_INCLUDED := 1
+
+## Curves and figures (curves.mk):
+include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
+OUT ?= out/curves
+.PHONY: curves figures
+##   RESULTS_DIR=<dir>        where <test>/result.h5 are         [$(OUT)/06-tests]
+RESULTS_DIR ?= $(OUT)/06-tests
+##   TESTS="uc tx50 ..."      tests to draw                       [every <test>/result.h5 there]
+# uc, ut and hydro first, then the triaxial tests by increasing confinement.
+order_tests = $(filter uc,$(1)) $(filter ut,$(1)) $(filter hydro,$(1)) $(if $(filter tx%,$(1)),\
+  $(addprefix tx,$(shell printf '%s\n' $(patsubst tx%,%,$(filter tx%,$(1))) | sort -g)))
+TESTS ?= $(call order_tests,\
+  $(patsubst $(RESULTS_DIR)/%/result.h5,%,$(wildcard $(RESULTS_DIR)/*/result.h5)))
+CURVES_DIR  ?= $(OUT)/07-curves
+FIGURES_DIR ?= $(OUT)/08-figures
+##   CURVES_FIT_RANGE=a:b     elastic fit, fractions of the peak q or stresses [0.1:0.4]
+CURVES_FIT_RANGE ?= 0.1:0.4
+##   CURVES_HYDRO_FIT_RANGE   bulk modulus fit of hydrostatic tests            [5MPa:40MPa]
+CURVES_HYDRO_FIT_RANGE ?= 5MPa:40MPa
+##   CURVES_STRESS=walls|internal                                              [walls]
+CURVES_STRESS ?= walls
+##   CURVES_SMOOTHING=N       Savitzky-Golay window, 0 = from the noise        [0]
+CURVES_SMOOTHING ?= 0
+##   EXPERIMENTAL_<type>=csv  measured curves overlaid on the <type> figure (docs/formats.md)
+##                            <type>: uniaxial_compression uniaxial_tension hydrostatic triaxial
+EXPERIMENTAL_uniaxial_compression ?=
+EXPERIMENTAL_uniaxial_tension ?=
+EXPERIMENTAL_hydrostatic ?=
+EXPERIMENTAL_triaxial ?=
+
+EXTRACT_CURVES := $(BIN)/extract-curves
+
+test_type = $(strip $(if $(filter uc,$(1)),uniaxial_compression,\
+              $(if $(filter ut,$(1)),uniaxial_tension,\
+              $(if $(filter hydro,$(1)),hydrostatic,\
+              $(if $(filter tx%,$(1)),triaxial,\
+              $(error test '$(1)': its name must be uc, ut, hydro or tx<MPa>))))))
+curves_args_of = $(if $(filter hydrostatic,$(call test_type,$(1))),\
+  --hydrostatic-fit-range $(CURVES_HYDRO_FIT_RANGE),--fit-range $(CURVES_FIT_RANGE)) \
+  --stress $(CURVES_STRESS) --smoothing $(CURVES_SMOOTHING)
+FIGURE_TYPES := $(sort $(foreach t,$(TESTS),$(call test_type,$(t))))
+tests_of_type = $(foreach t,$(TESTS),$(if $(filter $(1),$(call test_type,$(t))),$(t)))
+result_of = $(RESULTS_DIR)/$(1)/result.h5
+
+# Each test's curve parameters: the file changes (and the test's curves are redrawn) only when
+# its own parameters do.
+$(CURVES_DIR)/%/params: FORCE
+	$(call write_params,$(call curves_args_of,$*))
+
+$(CURVES_DIR)/%/curves.csv $(CURVES_DIR)/%/limits.json $(CURVES_DIR)/%/curves.png: \
+    $(RESULTS_DIR)/%/result.h5 $(CURVES_DIR)/%/params $(EXTRACT_CURVES)
+	$(EXTRACT_CURVES) $< -o $(@D)/curves.csv --limits $(@D)/limits.json \
+	  --plot $(@D)/curves $(call curves_args_of,$*) -q
+
+# $(FIGURES_DIR)/<type>.params: the figure's parameters, including its measured curves.
+$(FIGURES_DIR)/%.params: FORCE
+	$(call write_params,$(call figure_args_of,$*))
+figure_args_of = $(if $(filter limit-states,$(1)),--fit-range $(CURVES_FIT_RANGE) \
+  --hydrostatic-fit-range $(CURVES_HYDRO_FIT_RANGE) --stress $(CURVES_STRESS) \
+  --smoothing $(CURVES_SMOOTHING),\
+  $(call curves_args_of,$(firstword $(call tests_of_type,$(1)))) \
+  $(foreach e,$(EXPERIMENTAL_$(1)),--experimental $(e)))
+
+# One figure per test type, every test of that type on it.
+define figure_rule
+$(FIGURES_DIR)/$(1).png $(FIGURES_DIR)/$(1).svg $(FIGURES_DIR)/$(1).gnu &: \
+    $(foreach t,$(call tests_of_type,$(1)),$(call result_of,$(t))) \
+    $(FIGURES_DIR)/$(1).params $(EXTRACT_CURVES) $(EXPERIMENTAL_$(1))
+	$(EXTRACT_CURVES) $(foreach t,$(call tests_of_type,$(1)),$(call result_of,$(t))) \
+	  --plot $(FIGURES_DIR)/$(1) $(call figure_args_of,$(1)) -q
+endef
+$(foreach type,$(FIGURE_TYPES),$(eval $(call figure_rule,$(type))))
+
+# The limit states of every test against confinement: table, JSON and a plot of q at the limit
+# state and at the contractancy-dilatancy transition.
+$(FIGURES_DIR)/limit-states.csv $(FIGURES_DIR)/limit-states.json &: \
+    $(foreach t,$(TESTS),$(call result_of,$(t))) $(FIGURES_DIR)/limit-states.params \
+    $(EXTRACT_CURVES)
+	$(EXTRACT_CURVES) $(foreach t,$(TESTS),$(call result_of,$(t))) \
+	  --summary $(FIGURES_DIR)/limit-states.csv --limits $(FIGURES_DIR)/limit-states.json \
+	  $(call figure_args_of,limit-states) -q
+
+$(FIGURES_DIR)/limit-states.png: $(FIGURES_DIR)/limit-states.csv $(PIPELINES)/limit-states.gnu
+	gnuplot -e "summary='$<'; output='$@.tmp.png'" $(PIPELINES)/limit-states.gnu
+	mv $@.tmp.png $@
+
+CURVES_OUTPUTS  := $(foreach t,$(TESTS),$(CURVES_DIR)/$(t)/curves.csv)
+FIGURES_OUTPUTS := $(foreach type,$(FIGURE_TYPES),$(FIGURES_DIR)/$(type).png) \
+                   $(if $(TESTS),$(FIGURES_DIR)/limit-states.csv $(FIGURES_DIR)/limit-states.png)
+
+##   curves      the curves of every test (07-curves/<test>/)
+curves: $(CURVES_OUTPUTS)
+##   figures     one figure per test type and the limit states (08-figures/)
+figures: $(FIGURES_OUTPUTS)
+
+endif
