@@ -2,6 +2,6 @@
 # interaction model), engine/ (arrays, neighbour search, integrator, time step), loading/ (walls,
 # servo, scenes), io/ (scene file, result file, ParaView snapshots).
 tomodem_module(dem SOURCES
-  model/parameters.cpp model/cohesive_links.cpp model/concrete_model.cpp
-  engine/neighbour_grid.cpp engine/engine.cpp
-  DEPS tomodem::core Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)
+  model/parameters.cpp model/cohesive_links.cpp model/concrete_model.cpp model/specimen.cpp
+  engine/neighbour_grid.cpp engine/engine.cpp loading/loading_test.cpp simulation.cpp
+  DEPS tomodem::core tomodem::packing Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)

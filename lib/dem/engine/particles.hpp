@@ -3,6 +3,7 @@
 // Angular velocities exist only when some law transmits a shear force (rotations are left out
 // otherwise).
 #include <Eigen/Core>
+#include <Eigen/Geometry> // cross products
 #include <cstdint>
 #include <vector>
 

@@ -1,0 +1,30 @@
+#include "dem/simulation.hpp"
+
+namespace tomodem::dem {
+
+Simulation prepare(const Scene& scene, const packing::Packing& packing) {
+    Simulation s;
+    s.specimen = model::build_specimen(packing, scene.parameters, scene.specimen);
+    auto& p = s.specimen.particles;
+    s.links = model::create_cohesive_links(p.position, p.radius, scene.cohesive_radius_factor);
+    auto concrete = std::make_unique<model::ConcreteModel>(scene.parameters, p, s.links.pairs);
+    s.model = concrete.get();
+
+    engine::EngineOptions o;
+    o.damping = scene.numerics.damping;
+    o.time_step_safety = scene.numerics.time_step_safety;
+    o.forced_time_step = scene.numerics.forced_time_step;
+    o.time_step_interval = scene.numerics.time_step_interval;
+    o.verlet_skin = scene.numerics.verlet_skin * s.specimen.mean_radius;
+    o.loading_axis = scene.loading.axis;
+    // A sphere more than one specimen size away from it has been thrown out by an instability.
+    const engine::Vec3 size = s.specimen.high - s.specimen.low;
+    o.escape_low = s.specimen.low - size;
+    o.escape_high = s.specimen.high + size;
+    s.engine = std::make_unique<engine::Engine>(std::move(p), std::move(concrete), o);
+    s.test =
+        std::make_unique<loading::LoadingTest>(*s.engine, scene.loading, s.specimen.mean_radius);
+    return s;
+}
+
+} // namespace tomodem::dem
