@@ -70,9 +70,10 @@ std::size_t automatic_window(const std::vector<double>& y) {
     double scale = 0;
     for (double v : y)
         scale = std::max(scale, std::abs(v));
-    if (noise_level(y) <= 1e-4 * scale)
+    // Below 0.1 % of the stress the noise moves a maximum less than smoothing would round it.
+    if (noise_level(y) <= 1e-3 * scale)
         return 1;
-    const std::size_t w = std::clamp<std::size_t>(y.size() / 25, 5, 201);
+    const std::size_t w = std::clamp<std::size_t>(y.size() / 50, 5, 201);
     return w | 1;
 }
 
@@ -146,6 +147,7 @@ LimitStates find_limit_states(const TestHistory& h, const Curve& c, const LimitS
 
     const std::size_t imax = argmax(ys, sign);
     const double ymax = sign * ys[imax];
+    r.raw_maximum = y[argmax(y, sign)];
     if (!(ymax > 0))
         throw InputError(
             fmt::format("'{}': the {} never grows during the axial loading ({} "
@@ -299,6 +301,8 @@ nlohmann::json to_json(const LimitStates& r, const FitRange& range) {
     }
     j["limit"] = point_json(r.limit);
     j["limit"]["kind"] = limit_kind_name(r.limit_kind);
+    j["limit"][r.loading == Loading::hydrostatic ? "p_raw_max_MPa" : "q_raw_max_MPa"] =
+        r.raw_maximum / 1e6;
     j["transition"] = r.transition ? point_json(*r.transition) : nlohmann::json();
     if (r.residual) {
         j["residual"] = point_json(*r.residual);

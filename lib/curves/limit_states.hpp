@@ -74,6 +74,8 @@ struct LimitStates {
     std::optional<ElasticFit> elastic; // empty if too few points in the fitting range
     LimitKind limit_kind = LimitKind::end_of_history;
     StatePoint limit;
+    /// The largest raw sample of q (p for hydrostatic tests): how far smoothing moved the peak.
+    double raw_maximum = 0;
     std::optional<StatePoint> transition; // compression tests with a contractant phase
     std::optional<StatePoint> residual;   // after a peak
     bool residual_stabilised = false;     // the curve is flat at the end of the history

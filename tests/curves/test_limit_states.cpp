@@ -100,6 +100,7 @@ TEST(LimitStates, NoisyCurvesAreSmoothedAndStillGiveTheKnownValues) {
     EXPECT_NEAR(s.elastic->poisson_ratio, 0.2, 0.02);
     EXPECT_EQ(s.limit_kind, LimitKind::peak);
     EXPECT_NEAR(s.limit.q, a.truth.peak_q, 0.01 * a.truth.peak_q);
+    EXPECT_GT(s.raw_maximum, s.limit.q); // the noise excursion the smoothing removed
     EXPECT_NEAR(s.limit.eps_a, a.truth.peak_eps_a, 0.05 * a.truth.peak_eps_a);
     ASSERT_TRUE(s.transition);
     EXPECT_NEAR(s.transition->eps_a, a.truth.transition_eps_a, 0.05 * a.truth.transition_eps_a);
