@@ -97,7 +97,7 @@ void Engine::rebuild_gather() {
 void Engine::rebuild_neighbours() {
     const std::size_t n = p_.size();
     const double skin = o_.verlet_skin;
-    if (steps_ == 0 && reference_position_.empty()) {
+    if (reference_position_.empty()) {
         // The smallest gap between spheres that are not linked, searched up to the skin: until a
         // link breaks or spheres travel that far, no new contact can appear.
         const auto& l = model_->list();
@@ -224,6 +224,18 @@ void Engine::update_time_step() {
     next_time_step_update_ = steps_ + o_.time_step_interval;
 }
 
+double Engine::voigt_stiffness_moment() const {
+    std::vector<double> kn, ks;
+    model_->tangent_stiffness(p_, kn, ks);
+    const auto& l = model_->list();
+    double sum = 0;
+    for (std::size_t k = 0; k < l.size(); ++k)
+        sum += kn[k] * (p_.position[static_cast<std::size_t>(l.second[k])] -
+                        p_.position[static_cast<std::size_t>(l.first[k])])
+                           .squaredNorm();
+    return sum / 3;
+}
+
 void Engine::wall_pass() {
     for (int w = 0; w < 6; ++w) {
         auto& wall = walls_[static_cast<std::size_t>(w)];
@@ -251,13 +263,18 @@ void Engine::wall_pass() {
     }
 }
 
+void Engine::prepare() {
+    if (prepared_)
+        return;
+    prepared_ = true;
+    rebuild_neighbours();
+    rebuild_gather();
+    update_time_step();
+    dt_previous_ = dt_;
+}
+
 StepMeasures Engine::step(bool measure) {
-    if (steps_ == 0 && reference_position_.empty()) {
-        rebuild_neighbours();
-        rebuild_gather();
-        update_time_step();
-        dt_previous_ = dt_;
-    }
+    prepare();
     const auto events = model_->compute_forces(p_, dt_previous_);
     if (events.broke && !detection_active_) {
         detection_active_ = true;

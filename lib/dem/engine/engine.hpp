@@ -52,6 +52,10 @@ class Engine {
 public:
     Engine(Particles particles, std::unique_ptr<InteractionModel> model, EngineOptions options);
 
+    /// Builds the neighbour lists and the first time step for the walls and clamps set so far
+    /// (done by the first step() otherwise).
+    void prepare();
+
     /// One step; throws std::runtime_error if the motion went unstable (non-finite position, or a
     /// sphere outside the escape box).
     StepMeasures step(bool measure);
@@ -74,6 +78,10 @@ public:
     std::int64_t steps() const { return steps_; }
     double boundary_work() const { return boundary_work_; }
     bool contact_detection_active() const { return detection_active_; }
+
+    /// Σ k_n D² / 3 over the interactions, with their current tangent normal stiffness, N·m:
+    /// divided by the specimen volume, the kinematic (Voigt) estimate of its normal modulus.
+    double voigt_stiffness_moment() const;
 
     /// Recomputes the critical time step and the step used (called by the engine itself).
     void update_time_step();
@@ -110,6 +118,7 @@ private:
     std::array<std::vector<std::int32_t>, 6> wall_candidates_;
     std::array<std::vector<std::int32_t>, 2> clamped_;
     std::vector<double> clamp_force_; // axial net force on clamped spheres, N
+    bool prepared_ = false;
     bool detection_active_ = false;
     double dormant_gap_ = INFINITY; // smallest unlinked gap at the start, m
     double dormant_travel_ = 0;     // bound on any sphere's travel since the start, m

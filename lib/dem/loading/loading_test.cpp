@@ -22,22 +22,10 @@ const char* loading_name(LoadingType t) {
     return "?";
 }
 
-namespace {
-
-/// Velocity of a stress-controlled wall: moves out when the spheres push harder than the goal.
-double servo_velocity(const engine::Wall& w, double goal_force, double gain, double max_step,
-                      double dt) {
-    double step = w.stiffness > 0 ? gain * (w.force - goal_force) / w.stiffness : -max_step;
-    step = std::clamp(step, -max_step, max_step);
-    return w.side * step / dt;
-}
-
-} // namespace
+namespace {} // namespace
 
 LoadingTest::LoadingTest(engine::Engine& engine, const LoadingSpec& spec, double mean_radius)
     : engine_(engine), spec_(spec), mean_radius_(mean_radius) {
-    if (spec_.max_wall_step <= 0)
-        spec_.max_wall_step = 1e-4 * mean_radius;
     auto& p = engine_.particles();
     const std::size_t n = p.size();
     Vec3 lo = Vec3::Constant(INFINITY), hi = -lo;
@@ -155,7 +143,20 @@ double LoadingTest::lateral_stress_now() const {
     return count > 0 ? sum / count : 0.0;
 }
 
-void LoadingTest::set_wall_velocities(double dt) {
+void LoadingTest::update_impedance() {
+    double volume = 1;
+    for (int a = 0; a < 3; ++a)
+        volume *= current_length(a, nullptr);
+    double mass = 0;
+    for (double m : engine_.particles().mass)
+        mass += m;
+    const double modulus = engine_.voigt_stiffness_moment() / volume;
+    const double density = mass / volume;
+    wave_speed_ = std::sqrt(modulus / density);
+    impedance_ = density * wave_speed_;
+}
+
+void LoadingTest::set_wall_velocities() {
     const int ax = spec_.axis;
     const bool tension = spec_.type == LoadingType::uniaxial_tension;
     const double gauge_speed = 0.5 * spec_.axial_strain_rate;
@@ -167,8 +168,10 @@ void LoadingTest::set_wall_velocities(double dt) {
             if (phase_ == 1 && a == ax) {
                 w.velocity = -side * gauge_speed * length0_[static_cast<std::size_t>(a)];
             } else {
-                w.velocity = servo_velocity(w, goal_stress_ * face_area(a), spec_.servo_gain,
-                                            spec_.max_wall_step, dt);
+                // Compressive stress on the wall above the goal: move out.
+                const double error = w.force / face_area(a) - goal_stress_;
+                const double speed = error / (2 * spec_.servo_transits * impedance_);
+                w.velocity = side * std::clamp(speed, -0.01 * wave_speed_, 0.01 * wave_speed_);
             }
         }
     }
@@ -234,6 +237,8 @@ HistoryRecord LoadingTest::record(const engine::StepMeasures& m) const {
 }
 
 RunSummary LoadingTest::run(const OutputSpec& output, const RunCallbacks& cb) {
+    engine_.prepare();
+    update_impedance();
     RunSummary sum;
     const bool triaxial = spec_.type == LoadingType::triaxial;
     const double ramp_time =
@@ -256,7 +261,7 @@ RunSummary LoadingTest::run(const OutputSpec& output, const RunCallbacks& cb) {
                                          : spec_.confining_pressure;
         else
             goal_stress_ = triaxial ? spec_.confining_pressure : 0.0;
-        set_wall_velocities(engine_.time_step());
+        set_wall_velocities();
 
         const bool measure =
             stopping || take_snapshot || engine_.steps() % output.history_interval == 0;
@@ -264,6 +269,7 @@ RunSummary LoadingTest::run(const OutputSpec& output, const RunCallbacks& cb) {
         if (measure) {
             for (int a = 0; a < 3; ++a)
                 fitted_strain_[static_cast<std::size_t>(a)] = m.fitted_strain(a, a);
+            update_impedance();
             last = record(m);
             have_last = true;
             if (cb.history)
@@ -326,6 +332,8 @@ RunSummary LoadingTest::run(const OutputSpec& output, const RunCallbacks& cb) {
                 sum.stop_reason = "axial_strain";
                 stopping = true;
             } else if (spec_.stop_post_peak_fraction && peak_step >= 0 &&
+                       std::abs(axial_strain - axial_strain_at_phase_start_) >=
+                           spec_.post_peak_min_strain &&
                        engine_.steps() > peak_step &&
                        std::abs(stress) < *spec_.stop_post_peak_fraction * peak) {
                 sum.stop_reason = "post_peak_stress_fraction";

@@ -30,14 +30,18 @@ struct LoadingSpec {
     // Stop criteria.
     double stop_axial_strain = 0;                  // magnitude, of the axial phase (from its start)
     std::optional<double> stop_post_peak_fraction; // stop once |σ| < fraction · peak after it
-    std::int64_t max_steps = 0;                    // 0: no limit
+    // The post-peak criterion applies beyond this axial strain of the axial phase, so the
+    // transients of the first steps cannot pass for a peak.
+    double post_peak_min_strain = 0;
+    std::int64_t max_steps = 0; // 0: no limit
     // Holds after a ramp end when every servoed wall is within hold_tolerance of its goal and the
     // unbalanced force ratio is below hold_tolerance, or after max_hold_fraction of the ramp time.
     double hold_tolerance = 0.01;
     double max_hold_fraction = 0.5;
-    // Servo: wall speed = gain · (F − F_goal) / (Σ k_w · dt), at most max_wall_step per step.
-    double servo_gain = 0.5;
-    double max_wall_step = 0; // m per step, 0: 1e-4 mean radii
+    // Servo: a stress-controlled wall moves at (σ − σ_goal) / (2 n ρ c), the speed whose stress
+    // wave is 1/(2n) of the error (ρ c: the specimen's acoustic impedance from its current Voigt
+    // modulus and density), so it follows its goal over about n wave transits without shocks.
+    double servo_transits = 10;
 };
 
 /// One row of the history (docs/formats.md "DEM result"). Voigt order xx, yy, zz, yz, xz, xy.
@@ -93,7 +97,7 @@ public:
 
 private:
     enum class Face { free, wall, platen };
-    void set_wall_velocities(double dt);
+    void set_wall_velocities();
     double current_length(int a, const engine::StepMeasures* m) const;
     double axial_strain_now() const;
     double axial_stress_now() const;
@@ -111,6 +115,9 @@ private:
     double phase_start_time_ = 0, ramp_end_time_ = -1;
     double axial_strain_at_phase_start_ = 0;
     double goal_stress_ = 0; // compressive magnitude on servoed walls, Pa
+    double impedance_ = 0;   // ρ c of the specimen, Pa·s/m
+    double wave_speed_ = 0;  // c, m/s
+    void update_impedance();
 };
 
 } // namespace tomodem::dem::loading

@@ -50,6 +50,15 @@ packing::Packing jittered_fcc(int cells, double r, double radius_spread, double 
                         c += jitter * r * u(rng);
                     p.add(x, r * (1 + radius_spread * u(rng)));
                 }
+    // Flat faces, as a packing against box walls has: the outer layer touches the box.
+    const double lo = 0.25 * a, hi = (cells - 0.25) * a;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            if (p.position[i][c] < lo + r)
+                p.position[i][c] = lo - r + p.radius[i];
+            if (p.position[i][c] > hi - r)
+                p.position[i][c] = hi + r - p.radius[i];
+        }
     fit_box(p);
     return p;
 }
