@@ -44,6 +44,16 @@ Curve slice_from(const Curve& c, std::size_t start) {
 std::size_t axial_loading_start(const TestHistory& h, const Curve& c, double tolerance) {
     if (h.loading != Loading::triaxial)
         return 0;
+    if (!h.phase.empty()) {
+        const auto first = std::find(h.phase.begin(), h.phase.end(), 1);
+        if (first == h.phase.end())
+            throw InputError(fmt::format("'{}': /history/phase never reaches 1: the run {} "
+                                         "before the axial loading",
+                                         h.source, h.interrupted ? "was interrupted" : "ended"));
+        // The last row of the ramp and hold is the state the axial loading starts from.
+        const auto row = static_cast<std::size_t>(first - h.phase.begin());
+        return row > 0 ? row - 1 : 0;
+    }
     const double reached = (1 - tolerance) * h.confining_pressure_pa;
     for (std::size_t i = 0; i < c.size(); ++i)
         if (c.sigma_l[i] >= reached && c.sigma_a[i] >= reached)

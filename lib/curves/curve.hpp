@@ -24,9 +24,9 @@ Curve to_compression_positive(const TestHistory& history);
 Curve slice_from(const Curve& curve, std::size_t start);
 
 /// Where the loading that defines the test begins: row 0 for uniaxial and hydrostatic tests;
-/// for a triaxial test the first row where the axial and lateral stresses both reach
-/// (1 - tolerance) x the confining pressure, the end of the hydrostatic ramp. Throws
-/// InputError if the confining pressure is never reached.
+/// for a triaxial test the last row before phase 1 when the result records /history/phase, else
+/// the first row where the axial and lateral stresses both reach (1 - tolerance) x the
+/// confining pressure, the end of the hydrostatic ramp. Throws InputError if there is none.
 std::size_t axial_loading_start(const TestHistory& history, const Curve& curve, double tolerance);
 
 /// Compression tests are +1, tension -1: the sign under which the test's stress grows.

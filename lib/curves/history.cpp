@@ -121,11 +121,14 @@ public:
         h_.time_s = file_.read<double>("/history/time");
         h_.strain = tensors("/history/strain", false);
         h_.stress_pa = tensors(stress_dataset(h_.stress_source), true);
+        if (file_.exists("/history/phase"))
+            h_.phase = file_.read<std::int64_t>("/history/phase");
         const std::size_t n = h_.step.size();
         for (const auto& [name, size] :
              {std::pair<const char*, std::size_t>{"/history/time", h_.time_s.size()},
               {"/history/strain", h_.strain.size()},
-              {stress_dataset(h_.stress_source), h_.stress_pa.size()}})
+              {stress_dataset(h_.stress_source), h_.stress_pa.size()},
+              {"/history/phase", h_.phase.empty() ? n : h_.phase.size()}})
             if (size != n)
                 bad(fmt::format("{} has {} rows but /history/step has {}", name, size, n));
         if (n < 3)

@@ -38,6 +38,8 @@ struct TestHistory {
     std::vector<double> time_s;
     std::vector<Voigt> strain;    // tension-positive, dimensionless
     std::vector<Voigt> stress_pa; // tension-positive
+    /// /history/phase when the result has it: 0 hydrostatic ramp and hold, 1 axial loading.
+    std::vector<std::int64_t> phase;
 
     /// Things the reader converted or noticed (non-SI units, an interrupted run).
     std::vector<std::string> warnings;

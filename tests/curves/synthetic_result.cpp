@@ -173,6 +173,14 @@ SyntheticTruth write_synthetic_result(const std::filesystem::path& path,
     f.write("/history/stress_walls", walls, {rows, 6}, spec.stress_unit);
     f.write("/history/stress_internal", internal, {rows, 6}, spec.internal_stress_unit);
     f.write("/history/unbalanced_force_ratio", unbalanced);
+    if (spec.write_phase) {
+        const std::size_t first_axial =
+            spec.loading == Loading::triaxial ? spec.ramp_samples : std::size_t{0};
+        std::vector<std::int64_t> phase(rows);
+        for (std::size_t i = 0; i < rows; ++i)
+            phase[i] = i >= first_axial ? 1 : 0;
+        f.write("/history/phase", phase);
+    }
     return expected(spec);
 }
 

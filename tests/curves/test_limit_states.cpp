@@ -88,6 +88,24 @@ TEST(LimitStates, TriaxialStrainsCountFromTheEndOfTheHydrostaticRamp) {
     EXPECT_LT(s.lateral_stress_deviation, 1e-6);
 }
 
+TEST(LimitStates, TheRecordedPhaseGivesTheExactStartOfTheAxialLoading) {
+    SyntheticTest spec;
+    spec.write_phase = true;
+    spec.stress_noise_pa = 0.02 * spec.confining_pressure_pa; // blurs the stress criterion
+    const auto a = analyse(spec);
+    EXPECT_EQ(a.states.loading_start_row, a.truth.loading_start_row);
+    EXPECT_NEAR(a.states.limit.eps_a, a.truth.peak_eps_a, 0.05 * a.truth.peak_eps_a);
+    // A run interrupted in phase 0 is refused by name.
+    spec.status = "interrupted";
+    spec.keep_fraction = 0.03;
+    try {
+        analyse(spec);
+        FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("never reaches 1"), std::string::npos) << e.what();
+    }
+}
+
 TEST(LimitStates, NoisyCurvesAreSmoothedAndStillGiveTheKnownValues) {
     SyntheticTest spec;
     spec.stress_noise_pa = 0.01 * spec.peak_q_pa; // 1 % of the peak on every component
