@@ -6,3 +6,5 @@ target_link_libraries(tomodem_dem_test_packings PUBLIC tomodem::packing)
 tomodem_test(test_dem_laws SOURCES test_laws.cpp DEPS tomodem::dem LABELS dem)
 tomodem_test(test_dem_model SOURCES test_model.cpp DEPS tomodem::dem tomodem_dem_test_packings
   LABELS dem)
+tomodem_test(test_dem_loading SOURCES test_loading.cpp DEPS tomodem::dem tomodem_dem_test_packings
+  LABELS dem)

@@ -172,7 +172,7 @@ void Engine::update_time_step() {
     const std::size_t n = p_.size();
     const bool rotations = p_.has_rotations();
     double smallest = INFINITY;
-#pragma omp parallel for schedule(static) reduction(min : smallest)
+#pragma omp parallel for schedule(static) reduction(min : smallest) if (n >= min_parallel_items)
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 kt = Vec3::Zero(), kr = Vec3::Zero();
         auto add = [&](std::size_t k) {
@@ -297,7 +297,7 @@ StepMeasures Engine::step(bool measure) {
     double max_d2 = 0;
     bool escaped = false;
     OrderedSums sums(4); // kinetic before, kinetic after, Σ|F| free spheres, free spheres
-#pragma omp parallel reduction(max : max_d2) reduction(|| : escaped)
+#pragma omp parallel reduction(max : max_d2) reduction(|| : escaped) if (n >= min_parallel_items)
     {
         double* s = sums.of(omp_get_thread_num());
 #pragma omp for schedule(static)

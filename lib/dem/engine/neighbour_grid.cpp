@@ -82,7 +82,7 @@ std::vector<PairWithRatio> find_close_pairs(const std::vector<Vec3>& x,
             dst.push_back({{std::min(a, b), std::max(a, b)}, d / sum});
     };
     std::vector<PairWithRatio> out;
-#pragma omp parallel
+#pragma omp parallel if (n >= min_parallel_items)
     {
         std::vector<PairWithRatio> mine;
         // Typical spheres scan the 27 neighbour cells for typical partners with a larger index;

@@ -40,8 +40,8 @@ struct LoadingSpec {
     double max_hold_fraction = 0.5;
     // Servo: a stress-controlled wall moves at (σ − σ_goal) / (2 n ρ c), the speed whose stress
     // wave is 1/(2n) of the error (ρ c: the specimen's acoustic impedance from its current Voigt
-    // modulus and density), so it follows its goal over about n wave transits without shocks.
-    double servo_transits = 10;
+    // modulus and density), so it follows its goal within a few wave transits without shocks.
+    double servo_transits = 4;
 };
 
 /// One row of the history (docs/formats.md "DEM result"). Voigt order xx, yy, zz, yz, xz, xy.

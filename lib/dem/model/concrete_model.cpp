@@ -126,7 +126,9 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
     const Vec3* w = p.has_rotations() ? p.angular_velocity.data() : nullptr;
     const double* radius = p.radius.data();
     bool broke = false, stiffened = false;
-#pragma omp parallel for schedule(static) reduction(|| : broke, stiffened)
+#pragma omp parallel for schedule(static)                                                          \
+    reduction(||                                                                                   \
+              : broke, stiffened) if (list_.size() >= engine::min_parallel_items)
     for (std::ptrdiff_t sk = 0; sk < n; ++sk) {
         const auto k = static_cast<std::size_t>(sk);
         const auto a = static_cast<std::size_t>(list_.first[k]);
@@ -261,7 +263,7 @@ void ConcreteModel::tangent_stiffness(const engine::Particles& p, std::vector<do
     const std::size_t n = list_.size();
     normal.resize(n);
     shear.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= engine::min_parallel_items)
     for (std::size_t k = 0; k < n; ++k) {
         const PairLaw& law = laws_[type_[k]];
         const auto cp = law.compression(kn_[k], d_ref_[k]);

@@ -1,0 +1,240 @@
+// The loading scenes against the physics: energy balance (boundary work = stored + dissipated +
+// kinetic within 1 %) in an elastic test and in tests that break links, quasi-static behaviour
+// (halving the strain rate moves the peak by < 2 %, wall and internal stresses agree within
+// 2 %), determinism, and what each scene must hold (hydrostatic target, triaxial confinement).
+#include "dem/simulation.hpp"
+#include "test_packings.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <omp.h>
+
+using namespace tomodem;
+using namespace tomodem::dem;
+using loading::HistoryRecord;
+using loading::LoadingType;
+
+namespace {
+
+/// A mortar-like material (illustrative values, see examples/scenes).
+model::InteractionMaterial mortar(bool breakable) {
+    model::InteractionMaterial m;
+    m.micro_young_modulus = 20e9;
+    m.shear_normal_stiffness_ratio = 0.2;
+    m.compaction_onset_strain = 0.004;
+    m.consolidation_strain = 0.04;
+    m.compaction_stiffness_ratio = 0.3;
+    m.consolidation_stiffness_ratio = 3;
+    if (breakable) {
+        m.tensile_strength = 3e6;
+        m.softening = 2;
+        m.cohesion = 6e6;
+    }
+    m.link_friction_angle = 0.5;
+    m.contact_friction_angle = 0.35;
+    return m;
+}
+
+/// A scene whose strain rate reaches `strain` in about `steps` steps.
+Scene make_scene(LoadingType type, const model::InteractionMaterial& m, const packing::Packing& pk,
+                 double strain, double steps) {
+    Scene s;
+    s.parameters.pair = {m, m, m};
+    s.parameters.density = {2300, 2300, 2300};
+    s.loading.type = type;
+    s.loading.stop_axial_strain = strain;
+    s.output.history_interval = 50;
+    Scene probe = s;
+    probe.loading.axial_strain_rate = 1;
+    auto sim = prepare(probe, pk);
+    sim.engine->prepare();
+    s.loading.axial_strain_rate = strain / (steps * sim.engine->time_step());
+    return s;
+}
+
+struct Run {
+    std::vector<HistoryRecord> history;
+    loading::RunSummary summary;
+};
+
+Run run(const Scene& s, const packing::Packing& pk) {
+    auto sim = prepare(s, pk);
+    Run r;
+    loading::RunCallbacks cb;
+    cb.history = [&](const HistoryRecord& h) { r.history.push_back(h); };
+    r.summary = sim.test->run(s.output, cb);
+    return r;
+}
+
+double imbalance(const HistoryRecord& h) {
+    return h.boundary_work -
+           (h.elastic + h.kinetic + h.damping + h.friction + h.fracture + h.compaction);
+}
+
+void expect_energy_balance(const std::vector<HistoryRecord>& history, double tolerance) {
+    ASSERT_FALSE(history.empty());
+    const double final_work = history.back().boundary_work;
+    ASSERT_GT(final_work, 0.0);
+    for (const auto& h : history)
+        if (h.boundary_work > 0.01 * final_work) {
+            ASSERT_LT(std::abs(imbalance(h)), tolerance * h.boundary_work)
+                << "step " << h.step << ": work " << h.boundary_work;
+        }
+}
+
+const packing::Packing& specimen() {
+    static const auto pk = test::jittered_fcc(4, 1e-3, 0.2, 0.25, 3);
+    return pk;
+}
+
+} // namespace
+
+TEST(EnergyBalance, HoldsInAnElasticCompression) {
+    omp_set_num_threads(1);
+    const auto s =
+        make_scene(LoadingType::uniaxial_compression, mortar(false), specimen(), 5e-4, 3000);
+    const auto r = run(s, specimen());
+    expect_energy_balance(r.history, 0.01);
+    const auto& last = r.history.back();
+    EXPECT_EQ(last.fracture, 0.0);
+    EXPECT_EQ(last.links_broken_tension + last.links_broken_shear, 0);
+    EXPECT_GT(last.elastic, 0.95 * last.boundary_work); // quasi-static: little is damped
+}
+
+TEST(EnergyBalance, HoldsWhenLinksBreakInCompression) {
+    omp_set_num_threads(1);
+    auto s = make_scene(LoadingType::uniaxial_compression, mortar(true), specimen(), 0.004, 20000);
+    s.loading.stop_post_peak_fraction = 0.5;
+    s.loading.post_peak_min_strain = 2e-4;
+    const auto r = run(s, specimen());
+    EXPECT_EQ(r.summary.stop_reason, "post_peak_stress_fraction");
+    expect_energy_balance(r.history, 0.01);
+    const auto& last = r.history.back();
+    EXPECT_GT(last.links_broken_tension + last.links_broken_shear, 100);
+    EXPECT_GT(last.fracture, 0.05 * last.boundary_work);
+}
+
+TEST(EnergyBalance, HoldsInTensionWithClampedPlatens) {
+    omp_set_num_threads(1);
+    auto s = make_scene(LoadingType::uniaxial_tension, mortar(true), specimen(), 4e-4, 6000);
+    s.loading.stop_post_peak_fraction = 0.2;
+    s.loading.post_peak_min_strain = 5e-5;
+    const auto r = run(s, specimen());
+    expect_energy_balance(r.history, 0.01);
+    EXPECT_GT(r.history.back().links_broken_tension, 20);
+    EXPECT_GT(r.summary.peak_stress, 0.0);
+    for (const auto& h : r.history)
+        EXPECT_GE(h.stress_walls[2], -1e-3 * r.summary.peak_stress); // tension positive
+}
+
+TEST(QuasiStatic, HalvingTheStrainRateMovesThePeakByLessThanTwoPercent) {
+    omp_set_num_threads(1);
+    auto s = make_scene(LoadingType::uniaxial_compression, mortar(true), specimen(), 0.004, 16000);
+    s.loading.stop_post_peak_fraction = 0.8;
+    s.loading.post_peak_min_strain = 2e-4;
+    const auto fast = run(s, specimen());
+    s.loading.axial_strain_rate /= 2;
+    const auto slow = run(s, specimen());
+    ASSERT_GT(fast.summary.peak_stress, 1e6);
+    EXPECT_NEAR(fast.summary.peak_stress, slow.summary.peak_stress,
+                0.02 * slow.summary.peak_stress);
+}
+
+TEST(QuasiStatic, WallAndInternalStressesAgreeBeforeThePeak) {
+    omp_set_num_threads(1);
+    for (auto type : {LoadingType::uniaxial_compression, LoadingType::triaxial}) {
+        auto s = make_scene(type, mortar(true), specimen(), 5e-4, 4000);
+        s.loading.confining_pressure = 20e6;
+        s.loading.pressure_rate = 20e6 / (4000 * 1e-7);
+        const auto r = run(s, specimen());
+        int checked = 0;
+        for (const auto& h : r.history) {
+            for (int a = 0; a < 3; ++a) {
+                const double wall = h.stress_walls[static_cast<std::size_t>(a)];
+                if (std::abs(wall) < 1e6)
+                    continue; // free faces and the first steps
+                EXPECT_NEAR(h.stress_internal[static_cast<std::size_t>(a)], wall,
+                            0.02 * std::abs(wall))
+                    << loading::loading_name(type) << " step " << h.step << " axis " << a;
+                ++checked;
+            }
+        }
+        EXPECT_GT(checked, 20);
+    }
+}
+
+TEST(Determinism, SameOutputTwiceAndForOneOrTwoThreads) {
+    // Large enough for every loop to run in parallel; loaded fast, to break links early.
+    const auto pk = test::jittered_fcc(8, 1e-3, 0.2, 0.25, 5);
+    ASSERT_GE(pk.size(), engine::min_parallel_items);
+    auto s = make_scene(LoadingType::uniaxial_compression, mortar(true), pk, 0.003, 1500);
+    s.loading.max_steps = 1500;
+    omp_set_num_threads(2);
+    const auto a = run(s, pk);
+    const auto b = run(s, pk);
+    omp_set_num_threads(1);
+    const auto c = run(s, pk);
+    ASSERT_EQ(a.history.size(), b.history.size());
+    ASSERT_EQ(a.history.size(), c.history.size());
+    ASSERT_GT(a.history.back().links_broken_tension, 0);
+    for (std::size_t i = 0; i < a.history.size(); ++i) {
+        for (const auto* other : {&b, &c}) {
+            const auto& x = a.history[i];
+            const auto& y = other->history[i];
+            EXPECT_EQ(x.stress_walls, y.stress_walls) << i;
+            EXPECT_EQ(x.stress_internal, y.stress_internal) << i;
+            EXPECT_EQ(x.strain, y.strain) << i;
+            EXPECT_EQ(x.elastic, y.elastic) << i;
+            EXPECT_EQ(x.links_broken_tension, y.links_broken_tension) << i;
+        }
+    }
+}
+
+TEST(Scenes, HydrostaticRampReachesItsTarget) {
+    omp_set_num_threads(1);
+    auto s = make_scene(LoadingType::hydrostatic, mortar(true), specimen(), 1, 1);
+    s.loading.confining_pressure = 80e6;
+    s.loading.pressure_rate = 80e6 / 1e-3;
+    const auto r = run(s, specimen());
+    EXPECT_EQ(r.summary.stop_reason, "pressure_reached");
+    const auto& last = r.history.back();
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(-last.stress_walls[static_cast<std::size_t>(a)], 80e6, 0.01 * 80e6);
+        EXPECT_NEAR(last.strain[static_cast<std::size_t>(a)], last.strain[0],
+                    0.05 * std::abs(last.strain[0]));
+    }
+    expect_energy_balance(r.history, 0.01);
+}
+
+TEST(Scenes, TriaxialHoldsTheConfinementDuringAxialLoading) {
+    omp_set_num_threads(1);
+    auto s = make_scene(LoadingType::triaxial, mortar(true), specimen(), 0.002, 8000);
+    s.loading.confining_pressure = 30e6;
+    s.loading.pressure_rate = 30e6 / 5e-4;
+    const auto r = run(s, specimen());
+    EXPECT_EQ(r.summary.stop_reason, "axial_strain");
+    int axial = 0;
+    for (const auto& h : r.history) {
+        if (h.phase != 1)
+            continue;
+        ++axial;
+        EXPECT_NEAR(-h.stress_walls[0], 30e6, 0.01 * 30e6) << h.step;
+        EXPECT_NEAR(-h.stress_walls[1], 30e6, 0.01 * 30e6) << h.step;
+    }
+    EXPECT_GT(axial, 50);
+    // The deviator grows beyond the confinement.
+    EXPECT_GT(r.summary.peak_stress, 10e6);
+    expect_energy_balance(r.history, 0.01);
+}
+
+TEST(Scenes, UniaxialCompressionWithClampedPlatensPeaks) {
+    omp_set_num_threads(1);
+    auto s = make_scene(LoadingType::uniaxial_compression, mortar(true), specimen(), 0.004, 16000);
+    s.loading.platens = loading::Platens::clamped;
+    s.loading.stop_post_peak_fraction = 0.7;
+    s.loading.post_peak_min_strain = 2e-4;
+    const auto r = run(s, specimen());
+    EXPECT_EQ(r.summary.stop_reason, "post_peak_stress_fraction");
+    EXPECT_GT(r.summary.peak_stress, 5e6);
+    expect_energy_balance(r.history, 0.01);
+}
