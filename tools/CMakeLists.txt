@@ -4,3 +4,6 @@ tomodem_tool(import-packing SOURCES import_packing.cpp DEPS tomodem::cli tomodem
 tomodem_tool(convert-scan SOURCES convert_scan.cpp DEPS tomodem::cli tomodem::volume)
 tomodem_tool(tomodem-info SOURCES tomodem_info.cpp DEPS tomodem::cli tomodem::volume tomodem::packing)
 tomodem_tool(extract-curves SOURCES extract_curves.cpp DEPS tomodem::cli tomodem::curves)
+tomodem_tool(mesh-cube SOURCES mesh_cube.cpp DEPS tomodem::cli tomodem::mesh tomodem::packer)
+tomodem_tool(pack-spheres SOURCES pack_spheres.cpp DEPS tomodem::cli tomodem::mesh tomodem::packer)
+tomodem_tool(tag-phases SOURCES tag_phases.cpp DEPS tomodem::cli tomodem::tag tomodem::volume)

@@ -1,0 +1,177 @@
+// tag-phases: overlay the sphere packing on the segmented specimen (paper section 2.3): each
+// sphere takes a phase, spheres in pores are removed, aggregate spheres record their aggregate;
+// reports the paper's Table 1 for this specimen.
+#include "cli/atomic_output.hpp"
+#include "cli/tool.hpp"
+#include "core/error.hpp"
+#include "packing/packing.hpp"
+#include "tag/laguerre.hpp"
+#include "tag/overlay.hpp"
+#include "volume/vdb_io.hpp"
+
+#include <fmt/format.h>
+#include <numeric>
+#include <optional>
+
+using namespace tomodem;
+using volume::Phase;
+
+namespace {
+
+/// Clusters of pore spheres whose Laguerre cells share a face: the holes of the assembly.
+std::size_t count_holes(const std::vector<std::uint8_t>& phase, const tag::LaguerreDiagram& d) {
+    std::vector<std::int64_t> parent(phase.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](std::int64_t i) {
+        while (parent[i] != i)
+            i = parent[i] = parent[parent[i]];
+        return i;
+    };
+    for (const auto& [i, j] : d.adjacency)
+        if (phase[i] == Phase::pore && phase[j] == Phase::pore)
+            parent[find(i)] = find(j);
+    std::size_t holes = 0;
+    for (std::size_t i = 0; i < phase.size(); ++i)
+        holes += phase[i] == Phase::pore &&
+                 find(static_cast<std::int64_t>(i)) == static_cast<std::int64_t>(i);
+    return holes;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    cli::Tool tool("tag-phases",
+                   "Place the packing's box in the segmented scan (metres, scan frame), give each "
+                   "sphere the phase at its centre (or the majority of its voxels), remove the "
+                   "spheres in pores and number the aggregates; report phase fractions of the "
+                   "segmented cube and of the assembly (Laguerre-cell weighted).");
+    std::string packing_path, labels_path, grid = "phases", output, vtu, rule = "centre";
+    std::vector<double> centre;
+    int threads = 0;
+    auto& app = tool.app();
+    app.add_option("-p,--packing", packing_path, "Sphere packing (.h5, from pack-spheres)")
+        ->required();
+    app.add_option("-l,--labels", labels_path,
+                   "Phase-label volume (.vdb, Int32Grid: 0 background, 1 mortar, 2 aggregate, 3 "
+                   "pore; from segment-aggregates or make-phantom --truth)")
+        ->required();
+    app.add_option("--grid", grid, "Name of the label grid")->capture_default_str();
+    app.add_option("-o,--output", output, "Tagged packing to write (.h5, scan frame)")->required();
+    app.add_option("--centre", centre,
+                   "Where the centre of the packing's box goes, x y z in m in the scan frame "
+                   "(default: the centroid of the specimen)")
+        ->expected(3);
+    app.add_option("--rule", rule,
+                   "centre: phase at the sphere centre (the paper); volume: "
+                   "majority of the voxels in the sphere")
+        ->check(CLI::IsMember({"centre", "volume"}))
+        ->capture_default_str();
+    app.add_option("--vtu", vtu,
+                   "Also write the Laguerre cells for ParaView (.vtu, cell data "
+                   "'phase' with pores as 3)");
+    app.add_option("--threads", threads, "Threads (0: all cores)")->capture_default_str();
+
+    return tool.run(argc, argv, [&](cli::Run& run) {
+        run.add_input(packing_path);
+        run.add_input(labels_path);
+        const auto packing = packing::read_packing(packing_path);
+        const auto labels = volume::read_vdb_labels(labels_path, grid);
+        tag::validate_labels(labels, labels_path);
+        tag::TagOptions o;
+        o.rule = rule == "volume" ? tag::Rule::volume : tag::Rule::centre;
+        if (!centre.empty())
+            o.centre_m = tag::Vec3{centre[0], centre[1], centre[2]};
+        cli::AtomicOutput out(output);
+        std::optional<cli::AtomicOutput> vtu_out;
+        if (!vtu.empty())
+            vtu_out.emplace(vtu);
+
+        const auto t = tag::tag_packing(packing, labels, o);
+        const std::size_t n = packing.size();
+        std::vector<tag::Vec3> scan_centres(n);
+        for (std::size_t i = 0; i < n; ++i)
+            for (int a = 0; a < 3; ++a)
+                scan_centres[i][a] = packing.position[i][a] + t.offset_m[a];
+        auto progress = run.progress("Laguerre cells", 1);
+        const auto cells = tag::laguerre_diagram(scan_centres, packing.radius, t.tagged.box,
+                                                 vtu_out.has_value(), threads);
+        progress.finish();
+
+        const std::string prov = run.provenance().to_json_string();
+        packing::write_packing(out.temp_path(), t.tagged, prov);
+        if (vtu_out) {
+            std::vector<std::int32_t> phase(n), aggregate(n, -1), id(n), pore(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                phase[i] = t.phase[i];
+                id[i] = static_cast<std::int32_t>(packing.id[i]);
+                pore[i] = t.pore_id[i];
+            }
+            for (std::size_t k = 0; k < t.kept.size(); ++k)
+                aggregate[static_cast<std::size_t>(t.kept[k])] = t.tagged.aggregate_id[k];
+            tag::write_laguerre_vtu(vtu_out->temp_path(), cells,
+                                    {{"phase", phase},
+                                     {"aggregate_id", aggregate},
+                                     {"sphere_id", id},
+                                     {"pore_id", pore}},
+                                    prov);
+        }
+        out.commit();
+        if (vtu_out)
+            vtu_out->commit();
+
+        // Table 1: the segmented cube against the assembly, weighted by Laguerre cell volume.
+        const auto cube = tag::voxel_fractions(labels, t.tagged.box);
+        double by_cell[4] = {0, 0, 0, 0}, by_sphere[4] = {0, 0, 0, 0};
+        std::size_t by_count[4] = {0, 0, 0, 0};
+        double cell_total = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            by_cell[t.phase[i]] += cells.volume_m3[i];
+            by_sphere[t.phase[i]] += packing.radius[i] * packing.radius[i] * packing.radius[i];
+            ++by_count[t.phase[i]];
+            cell_total += cells.volume_m3[i];
+        }
+        const double sphere_total = by_sphere[1] + by_sphere[2] + by_sphere[3];
+        std::vector<char> pore_hit(static_cast<std::size_t>(t.pores.count), 0);
+        for (std::size_t i = 0; i < n; ++i)
+            if (t.phase[i] == Phase::pore && t.pore_id[i] >= 0)
+                pore_hit[static_cast<std::size_t>(t.pore_id[i])] = 1;
+        const auto surviving =
+            static_cast<std::size_t>(std::count(pore_hit.begin(), pore_hit.end(), 1));
+        const std::size_t holes = count_holes(t.phase, cells);
+
+        auto& r = run.report();
+        r["rule"] = rule;
+        r["spheres_in"] = n;
+        r["spheres_out"] = t.tagged.size();
+        r["spheres_removed_in_pores"] = n - t.tagged.size();
+        r["offset_m"] = t.offset_m;
+        r["box_scan_frame_m"] = {{"min", t.tagged.box.min}, {"max", t.tagged.box.max}};
+        r["voxel_size_m"] = labels.voxel_size_m;
+        r["cell_volume_over_box_volume"] = cell_total / t.tagged.box.volume();
+        const char* names[4] = {"background", "mortar", "aggregate", "pore"};
+        const double cube_f[4] = {0, cube.mortar, cube.aggregate, cube.pore};
+        for (int ph = 1; ph <= 3; ++ph) {
+            const double assembly = by_cell[ph] / cell_total;
+            r["table1"][names[ph]] = {{"segmented_cube", cube_f[ph]},
+                                      {"assembly_cell_volume", assembly},
+                                      {"difference", assembly - cube_f[ph]},
+                                      {"assembly_sphere_volume", by_sphere[ph] / sphere_total},
+                                      {"assembly_sphere_count",
+                                       static_cast<double>(by_count[ph]) / static_cast<double>(n)},
+                                      {"spheres", by_count[ph]}};
+        }
+        r["pores_in_cube"] = t.pores.count;
+        r["pores_surviving_as_holes"] = surviving;
+        r["assembly_holes"] = holes;
+        r["aggregate_ids"] = t.aggregates;
+        run.info(fmt::format("wrote {}: {} of {} spheres kept ({} in pores removed), {} aggregates",
+                             output, t.tagged.size(), n, n - t.tagged.size(), t.aggregates));
+        run.info(fmt::format("              segmented cube   assembly (cells)"));
+        for (int ph = 1; ph <= 3; ++ph)
+            run.info(fmt::format("  {:<10}  {:>10.2f} %    {:>10.2f} %", names[ph],
+                                 100 * cube_f[ph], 100 * by_cell[ph] / cell_total));
+        run.info(
+            fmt::format("pores: {} in the cube, {} survive as holes ({} clusters of pore cells)",
+                        t.pores.count, surviving, holes));
+    });
+}
