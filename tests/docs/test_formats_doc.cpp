@@ -70,30 +70,28 @@ std::vector<std::string> names_on_line(const std::string& heading, const std::st
     return names;
 }
 
-struct Produced {
-    fs::path dir;
-    Produced() : dir(fs::current_path() / "scratch" / "formats-doc") {
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-        auto r = test::run_tool("make-phantom", {"--size", "32", "-o", (dir / "scan").string(),
-                                                 "-t", (dir / "truth.vdb").string(), "-q"});
-        EXPECT_EQ(r.exit_code, 0) << r.err;
-        std::ofstream(dir / "p.txt") << "0 0 0 1\n3 0 0 1\n";
-        r = test::run_tool("import-packing",
-                           {(dir / "p.txt").string(), (dir / "packing.h5").string(), "-q"});
-        EXPECT_EQ(r.exit_code, 0) << r.err;
-    }
-};
+// Each test makes its own files in its own scratch directory: ctest runs them in parallel.
+fs::path make_phantom_files() {
+    const auto dir = test::scratch_dir();
+    const auto r = test::run_tool("make-phantom", {"--size", "32", "-o", (dir / "scan").string(),
+                                                   "-t", (dir / "truth.vdb").string(), "-q"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return dir;
+}
 
-const Produced& produced() {
-    static const Produced p;
-    return p;
+fs::path make_packing_file() {
+    const auto dir = test::scratch_dir();
+    std::ofstream(dir / "p.txt") << "0 0 0 1\n3 0 0 1\n";
+    const auto r = test::run_tool("import-packing",
+                                  {(dir / "p.txt").string(), (dir / "packing.h5").string(), "-q"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return dir / "packing.h5";
 }
 
 } // namespace
 
 TEST(FormatsDoc, ScanSidecarKeysArePresent) {
-    std::ifstream in(produced().dir / "scan" / "scan.json");
+    std::ifstream in(make_phantom_files() / "scan" / "scan.json");
     const auto j = nlohmann::json::parse(in);
     const auto rows = table_after("Slice-directory sidecar");
     ASSERT_GE(rows.size(), 3u);
@@ -102,7 +100,7 @@ TEST(FormatsDoc, ScanSidecarKeysArePresent) {
 }
 
 TEST(FormatsDoc, PackingDatasetsAndAttributesArePresent) {
-    const auto f = h5::File::open_read(produced().dir / "packing.h5");
+    const auto f = h5::File::open_read(make_packing_file());
     const auto rows = table_after("## Sphere packing");
     ASSERT_GE(rows.size(), 6u);
     for (const auto& row : rows) {
@@ -126,7 +124,7 @@ TEST(FormatsDoc, VdbGridsOfTheToolsThatExistArePresent) {
     const auto rows = table_after("## VDB volumes");
     ASSERT_GE(rows.size(), 1u);
     const std::map<std::string, fs::path> producers = {
-        {"make-phantom truth", produced().dir / "truth.vdb"}};
+        {"make-phantom truth", make_phantom_files() / "truth.vdb"}};
     std::size_t checked = 0;
     for (const auto& row : rows) {
         const auto it = producers.find(row.at(0));
