@@ -7,3 +7,4 @@ tomodem_tool(extract-curves SOURCES extract_curves.cpp DEPS tomodem::cli tomodem
 tomodem_tool(mesh-cube SOURCES mesh_cube.cpp DEPS tomodem::cli tomodem::mesh tomodem::packer)
 tomodem_tool(pack-spheres SOURCES pack_spheres.cpp DEPS tomodem::cli tomodem::mesh tomodem::packer)
 tomodem_tool(tag-phases SOURCES tag_phases.cpp DEPS tomodem::cli tomodem::tag tomodem::volume)
+tomodem_tool(dem-run SOURCES dem_run.cpp DEPS tomodem::cli tomodem::dem)

@@ -4,4 +4,5 @@
 tomodem_module(dem SOURCES
   model/parameters.cpp model/cohesive_links.cpp model/concrete_model.cpp model/specimen.cpp
   engine/neighbour_grid.cpp engine/engine.cpp loading/loading_test.cpp simulation.cpp
-  DEPS tomodem::core tomodem::packing Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)
+  io/scene_file.cpp io/result_file.cpp io/snapshots.cpp
+  DEPS tomodem::core tomodem::packing tomodem::h5 tomodem::vtk tomodem_toml Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)

@@ -1,0 +1,219 @@
+// dem-run: the discrete model of the paper on a sphere packing, under the loading a scene file
+// describes; writes the history (HDF5) and, when asked, ParaView snapshots.
+#include "cli/atomic_output.hpp"
+#include "cli/tool.hpp"
+#include "core/error.hpp"
+#include "dem/io/result_file.hpp"
+#include "dem/io/scene_file.hpp"
+#include "dem/io/snapshots.hpp"
+#include "dem/simulation.hpp"
+#include "packing/packing.hpp"
+
+#include <chrono>
+#include <csignal>
+#include <fmt/format.h>
+#include <omp.h>
+
+using namespace tomodem;
+
+namespace {
+
+volatile std::sig_atomic_t received_signal = 0;
+
+extern "C" void on_signal(int s) {
+    received_signal = s;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    cli::Tool tool("dem-run",
+                   "Run the discrete model (cohesive links and contacts, paper §3) on a sphere "
+                   "packing under the loading of a TOML scene file (uniaxial compression or "
+                   "tension, hydrostatic, triaxial), and write its history to HDF5. Stresses and "
+                   "strains in the result are tension positive, SI units. See docs/scene.md for "
+                   "the scene keys and docs/formats.md for the result layout. SIGINT or SIGTERM "
+                   "stops the run at the end of the current step and writes the partial history "
+                   "(status = interrupted).");
+    std::string scene_path, output, packing_override, snapshots;
+    int threads = -1;
+    std::int64_t max_steps = -1;
+    auto& app = tool.app();
+    app.add_option("scene", scene_path, "Scene file (TOML)")->required();
+    app.add_option("-o,--output", output, "Result file to write (.h5)")->required();
+    app.add_option("--packing", packing_override,
+                   "Sphere packing (.h5), instead of the scene's packing.file");
+    app.add_option("--snapshots", snapshots,
+                   "ParaView collection (.pvd) for the snapshots of output.snapshot_strains; the "
+                   ".vtp files go in a directory beside it (default: beside the result)");
+    app.add_option("--threads", threads, "OpenMP threads (default: numerics.threads, else all)");
+    app.add_option("--max-steps", max_steps, "Stop after this many steps (overrides the scene)");
+
+    const int status = tool.run(argc, argv, [&](cli::Run& run) {
+        run.add_input(scene_path);
+        auto sf = dem::io::read_scene(scene_path);
+        auto& scene = sf.scene;
+        std::filesystem::path packing_path =
+            packing_override.empty() ? sf.packing_path : std::filesystem::path(packing_override);
+        if (packing_path.empty())
+            throw InputError(scene_path + ": missing key 'packing.file' (or give --packing)");
+        if (max_steps >= 0)
+            scene.loading.max_steps = max_steps;
+        const auto packing = packing::read_packing(packing_path);
+        run.add_input(packing_path.string());
+        const bool has_aggregates = std::any_of(packing.phase.begin(), packing.phase.end(),
+                                                [](std::uint8_t p) { return p == 2; });
+        if (has_aggregates && !sf.has_aggregate_material)
+            throw InputError(fmt::format("{}: the packing '{}' has aggregate spheres but the scene "
+                                         "has no [materials.aggregate] table",
+                                         scene_path, packing_path.string()));
+
+        // Every output path is checked before the run starts.
+        cli::AtomicOutput result_out(output);
+        const bool want_snapshots =
+            !scene.output.snapshot_strains.empty() || scene.output.snapshot_at_end;
+        std::optional<cli::AtomicOutput> pvd_out, vtp_dir;
+        std::string vtp_name;
+        if (want_snapshots) {
+            std::filesystem::path pvd =
+                snapshots.empty() ? std::filesystem::path(output).replace_extension(".pvd")
+                                  : std::filesystem::path(snapshots);
+            pvd_out.emplace(pvd);
+            vtp_name = pvd.stem().string() + "_vtp";
+            vtp_dir.emplace(pvd.parent_path() / vtp_name, true);
+            std::filesystem::create_directories(vtp_dir->temp_path());
+        } else if (!snapshots.empty()) {
+            run.warn("--snapshots given but the scene asks for no snapshots "
+                     "(output.snapshot_strains, output.snapshot_at_end)");
+        }
+
+        const int n_threads = threads >= 0 ? threads : scene.numerics.threads;
+        if (n_threads > 0)
+            omp_set_num_threads(n_threads);
+
+        auto sim = dem::prepare(scene, packing);
+        const auto& links = sim.links;
+        run.info(fmt::format("{} spheres, {} cohesive links ({:.2f} per sphere, cohesive radius "
+                             "factor {:.4f}{})",
+                             packing.size(), links.pairs.size(), links.links_per_sphere,
+                             links.cohesive_radius_factor,
+                             scene.cohesive_radius_factor ? "" : ", auto"));
+        sim.engine->prepare();
+        const double dt0 = sim.engine->time_step();
+        run.info(fmt::format("time step {:.4g} s (critical {:.4g} s), {} thread(s)", dt0,
+                             sim.engine->critical_time_step(), omp_get_max_threads()));
+
+        std::signal(SIGINT, on_signal);
+        std::signal(SIGTERM, on_signal);
+        const std::string prov = run.provenance().to_json_string();
+        std::optional<dem::io::SnapshotWriter> snap;
+        if (want_snapshots)
+            snap.emplace(vtp_dir->temp_path(), vtp_name, prov);
+
+        std::vector<dem::loading::HistoryRecord> history;
+        std::unique_ptr<cli::Progress> progress;
+        std::string progress_phase;
+        dem::loading::RunCallbacks cb;
+        cb.history = [&](const dem::loading::HistoryRecord& r) { history.push_back(r); };
+        cb.snapshot = [&](const dem::engine::Engine& e, const dem::loading::HistoryRecord& r) {
+            snap->write(e, *sim.model, r);
+        };
+        cb.progress = [&](const std::string& phase, double fraction, const std::string& detail) {
+            if (phase != progress_phase) {
+                if (progress)
+                    progress->finish();
+                progress =
+                    std::make_unique<cli::Progress>(run.tool() + ": " + phase, 10000, !run.quiet());
+                progress_phase = phase;
+            }
+            progress->update(static_cast<std::uint64_t>(10000 * fraction), detail);
+        };
+        cb.interrupted = [] { return received_signal != 0; };
+
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto summary = sim.test->run(scene.output, cb);
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (progress)
+            progress->finish();
+
+        dem::io::ResultMetadata meta;
+        meta.provenance_json = prov;
+        meta.scene_text = sf.text;
+        meta.loading = scene.loading.type;
+        meta.confining_pressure =
+            scene.loading.type == dem::loading::LoadingType::triaxial ||
+                    scene.loading.type == dem::loading::LoadingType::hydrostatic
+                ? scene.loading.confining_pressure
+                : 0.0;
+        meta.strain_rate = scene.loading.type == dem::loading::LoadingType::hydrostatic
+                               ? 0.0
+                               : scene.loading.axial_strain_rate;
+        meta.status = summary.status;
+        meta.stop_reason = summary.stop_reason;
+        meta.numbers = {{"sphere_count", static_cast<double>(packing.size())},
+                        {"cohesive_radius_factor", links.cohesive_radius_factor},
+                        {"links_per_sphere", links.links_per_sphere},
+                        {"solid_fraction", sim.specimen.solid_fraction},
+                        {"initial_time_step", dt0}};
+        dem::io::write_result(result_out.temp_path(), meta, history);
+        if (snap) {
+            snap->write_collection(pvd_out->temp_path());
+            vtp_dir->commit();
+            pvd_out->commit();
+        }
+        result_out.commit();
+
+        const auto& last = summary.last;
+        const double updates = static_cast<double>(summary.steps) *
+                               static_cast<double>(sim.engine->model().list().size());
+        auto& r = run.report();
+        r["status"] = summary.status;
+        r["stop_reason"] = summary.stop_reason;
+        r["spheres"] = packing.size();
+        r["cohesive_links"] = links.pairs.size();
+        r["links_per_sphere"] = links.links_per_sphere;
+        r["cohesive_radius_factor"] = links.cohesive_radius_factor;
+        r["cohesive_radius_factor_auto"] = !scene.cohesive_radius_factor.has_value();
+        r["solid_fraction"] = sim.specimen.solid_fraction;
+        r["steps"] = summary.steps;
+        r["simulated_time_s"] = summary.time;
+        r["initial_time_step_s"] = dt0;
+        r["wall_time_s"] = seconds;
+        r["interaction_updates_per_s"] = seconds > 0 ? updates / seconds : 0.0;
+        r["peak_stress_Pa"] = summary.peak_stress;
+        r["axial_strain_at_peak"] = summary.strain_at_peak;
+        r["links_broken_tension"] = last.links_broken_tension;
+        r["links_broken_shear"] = last.links_broken_shear;
+        r["contacts"] = last.contacts;
+        const double dissipated = last.damping + last.friction + last.fracture + last.compaction;
+        r["energy_J"] = {{"boundary_work", last.boundary_work},
+                         {"elastic", last.elastic},
+                         {"kinetic", last.kinetic},
+                         {"damping", last.damping},
+                         {"friction", last.friction},
+                         {"fracture", last.fracture},
+                         {"compaction", last.compaction}};
+        r["energy_balance_error_relative"] =
+            last.boundary_work != 0
+                ? (last.boundary_work - last.elastic - last.kinetic - dissipated) /
+                      last.boundary_work
+                : 0.0;
+        r["snapshots"] = snap ? snap->count() : 0;
+        if (summary.status == "interrupted")
+            run.warn(fmt::format("interrupted at step {}: the partial history is in {} "
+                                 "(status = interrupted)",
+                                 summary.steps, output));
+        run.info(fmt::format("{} after {} steps ({}): peak {:.3f} MPa, {} links broken in tension, "
+                             "{} in shear; wrote {}",
+                             summary.stop_reason, summary.steps, cli::format_duration(seconds),
+                             1e-6 * summary.peak_stress, last.links_broken_tension,
+                             last.links_broken_shear, output));
+    });
+    if (received_signal != 0 && status == cli::exit_ok) {
+        // Partial results are written: now die of the signal, as the caller expects.
+        std::signal(received_signal, SIG_DFL);
+        std::raise(received_signal);
+    }
+    return status;
+}
