@@ -7,7 +7,9 @@
 #include "mesh/mesh_file.hpp"
 #include "packer/sizing.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fmt/format.h>
 #include <optional>
 
@@ -63,6 +65,13 @@ int main(int argc, char** argv) {
             if (!(spheres >= 10))
                 throw InputError("--spheres must be at least 10");
             o.target_edge_m = packer::mean_edge_for_count(o.box, spheres, ratio);
+            const double extent_min = *std::min_element(size.begin(), size.end());
+            if (o.target_edge_m > extent_min)
+                throw InputError(fmt::format(
+                    "--spheres {} is too few for this box: the mesh edge would be {:.3g} m, "
+                    "longer than the box ({:.3g} m); ask for at least {:.0f} spheres",
+                    spheres, o.target_edge_m, extent_min,
+                    std::ceil(packer::expected_sphere_count(o.box, extent_min, ratio))));
         }
         cli::AtomicOutput out(output);
         std::optional<cli::AtomicOutput> vtu_out;

@@ -1,0 +1,2 @@
+tomodem_test(test_tag SOURCES test_laguerre.cpp test_overlay.cpp
+  DEPS tomodem::tag tomodem::packing LABELS tag)
