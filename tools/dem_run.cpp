@@ -27,6 +27,9 @@ extern "C" void on_signal(int s) {
 } // namespace
 
 int main(int argc, char** argv) {
+    // From the start, so a signal during setup still ends the run after its first step.
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     cli::Tool tool("dem-run",
                    "Run the discrete model (cohesive links and contacts, paper §3) on a sphere "
                    "packing under the loading of a TOML scene file (uniaxial compression or "
@@ -93,18 +96,16 @@ int main(int argc, char** argv) {
 
         auto sim = dem::prepare(scene, packing);
         const auto& links = sim.links;
-        run.info(fmt::format("{} spheres, {} cohesive links ({:.2f} per sphere, cohesive radius "
-                             "factor {:.4f}{})",
-                             packing.size(), links.pairs.size(), links.links_per_sphere,
-                             links.cohesive_radius_factor,
-                             scene.cohesive_radius_factor ? "" : ", auto"));
+        run.info(fmt::format(
+            "{} spheres, {} cohesive links ({:.2f} links per sphere, cohesive radius "
+            "factor {:.4f}{})",
+            packing.size(), links.pairs.size(), links.links_per_sphere,
+            links.cohesive_radius_factor, scene.cohesive_radius_factor ? "" : ", auto"));
         sim.engine->prepare();
         const double dt0 = sim.engine->time_step();
         run.info(fmt::format("time step {:.4g} s (critical {:.4g} s), {} thread(s)", dt0,
                              sim.engine->critical_time_step(), omp_get_max_threads()));
 
-        std::signal(SIGINT, on_signal);
-        std::signal(SIGTERM, on_signal);
         const std::string prov = run.provenance().to_json_string();
         std::optional<dem::io::SnapshotWriter> snap;
         if (want_snapshots)

@@ -8,3 +8,5 @@ tomodem_test(test_dem_model SOURCES test_model.cpp DEPS tomodem::dem tomodem_dem
   LABELS dem)
 tomodem_test(test_dem_loading SOURCES test_loading.cpp DEPS tomodem::dem tomodem_dem_test_packings
   LABELS dem)
+tomodem_test(test_dem_extreme SOURCES test_extreme.cpp DEPS tomodem::dem tomodem_dem_test_packings
+  LABELS dem)

@@ -113,8 +113,11 @@ TEST(CohesiveLinks, AutoFactorGivesTwelveLinksPerSphere) {
 }
 
 TEST(NeighbourGrid, MatchesBruteForceOnARadiusRatioOfTen) {
-    const auto pk = test::bidisperse(2, 1e-3, 10);
-    ASSERT_GT(pk.size(), 500u);
+    const auto pk = test::bidisperse(8, 1e-4, 10, 3);
+    ASSERT_GT(pk.size(), 1000u);
+    ASSERT_GE(*std::max_element(pk.radius.begin(), pk.radius.end()) /
+                  *std::min_element(pk.radius.begin(), pk.radius.end()),
+              10.0);
     std::vector<Vec3> x;
     for (const auto& c : pk.position)
         x.emplace_back(c[0], c[1], c[2]);

@@ -150,6 +150,12 @@ public:
     }
 
     [[noreturn]] void missing(const std::string& key, const std::string& expected) const {
+        // A misspelt key is the likely cause: name it rather than the key it stands for.
+        if (v_)
+            for (const auto& [k, v] : v_->as_table())
+                if (!known_.count(k) &&
+                    edit_distance(k, key) <= std::max<std::size_t>(2, key.size() / 4))
+                    fail(v, fmt::format("unknown key '{}' (did you mean '{}'?)", name(k), key));
         if (v_)
             throw InputError(fmt::format("{}: missing key '{}' ({}) in table [{}] at line {}",
                                          file_, name(key), expected, path_, line()));
@@ -159,6 +165,21 @@ public:
 
 private:
     const toml::value& at(const std::string& key) const { return v_->as_table().at(key); }
+    static std::size_t edit_distance(const std::string& a, const std::string& b) {
+        std::vector<std::size_t> row(b.size() + 1);
+        for (std::size_t j = 0; j <= b.size(); ++j)
+            row[j] = j;
+        for (std::size_t i = 1; i <= a.size(); ++i) {
+            std::size_t diagonal = row[0];
+            row[0] = i;
+            for (std::size_t j = 1; j <= b.size(); ++j) {
+                const std::size_t up = row[j];
+                row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+                diagonal = up;
+            }
+        }
+        return row[b.size()];
+    }
     static std::string join(const std::vector<std::string>& v) {
         std::string s;
         for (const auto& x : v)

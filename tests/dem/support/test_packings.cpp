@@ -63,31 +63,22 @@ packing::Packing jittered_fcc(int cells, double r, double radius_spread, double 
     return p;
 }
 
-packing::Packing bidisperse(int n, double r_large, double ratio) {
+packing::Packing bidisperse(int cells, double r, double ratio, std::uint64_t seed) {
+    const auto small = jittered_fcc(cells, r, 0.1, 0.2, seed);
+    std::array<double, 3> centre;
+    for (int a = 0; a < 3; ++a)
+        centre[a] = 0.5 * (small.box.min[a] + small.box.max[a]);
+    const double big = ratio * r;
     packing::Packing p;
-    const double spacing = 2.6 * r_large;
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i)
-                p.add({spacing * (i + 0.5), spacing * (j + 0.5), spacing * (k + 0.5)}, r_large);
-    const std::size_t large = p.size();
-    const double rs = r_large / ratio;
-    const int fine = static_cast<int>(std::floor(n * spacing / (2 * rs)));
-    for (int k = 0; k < fine; ++k)
-        for (int j = 0; j < fine; ++j)
-            for (int i = 0; i < fine; ++i) {
-                const std::array<double, 3> x{rs * (2 * i + 1), rs * (2 * j + 1), rs * (2 * k + 1)};
-                bool free = true;
-                for (std::size_t s = 0; s < large && free; ++s) {
-                    double d2 = 0;
-                    for (int c = 0; c < 3; ++c)
-                        d2 += (x[c] - p.position[s][c]) * (x[c] - p.position[s][c]);
-                    free = d2 >= (r_large + rs) * (r_large + rs) * (1 - 1e-9);
-                }
-                if (free)
-                    p.add(x, rs);
-            }
-    fit_box(p);
+    p.add(centre, big);
+    for (std::size_t i = 0; i < small.size(); ++i) {
+        double d2 = 0;
+        for (int a = 0; a < 3; ++a)
+            d2 += (small.position[i][a] - centre[a]) * (small.position[i][a] - centre[a]);
+        if (std::sqrt(d2) >= big + small.radius[i])
+            p.add(small.position[i], small.radius[i]);
+    }
+    p.box = small.box;
     return p;
 }
 

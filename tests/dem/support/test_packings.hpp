@@ -17,9 +17,9 @@ packing::Packing simple_cubic(int nx, int ny, int nz, double r);
 packing::Packing jittered_fcc(int cells, double r, double radius_spread, double jitter,
                               std::uint64_t seed);
 
-/// Large spheres of radius r_large on a simple cubic lattice with small spheres of radius
-/// r_large / ratio filling the gaps on a fine cubic lattice.
-packing::Packing bidisperse(int large_per_side, double r_large, double ratio);
+/// One large sphere of radius ratio · r at the centre of a jittered_fcc of small spheres of
+/// radius r (those it would overlap removed): a radius ratio of `ratio` in one packing.
+packing::Packing bidisperse(int cells, double r, double ratio, std::uint64_t seed);
 
 /// Marks spheres inside `count` balls of radius `ball_radius` (random centres) as aggregate,
 /// one aggregate id per ball, the rest mortar.

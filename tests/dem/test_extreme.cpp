@@ -1,0 +1,206 @@
+// Stiff and extreme cases: consolidation stiffness K_N3/K_N of 10 and 100 under hydrostatic ramps
+// to 650 MPa and 1 GPa, a radius ratio of 10, a specimen where most links break, and time steps
+// above the critical one. Each run must stay finite, keep every sphere in the box (the engine
+// throws otherwise) and balance its energy within 1 %.
+#include "dem/simulation.hpp"
+#include "test_packings.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <omp.h>
+
+using namespace tomodem;
+using namespace tomodem::dem;
+using loading::HistoryRecord;
+using loading::LoadingType;
+
+namespace {
+
+model::InteractionMaterial compacting(double kn3_ratio) {
+    model::InteractionMaterial m;
+    m.micro_young_modulus = 18e9;
+    m.shear_normal_stiffness_ratio = 0.2;
+    m.compaction_onset_strain = 0.002;
+    m.consolidation_strain = 0.02;
+    m.compaction_stiffness_ratio = 0.2;
+    m.consolidation_stiffness_ratio = kn3_ratio;
+    m.tensile_strength = 3.5e6;
+    m.softening = 2;
+    m.cohesion = 10e6;
+    m.link_friction_angle = 30 * M_PI / 180;
+    m.contact_friction_angle = 20 * M_PI / 180;
+    return m;
+}
+
+Scene base_scene(const model::InteractionMaterial& m) {
+    Scene s;
+    s.parameters.pair = {m, m, m};
+    s.parameters.density = {2250, 2250, 2250};
+    s.output.history_interval = 100;
+    return s;
+}
+
+double first_time_step(const Scene& s, const packing::Packing& pk) {
+    auto sim = prepare(s, pk);
+    sim.engine->prepare();
+    return sim.engine->time_step();
+}
+
+struct Outcome {
+    std::vector<HistoryRecord> history;
+    loading::RunSummary summary;
+    double consolidated_fraction = 0; // of the interactions, at the end
+};
+
+Outcome run(const Scene& s, const packing::Packing& pk) {
+    auto sim = prepare(s, pk);
+    Outcome o;
+    loading::RunCallbacks cb;
+    cb.history = [&](const HistoryRecord& h) { o.history.push_back(h); };
+    o.summary = sim.test->run(s.output, cb);
+    const auto& m = *sim.model;
+    double consolidated = 0;
+    for (std::size_t k = 0; k < m.list().size(); ++k) {
+        const auto& law = m.law(m.type(k));
+        const double d_cons = law.consolidation_strain * m.reference_distance(k);
+        const double closing =
+            m.reference_distance(k) - (sim.engine->particles().position[m.list().second[k]] -
+                                       sim.engine->particles().position[m.list().first[k]])
+                                          .norm();
+        consolidated += closing > d_cons ? 1 : 0;
+    }
+    o.consolidated_fraction = consolidated / static_cast<double>(m.list().size());
+    return o;
+}
+
+void expect_sound(const Outcome& o, double tolerance = 0.01) {
+    ASSERT_FALSE(o.history.empty());
+    const double final_work = o.history.back().boundary_work;
+    ASSERT_GT(final_work, 0.0);
+    for (const auto& h : o.history) {
+        for (double v : h.stress_walls)
+            ASSERT_TRUE(std::isfinite(v));
+        for (double v : h.strain)
+            ASSERT_TRUE(std::isfinite(v));
+        const double balance = h.boundary_work - (h.elastic + h.kinetic + h.damping + h.friction +
+                                                  h.fracture + h.compaction);
+        if (h.boundary_work > 0.01 * final_work) {
+            ASSERT_LT(std::abs(balance), tolerance * h.boundary_work) << "step " << h.step;
+        }
+    }
+}
+
+const packing::Packing& specimen() {
+    static const auto pk = test::jittered_fcc(4, 1e-3, 0.2, 0.25, 3);
+    return pk;
+}
+
+} // namespace
+
+class Consolidation : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(Consolidation, HydrostaticRampStaysStableAndBalanced) {
+    omp_set_num_threads(1);
+    const auto [kn3_ratio, pressure] = GetParam();
+    auto s = base_scene(compacting(kn3_ratio));
+    s.loading.type = LoadingType::hydrostatic;
+    s.loading.confining_pressure = pressure;
+    s.loading.max_hold_fraction = 0.2;
+    s.loading.pressure_rate = pressure / (20000 * first_time_step(s, specimen()));
+    const auto o = run(s, specimen());
+    expect_sound(o);
+    const auto& last = o.history.back();
+    for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(-last.stress_walls[static_cast<std::size_t>(a)], pressure, 0.02 * pressure);
+    const double volumetric = last.strain[0] + last.strain[1] + last.strain[2];
+    EXPECT_LT(volumetric, -0.03); // compacted, beyond the elastic range
+    EXPECT_GT(o.consolidated_fraction, 0.2);
+    EXPECT_GT(last.compaction, 0.1 * last.boundary_work);
+    // The time step followed the stiffening.
+    EXPECT_LT(last.time_step, o.history.front().time_step);
+}
+
+INSTANTIATE_TEST_SUITE_P(StiffAndExtreme, Consolidation,
+                         ::testing::Values(std::make_tuple(10.0, 650e6), std::make_tuple(10.0, 1e9),
+                                           std::make_tuple(100.0, 650e6),
+                                           std::make_tuple(100.0, 1e9)));
+
+TEST(StiffAndExtreme, RadiusRatioOfTenBreaksStably) {
+    omp_set_num_threads(1);
+    const auto pk = test::bidisperse(8, 1e-4, 10, 3); // the large sphere spans most of the box
+    auto s = base_scene(compacting(4));
+    s.loading.type = LoadingType::uniaxial_compression;
+    s.loading.stop_axial_strain = 0.005;
+    s.loading.stop_post_peak_fraction = 0.5;
+    s.loading.post_peak_min_strain = 3e-4;
+    s.loading.axial_strain_rate = 0.003 / (8000 * first_time_step(s, pk));
+    const auto o = run(s, pk);
+    expect_sound(o);
+    EXPECT_EQ(o.summary.stop_reason, "post_peak_stress_fraction");
+    EXPECT_GT(o.history.back().links_broken_tension + o.history.back().links_broken_shear, 50);
+}
+
+TEST(StiffAndExtreme, MostLinksBreakingUnderConfinementStaysBalanced) {
+    omp_set_num_threads(1);
+    auto m = compacting(4);
+    m.tensile_strength = 0.3e6;
+    m.cohesion = 0.6e6;
+    auto s = base_scene(m);
+    s.loading.type = LoadingType::triaxial;
+    s.loading.confining_pressure = 5e6;
+    const double dt = first_time_step(s, specimen());
+    s.loading.pressure_rate = 5e6 / (3000 * dt);
+    s.loading.stop_axial_strain = 0.04;
+    s.loading.axial_strain_rate = 0.04 / (30000 * dt);
+    const auto o = run(s, specimen());
+    expect_sound(o);
+    const auto& last = o.history.back();
+    const auto links = last.links_intact + last.links_broken_tension + last.links_broken_shear;
+    EXPECT_GT(last.links_broken_tension + last.links_broken_shear, links / 2);
+    EXPECT_GT(last.contacts, 0);
+    EXPECT_GT(last.friction, 0.0);
+}
+
+TEST(StiffAndExtreme, AFixedTimeStepAboveTheCriticalOneIsRefused) {
+    omp_set_num_threads(1);
+    auto s = base_scene(compacting(10));
+    s.loading.type = LoadingType::uniaxial_compression;
+    s.loading.stop_axial_strain = 1e-3;
+    s.loading.axial_strain_rate = 1;
+    const double dt = first_time_step(s, specimen());
+    s.numerics.forced_time_step = 3 * dt / s.numerics.time_step_safety;
+    auto sim = prepare(s, specimen());
+    try {
+        sim.test->run(s.output, {});
+        FAIL() << "a time step of three critical steps ran";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("exceeds the critical time step"), std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(StiffAndExtreme, ATimeStepThatConsolidationMakesTooLargeIsCaughtDuringTheRun) {
+    omp_set_num_threads(1);
+    auto s = base_scene(compacting(100));
+    s.specimen.wall_stiffness_factor = 1; // so the walls do not set the first critical step
+    s.loading.type = LoadingType::hydrostatic;
+    s.loading.confining_pressure = 650e6;
+    const double dt = first_time_step(s, specimen());
+    s.numerics.forced_time_step = 0.9 * dt / s.numerics.time_step_safety; // below critical at start
+    s.loading.pressure_rate = 650e6 / (20000 * dt);
+    auto sim = prepare(s, specimen());
+    std::int64_t steps = -1;
+    loading::RunCallbacks cb;
+    cb.progress = [&](const std::string&, double, const std::string&) {
+        steps = sim.engine->steps();
+    };
+    try {
+        sim.test->run(s.output, cb);
+        FAIL() << "consolidation at K_N3 = 100 K_N did not lower the critical step below the fixed "
+                  "one";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("exceeds the critical time step"), std::string::npos)
+            << e.what();
+        EXPECT_GT(steps, 100); // caught while running, not at the start
+    }
+}

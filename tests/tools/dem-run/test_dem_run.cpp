@@ -1,0 +1,259 @@
+// dem-run as a user runs it: help, scene errors naming key and line, a run whose result carries
+// every name docs/formats.md documents, snapshots for ParaView, a forced unstable time step that
+// fails cleanly, and an interrupted run that keeps its partial history.
+#include "h5/file.hpp"
+#include "packing/packing.hpp"
+#include "test_packings.hpp"
+#include "test_support.hpp"
+
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+using namespace tomodem;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* materials = R"(
+[materials.mortar]
+density = 2250
+micro_young_modulus = 18e9
+shear_normal_stiffness_ratio = 0.2
+tensile_strength = 3.5e6
+softening = 2
+cohesion = 10e6
+link_friction_angle = 30
+contact_friction_angle = 20
+)";
+
+/// A small packing and a uniaxial compression scene next to it; `extra` is appended.
+fs::path write_scene(const fs::path& dir, const std::string& loading,
+                     const std::string& extra = "") {
+    packing::write_packing(dir / "packing.h5", dem::test::jittered_fcc(3, 1e-3, 0.2, 0.25, 1),
+                           "{}");
+    std::ofstream(dir / "scene.toml") << "[packing]\nfile = \"packing.h5\"\n"
+                                      << materials << loading << extra;
+    return dir / "scene.toml";
+}
+
+const char* compression = R"(
+[loading]
+type = "uniaxial_compression"
+axial_strain_rate = 20.0
+[stop]
+axial_strain = 2e-4
+[output]
+history_interval = 20
+)";
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+/// Names in the `name` column of the first table after `marker` in docs/formats.md.
+std::vector<std::string> documented_names(const std::string& marker) {
+    std::ifstream in(test::source_dir() / "docs" / "formats.md");
+    std::string line;
+    bool found = false, in_table = false;
+    std::vector<std::string> names;
+    while (std::getline(in, line)) {
+        if (!found) {
+            found = line.find(marker) != std::string::npos;
+            continue;
+        }
+        if (line.rfind("|", 0) != 0) {
+            if (in_table)
+                break;
+            continue;
+        }
+        if (line.find("---") != std::string::npos) {
+            in_table = true;
+            continue;
+        }
+        if (!in_table)
+            continue;
+        const auto cell = line.substr(1, line.find('|', 1) - 1);
+        const std::regex tick("`([^`]+)`");
+        for (auto it = std::sregex_iterator(cell.begin(), cell.end(), tick);
+             it != std::sregex_iterator(); ++it)
+            names.push_back((*it)[1]);
+    }
+    return names;
+}
+
+} // namespace
+
+TEST(DemRunTool, HelpNamesTheSceneAndTheOutput) {
+    const auto r = test::run_tool("dem-run", {"--help"});
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_NE(r.out.find("scene"), std::string::npos);
+    EXPECT_NE(r.out.find("--output"), std::string::npos);
+    EXPECT_NE(r.out.find("--snapshots"), std::string::npos);
+}
+
+TEST(DemRunTool, SceneErrorsNameTheKeyAndTheLine) {
+    const auto dir = test::scratch_dir();
+    struct Case {
+        std::string extra, expected;
+    };
+    const std::vector<Case> cases = {
+        {"[loading]\ntype = \"uniaxial_compression\"\naxial_strain_rat = 1\n[stop]\naxial_strain = "
+         "1e-3\n",
+         "unknown key 'loading.axial_strain_rat'"},
+        {"[loading]\ntype = \"uniaxial_compression\"\n[stop]\naxial_strain = 1e-3\n",
+         "missing key 'loading.axial_strain_rate'"},
+        {"[loading]\ntype = \"biaxial\"\n", "'loading.type' = \"biaxial\" is not one of"},
+        {"[loading]\ntype = \"uniaxial_compression\"\naxial_strain_rate = \"fast\"\n",
+         "'loading.axial_strain_rate' must be a number"},
+        {"[loading]\ntype = = 3\n", "scene.toml:"},
+    };
+    for (const auto& c : cases) {
+        std::ofstream(dir / "scene.toml") << "[packing]\nfile = \"packing.h5\"\n"
+                                          << materials << c.extra;
+        const auto r = test::run_tool(
+            "dem-run", {(dir / "scene.toml").string(), "-o", (dir / "r.h5").string()});
+        EXPECT_EQ(r.exit_code, 2) << c.extra;
+        EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err; // one line
+        EXPECT_FALSE(fs::exists(dir / "r.h5"));
+    }
+    // The line of the offending key is given.
+    std::ofstream(dir / "scene.toml")
+        << "[packing]\nfile = \"packing.h5\"\n"
+        << materials
+        << "[loading]\ntype = \"uniaxial_compression\"\n"
+           "axial_strain_rate = 1\nrate = 1\n[stop]\naxial_strain = 1e-3\n";
+    const auto r =
+        test::run_tool("dem-run", {(dir / "scene.toml").string(), "-o", (dir / "r.h5").string()});
+    const int line =
+        2 + static_cast<int>(std::count(materials, materials + std::strlen(materials), '\n')) + 4;
+    EXPECT_NE(r.err.find("scene.toml:" + std::to_string(line) + ": unknown key 'loading.rate'"),
+              std::string::npos)
+        << r.err;
+}
+
+TEST(DemRunTool, MissingPackingIsBadInput) {
+    const auto dir = test::scratch_dir();
+    std::ofstream(dir / "scene.toml") << "[packing]\nfile = \"nowhere.h5\"\n"
+                                      << materials << compression;
+    const auto r =
+        test::run_tool("dem-run", {(dir / "scene.toml").string(), "-o", (dir / "r.h5").string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("nowhere.h5"), std::string::npos) << r.err;
+}
+
+TEST(DemRunTool, ResultCarriesEveryDocumentedNameAndSnapshotsOpenInParaView) {
+    const auto dir = test::scratch_dir();
+    const auto scene =
+        write_scene(dir, compression, "snapshot_strains = [1e-4]\nsnapshot_at_end = true\n");
+    const auto r =
+        test::run_tool("dem-run", {scene.string(), "-o", (dir / "result.h5").string(), "--report",
+                                   (dir / "report.json").string(), "--threads", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("links per sphere"), std::string::npos) << r.err;
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+
+    const auto f = h5::File::open_read(dir / "result.h5");
+    const auto datasets = documented_names("## DEM result");
+    ASSERT_GE(datasets.size(), 15u);
+    for (const auto& name : datasets) {
+        ASSERT_TRUE(f.exists(name)) << name << " is documented but not written";
+        EXPECT_EQ(f.shape(name)[0], f.shape("/history/step")[0]) << name;
+    }
+    const auto attributes = documented_names("Root attributes of the DEM result");
+    ASSERT_GE(attributes.size(), 9u);
+    for (const auto& a : attributes)
+        EXPECT_TRUE(f.has_attribute("/", a)) << a << " is documented but not written";
+    EXPECT_EQ(f.string_attribute("/", "format"), "tomodem-result");
+    EXPECT_EQ(f.string_attribute("/", "status"), "completed");
+    EXPECT_EQ(f.string_attribute("/", "stop_reason"), "axial_strain");
+    EXPECT_EQ(f.string_attribute("/", "loading"), "uniaxial_compression");
+    EXPECT_EQ(f.double_attribute("/", "axial_axis"), 2.0);
+    EXPECT_NE(f.string_attribute("/", "scene").find("uniaxial_compression"), std::string::npos);
+    for (const char* d : {"/history/stress_walls", "/history/stress_internal", "/history/time",
+                          "/history/energy/boundary_work"})
+        EXPECT_TRUE(f.has_attribute(d, "unit")) << d;
+    // Compression shortens the specimen and loads it in compression (tension positive).
+    const auto strain = f.read<double>("/history/strain");
+    const auto stress = f.read<double>("/history/stress_walls");
+    EXPECT_LT(strain[strain.size() - 4], -1.9e-4);
+    EXPECT_LT(stress[stress.size() - 4], 0.0);
+
+    std::ifstream rep(dir / "report.json");
+    const auto j = nlohmann::json::parse(rep);
+    EXPECT_NEAR(j.at("links_per_sphere").get<double>(), 12.0, 0.1);
+    EXPECT_GT(j.at("cohesive_radius_factor").get<double>(), 1.0);
+    EXPECT_TRUE(j.at("cohesive_radius_factor_auto").get<bool>());
+    EXPECT_LT(std::abs(j.at("energy_balance_error_relative").get<double>()), 0.01);
+
+    // result.pvd names two snapshots that exist in result_vtp/.
+    const auto pvd = slurp(dir / "result.pvd");
+    const std::regex entry("file=\"(result_vtp/step_[0-9]+\\.vtp)\"");
+    int count = 0;
+    for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), entry);
+         it != std::sregex_iterator(); ++it, ++count) {
+        const auto vtp = slurp(dir / (*it)[1].str());
+        EXPECT_NE(vtp.find("<VTKFile type=\"PolyData\""), std::string::npos);
+        for (const char* array : {"radius", "displacement", "state", "normal_force"})
+            EXPECT_NE(vtp.find(std::string("Name=\"") + array + "\""), std::string::npos) << array;
+    }
+    EXPECT_EQ(count, 2);
+}
+
+TEST(DemRunTool, ATimeStepAboveTheCriticalOneFailsWithoutOutput) {
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir, compression, "[numerics]\ntime_step = 1e-5\n");
+    const auto r = test::run_tool("dem-run", {scene.string(), "-o", (dir / "result.h5").string()});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("exceeds the critical time step"), std::string::npos) << r.err;
+    // One error line, after the information lines.
+    const auto error_line = r.err.find("dem-run: error: ");
+    ASSERT_NE(error_line, std::string::npos);
+    EXPECT_EQ(r.err.find('\n', error_line), r.err.size() - 1);
+    EXPECT_FALSE(fs::exists(dir / "result.h5"));
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+}
+
+TEST(DemRunTool, AnInterruptedRunWritesItsPartialHistory) {
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir, R"(
+[loading]
+type = "uniaxial_compression"
+axial_strain_rate = 1e-3
+[stop]
+axial_strain = 1e-2
+)");
+    const std::string out = (dir / "result.h5").string();
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        const std::string bin = std::string(TOMODEM_BIN_DIR) + "/dem-run";
+        const int null = ::open("/dev/null", O_WRONLY);
+        ::dup2(null, STDERR_FILENO);
+        ::execl(bin.c_str(), bin.c_str(), scene.c_str(), "-o", out.c_str(), "--threads", "1",
+                static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    ::kill(pid, SIGINT);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "exit " << WEXITSTATUS(status);
+    EXPECT_EQ(WTERMSIG(status), SIGINT);
+    const auto f = h5::File::open_read(out);
+    EXPECT_EQ(f.string_attribute("/", "status"), "interrupted");
+    EXPECT_GE(f.shape("/history/step")[0], 2u);
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+}
