@@ -1,0 +1,67 @@
+#pragma once
+// Aggregates segmentation (paper §2.1, Figures 2-3): the aggregates are the homogeneous regions
+// of the scan, so a cubic standard-deviation filter turns them into the low peak of a two-peak
+// histogram; the threshold is the valley between the peaks; pores are removed and only the
+// large aggregates are kept.
+//
+// A window straddling an aggregate's boundary mixes in mortar and reads high, so thresholding
+// the filtered volume gives the aggregates eroded by about the window's half-width (Dice ~0.6
+// on make-phantom scans). The boundary is therefore restored: the "cores" are the window
+// centres whose window is homogeneous (std at most t_core, a little above the aggregate peak),
+// and the aggregates are the material voxels within a distance sqrt(2) * r of a core, r being
+// the window's half-width: the mean depth at which such a window leaves an aggregate. The
+// constants of t_core were calibrated on phantoms of three noise levels and checked on
+// held-out seeds (docs/segmentation.md).
+#include "segment/histogram.hpp"
+#include "segment/local_std.hpp"
+#include "volume/volume.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace tomodem::segment {
+
+enum class AggregateBoundary {
+    restore, // cores of homogeneous windows grown back by the window's erosion depth (default)
+    window,  // the paper's plain threshold of the filtered volume, for comparison
+};
+
+struct AggregateOptions {
+    BoxWindow window = BoxWindow::cubic(2);
+    std::optional<double> threshold_std; // overrides the valley, gray levels
+    AggregateBoundary boundary = AggregateBoundary::restore;
+    double min_diameter_m = 1.5e-3; // smaller aggregates (equivalent diameter) dropped
+    std::size_t histogram_bins = 256;
+    double histogram_quantile = 0.995; // upper end of the histogram range
+};
+
+struct AggregateSegmentation {
+    volume::Volume<std::uint8_t> aggregates; // 1 = aggregate
+    Histogram std_histogram;                 // of the filtered volume in the material
+    TwoPeaks peaks;                          // found (or, with a threshold given, the modes)
+    double threshold_std = 0;                // valley (or given), gray levels
+    double low_peak_std = 0, high_peak_std = 0;
+    double core_threshold_std = 0; // t_core
+    double restore_radius_m = 0;   // 0 with AggregateBoundary::window
+    std::uint64_t material_voxels = 0, aggregate_voxels = 0;
+    std::size_t removed_count = 0; // aggregates below min_diameter_m
+    std::uint64_t removed_voxels = 0;
+    std::vector<double> diameters_m; // equivalent diameters of the kept aggregates
+};
+
+/// `material` is the specimen without its pores (volume::Phase mortar-or-aggregate voxels).
+/// Throws InputError when the histogram has no two peaks and no threshold is given (the
+/// message suggests --threshold), or when the material is empty.
+AggregateSegmentation segment_aggregates(const volume::Volume<std::uint16_t>& gray,
+                                         const volume::Volume<std::uint8_t>& material,
+                                         const AggregateOptions& options);
+
+/// The window of `side_voxels` along x whose extent along y and z is the closest odd number of
+/// voxels to the same length, so the window is cubic in millimetres for non-cubic voxels.
+BoxWindow cubic_window_mm(int side_voxels, const std::array<double, 3>& voxel_size_m);
+
+/// Equivalent diameter (of the sphere of the same volume), m.
+double equivalent_diameter_m(std::uint64_t voxels, const std::array<double, 3>& voxel_size_m);
+
+} // namespace tomodem::segment

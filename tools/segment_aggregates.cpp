@@ -1,0 +1,243 @@
+// segment-aggregates: the paper's aggregates segmentation (§2.1, Figures 2-3) and the combined
+// three-phase volume (mortar, aggregate, pore).
+#include "cli/atomic_output.hpp"
+#include "cli/tool.hpp"
+#include "core/error.hpp"
+#include "segment/aggregates.hpp"
+#include "segment/figures.hpp"
+#include "segment/phases.hpp"
+#include "volume/scan_io.hpp"
+#include "volume/vdb_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+using namespace tomodem;
+using Mask = volume::Volume<std::uint8_t>;
+
+namespace {
+
+constexpr double size_bin_m = 0.5e-3; // of the reported size distribution
+
+bool same_voxel_size(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    for (std::size_t i = 0; i < 3; ++i)
+        if (std::abs(a[i] - b[i]) > 1e-6 * std::max(a[i], b[i]))
+            return false;
+    return true;
+}
+
+double percentile(std::vector<double> v, double q) {
+    if (v.empty())
+        return 0;
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    cli::Tool tool("segment-aggregates",
+                   "Segment the large aggregates of a CT scan of concrete with a cubic "
+                   "standard-deviation filter, and combine them with the pores of segment-pores "
+                   "into the three-phase volume (0 background, 1 mortar, 2 aggregate, 3 pore).");
+    std::string input, pores_path, output, slice_png, histogram_png;
+    int window = 5;
+    std::optional<double> threshold;
+    std::string boundary = "restore";
+    double min_size_mm = 1.5;
+    std::optional<std::int64_t> slice;
+    std::vector<double> voxel_size;
+    auto& app = tool.app();
+    app.add_option("scan", input,
+                   "CT scan: directory of 8/16-bit TIFF/PNG slices, multipage TIFF, .mhd, or .vdb "
+                   "(FloatGrid 'gray')")
+        ->required();
+    app.add_option("--pores", pores_path, "Output of segment-pores (.vdb: 'pores', 'specimen')")
+        ->required();
+    app.add_option("-o,--output", output,
+                   "Volumes to write (.vdb: BoolGrid 'aggregates', Int32Grid 'phases')")
+        ->required();
+    app.add_option("--window", window,
+                   "Side of the cubic standard-deviation window, voxels along x (odd; cubic in "
+                   "mm for non-cubic voxels)")
+        ->capture_default_str();
+    app.add_option("--threshold", threshold,
+                   "Threshold of the filtered volume instead of the valley between its two "
+                   "peaks, gray levels (aggregates are below it)");
+    app.add_option("--boundary", boundary,
+                   "'restore': grow homogeneous-window cores back by the window's erosion; "
+                   "'window': the plain threshold of the filtered volume")
+        ->check(CLI::IsMember({"restore", "window"}))
+        ->capture_default_str();
+    app.add_option("--min-aggregate-size", min_size_mm,
+                   "Aggregates of smaller equivalent diameter are removed, mm")
+        ->capture_default_str();
+    app.add_option("--slice-png", slice_png, "PNG of a slice: gray levels beside the phases");
+    app.add_option("--slice", slice, "Slice (z index) of --slice-png (default: the middle one)");
+    app.add_option("--histogram-png", histogram_png,
+                   "PNG of the filtered histogram with its peaks and thresholds");
+    app.add_option("--voxel-size", voxel_size,
+                   "Voxel size in m (1 value, or 3 for x y z), when the scan does not state it")
+        ->expected(1, 3);
+
+    return tool.run(argc, argv, [&](cli::Run& run) {
+        if (window < 3 || window % 2 == 0)
+            throw InputError(fmt::format("--window must be an odd number >= 3, not {}", window));
+        if (!(min_size_mm >= 0))
+            throw InputError("--min-aggregate-size must be >= 0");
+        if (threshold && !(*threshold >= 0))
+            throw InputError("--threshold must be >= 0");
+        volume::ScanReadOptions read;
+        if (!voxel_size.empty()) {
+            for (double v : voxel_size)
+                if (!(v > 0))
+                    throw InputError("--voxel-size must be positive");
+            read.voxel_size_m =
+                voxel_size.size() == 1
+                    ? std::array<double, 3>{voxel_size[0], voxel_size[0], voxel_size[0]}
+                    : std::array<double, 3>{voxel_size[0], voxel_size[1], voxel_size.at(2)};
+        }
+        cli::AtomicOutput out(output);
+        std::optional<cli::AtomicOutput> slice_out, histogram_out;
+        if (!slice_png.empty())
+            slice_out.emplace(slice_png);
+        if (!histogram_png.empty())
+            histogram_out.emplace(histogram_png);
+        run.add_input(input);
+        run.add_input(pores_path);
+
+        auto progress = run.progress("segmenting aggregates", 4);
+        volume::Scan scan = volume::read_scan(input, read);
+        auto& gray = scan.gray;
+        const auto& d = gray.dims;
+        Mask pores = volume::read_vdb_mask(pores_path, "pores");
+        Mask material = volume::read_vdb_mask(pores_path, "specimen");
+        if (pores.dims != d || material.dims != d)
+            throw InputError(fmt::format("'{}' holds {}x{}x{}-voxel masks but the scan is "
+                                         "{}x{}x{}",
+                                         pores_path, pores.dims.nx, pores.dims.ny, pores.dims.nz,
+                                         d.nx, d.ny, d.nz));
+        if (scan.voxel_size_known || read.voxel_size_m) {
+            if (!same_voxel_size(gray.voxel_size_m, pores.voxel_size_m))
+                throw InputError(
+                    fmt::format("the scan's voxel size ({} m) differs from that of '{}' ({} m)",
+                                fmt::join(gray.voxel_size_m, " x "), pores_path,
+                                fmt::join(pores.voxel_size_m, " x ")));
+        } else {
+            gray.voxel_size_m = pores.voxel_size_m;
+        }
+        if (slice && (*slice < 0 || *slice >= d.nz))
+            throw InputError(
+                fmt::format("--slice {} is outside the scan (0..{})", *slice, d.nz - 1));
+        // The material is the specimen without its pores; masks are shared to save a volume.
+        for (std::size_t i = 0; i < material.size(); ++i)
+            material.values[i] = material.values[i] && !pores.values[i];
+        progress.update(1, "scan and masks read");
+
+        segment::AggregateOptions o;
+        o.window = segment::cubic_window_mm(window, gray.voxel_size_m);
+        if (o.window.side_x() > d.nx || o.window.side_y() > d.ny || o.window.side_z() > d.nz)
+            throw InputError(fmt::format("the {}x{}x{}-voxel window is larger than the scan "
+                                         "({}x{}x{} voxels); choose a smaller --window",
+                                         o.window.side_x(), o.window.side_y(), o.window.side_z(),
+                                         d.nx, d.ny, d.nz));
+        o.threshold_std = threshold;
+        o.boundary = boundary == "restore" ? segment::AggregateBoundary::restore
+                                           : segment::AggregateBoundary::window;
+        o.min_diameter_m = min_size_mm * 1e-3;
+        const segment::AggregateSegmentation a = segment::segment_aggregates(gray, material, o);
+        progress.update(2, "segmented");
+
+        // Back from material to specimen: specimen = material or pore.
+        Mask& specimen = material;
+        for (std::size_t i = 0; i < specimen.size(); ++i)
+            specimen.values[i] = specimen.values[i] || pores.values[i];
+        const Mask phases = segment::combine_phases(specimen, pores, a.aggregates);
+        const auto counts = segment::phase_counts(phases);
+        const auto fractions = segment::specimen_fractions(counts);
+
+        volume::GridMetadata meta;
+        meta.numbers["threshold_std"] = a.threshold_std;
+        meta.numbers["window_voxels"] = window;
+        meta.numbers["min_aggregate_diameter_m"] = o.min_diameter_m;
+        meta.strings["boundary"] = boundary;
+        volume::GridMetadata phase_meta = meta;
+        phase_meta.strings["codes"] = "0 background, 1 mortar, 2 aggregate, 3 pore";
+        for (int p = 1; p < 4; ++p)
+            phase_meta.numbers[std::string(volume::phase_name(p)) + "_fraction"] =
+                fractions[static_cast<std::size_t>(p)];
+        volume::VdbWriter vdb(run.provenance().to_json_string());
+        vdb.add_mask("aggregates", a.aggregates, meta);
+        vdb.add_labels("phases", phases, phase_meta);
+        vdb.write(out.temp_path());
+        progress.update(3, "volumes written");
+
+        const std::string window_text =
+            fmt::format("{}x{}x{}", o.window.side_x(), o.window.side_y(), o.window.side_z());
+        if (slice_out) {
+            segment::write_phase_slice_png(slice_out->temp_path(), gray, phases,
+                                           slice.value_or(d.nz / 2));
+        }
+        if (histogram_out) {
+            std::vector<segment::HistogramMark> marks = {
+                {a.low_peak_std, "aggregate peak"},
+                {a.high_peak_std, "mortar peak"},
+                {a.threshold_std, threshold ? "threshold (given)" : "valley threshold"}};
+            if (o.boundary == segment::AggregateBoundary::restore)
+                marks.push_back({a.core_threshold_std, "core threshold"});
+            segment::write_histogram_png(
+                histogram_out->temp_path(), a.std_histogram, a.peaks.smoothed, marks,
+                fmt::format("standard deviation in a {}-voxel window, inside the specimen",
+                            window_text),
+                "local standard deviation (gray levels)");
+        }
+        out.commit();
+        if (slice_out)
+            slice_out->commit();
+        if (histogram_out)
+            histogram_out->commit();
+        progress.finish();
+
+        auto& r = run.report();
+        r["dims"] = {d.nx, d.ny, d.nz};
+        r["voxel_size_m"] = gray.voxel_size_m;
+        r["bit_depth"] = scan.bit_depth;
+        r["window_voxels"] = {o.window.side_x(), o.window.side_y(), o.window.side_z()};
+        r["window_m"] = {o.window.side_x() * gray.voxel_size_m[0],
+                         o.window.side_y() * gray.voxel_size_m[1],
+                         o.window.side_z() * gray.voxel_size_m[2]};
+        r["boundary"] = boundary;
+        r["threshold_source"] = threshold ? "given" : "valley";
+        r["threshold_std"] = a.threshold_std;
+        r["peaks_found"] = a.peaks.found;
+        r["low_peak_std"] = a.low_peak_std;
+        r["high_peak_std"] = a.high_peak_std;
+        r["smoothing_passes"] = a.peaks.smoothing_passes;
+        r["core_threshold_std"] = a.core_threshold_std;
+        r["restore_radius_m"] = a.restore_radius_m;
+        r["std_histogram"] = {{"lo", a.std_histogram.lo},
+                              {"bin_width", a.std_histogram.bin_width},
+                              {"counts", a.std_histogram.counts},
+                              {"above", a.std_histogram.above}};
+        r["fractions"] = {
+            {"mortar", fractions[1]}, {"aggregate", fractions[2]}, {"pore", fractions[3]}};
+        r["specimen_voxels"] = counts[1] + counts[2] + counts[3];
+        r["aggregate_count"] = a.diameters_m.size();
+        r["min_aggregate_diameter_m"] = o.min_diameter_m;
+        r["removed_aggregate_count"] = a.removed_count;
+        r["removed_aggregate_voxels"] = a.removed_voxels;
+        const auto sizes = segment::size_distribution(a.diameters_m, size_bin_m);
+        r["size_distribution"] = {{"bin_width_m", sizes.bin_width_m},
+                                  {"count", sizes.count},
+                                  {"volume_fraction", sizes.volume_fraction}};
+        if (!a.diameters_m.empty())
+            r["equivalent_diameter_m"] = {{"min", percentile(a.diameters_m, 0)},
+                                          {"median", percentile(a.diameters_m, 0.5)},
+                                          {"max", percentile(a.diameters_m, 1)}};
+        run.info(fmt::format("wrote {}: mortar {:.2f} %, aggregates {:.2f} % ({} of them), pores "
+                             "{:.2f} %; threshold {:.0f} (peaks {:.0f} and {:.0f})",
+                             output, 100 * fractions[1], 100 * fractions[2], a.diameters_m.size(),
+                             100 * fractions[3], a.threshold_std, a.low_peak_std, a.high_peak_std));
+    });
+}
