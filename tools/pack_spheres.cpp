@@ -145,6 +145,7 @@ int main(int argc, char** argv) {
                               {"added", s.added},
                               {"removed", s.removed},
                               {"total", s.total},
+                              {"solid_fraction", s.solid_fraction},
                               {"seconds", s.seconds}});
         r["stages"] = stages;
         r["void_fill_iterations"] = result.fill_iterations;

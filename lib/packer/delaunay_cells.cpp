@@ -47,6 +47,11 @@ void DelaunayCells::visit_new_cells(
     }
 }
 
+void DelaunayCells::retag(const std::function<std::int64_t(std::int64_t)>& f) {
+    for (auto v = impl_->dt.finite_vertices_begin(); v != impl_->dt.finite_vertices_end(); ++v)
+        v->info() = f(v->info());
+}
+
 std::size_t DelaunayCells::vertex_count() const {
     return impl_->dt.number_of_vertices();
 }

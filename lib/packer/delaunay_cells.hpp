@@ -21,6 +21,8 @@ public:
     void insert(const std::vector<Vec3>& points, const std::vector<std::int64_t>& tags);
     /// Calls f with the tags of every finite cell not visited before, in a deterministic order.
     void visit_new_cells(const std::function<void(const std::array<std::int64_t, 4>&)>& f);
+    /// Replaces every vertex tag t by f(t).
+    void retag(const std::function<std::int64_t(std::int64_t)>& f);
     std::size_t vertex_count() const;
 
 private:

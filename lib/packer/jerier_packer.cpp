@@ -54,6 +54,11 @@ struct Neighbour {
     bool operator<(const Neighbour& o) const { return gap != o.gap ? gap < o.gap : id < o.id; }
 };
 
+struct Ball {
+    Vec3 c;
+    double r; // 0 for an empty slot
+};
+
 struct Seed {
     Vec3 point;
     std::int64_t slot;
@@ -133,7 +138,7 @@ private:
         if (!within_one(cell, seed_cell))
             return false;
         return !grid_.any_near(cell, [&](std::int64_t s) {
-            return s != exclude && dist(p, c_[s]) - r - r_[s] < -tol_;
+            return s != exclude && dist(p, s_[s].c) - r - s_[s].r < -tol_;
         });
     }
     /// Neighbours of a sphere (p, r) sorted by gap: spheres of the 27 cells around `cell` and
@@ -142,7 +147,7 @@ private:
                            std::vector<Neighbour>& out) const {
         out.clear();
         grid_.for_each_near(cell, [&](std::int64_t s) {
-            out.push_back({dist(p, c_[s]) - r - r_[s], s});
+            out.push_back({dist(p, s_[s].c) - r - s_[s].r, s});
         });
         for (int f = 0; f < 6; ++f) {
             const double d = face_distance(p, f);
@@ -151,7 +156,7 @@ private:
         }
     }
     Constraint constraint_of(std::int64_t id) const {
-        return id >= 0 ? Constraint::sphere(c_[id], r_[id])
+        return id >= 0 ? Constraint::sphere(s_[id].c, s_[id].r)
                        : face_constraint(static_cast<int>(-1 - id));
     }
 
@@ -192,10 +197,12 @@ private:
             gap = std::min(gap, face_distance(p, f) - seed.radius);
         if (gap < -box_eps_)
             return false;
-        grid_.for_each_near(grid_.coords(p), [&](std::int64_t s) {
-            gap = std::min(gap, dist(p, c_[s]) - seed.radius - r_[s]);
-        });
-        if (gap < -tol_)
+        // Most candidates overlap a sphere placed from a neighbouring cell of the same void:
+        // stop at the first overlap.
+        if (grid_.any_near(grid_.coords(p), [&](std::int64_t s) {
+                gap = std::min(gap, dist(p, s_[s].c) - seed.radius - s_[s].r);
+                return gap < -tol_;
+            }))
             return false;
         const double r = std::min(rmax_, seed.radius + gap);
         if (r < rmin_)
@@ -205,27 +212,43 @@ private:
     }
 
     void commit(std::int64_t slot, const Vec3& p, double r) {
-        c_[slot] = p;
-        r_[slot] = r;
+        s_[slot].c = p;
+        s_[slot].r = r;
         grid_.insert(slot, p);
     }
 
     std::int64_t new_slots(std::size_t n, Origin origin) {
-        const auto base = static_cast<std::int64_t>(c_.size());
-        c_.resize(c_.size() + n, Vec3{0, 0, 0});
-        r_.resize(r_.size() + n, 0.0);
+        const auto base = static_cast<std::int64_t>(s_.size());
+        s_.resize(s_.size() + n, Ball{{0, 0, 0}, 0});
         origin_.resize(origin_.size() + n, origin);
-        grid_.reserve_slots(c_.size());
+        grid_.reserve_slots(s_.size());
         return base;
     }
 
     void rebuild_grid() {
         grid_.clear();
-        grid_.reserve_slots(c_.size());
-        for (std::size_t s = 0; s < c_.size(); ++s)
-            if (r_[s] > 0)
-                grid_.insert(static_cast<std::int64_t>(s), c_[s]);
+        grid_.reserve_slots(s_.size());
+        for (std::size_t s = 0; s < s_.size(); ++s)
+            if (s_[s].r > 0)
+                grid_.insert(static_cast<std::int64_t>(s), s_[s].c);
     }
+
+    std::int64_t block_key(const CellCoord& c, const CellCoord& nblocks) const {
+        const std::int64_t b =
+            c[0] / block_cells +
+            nblocks[0] * (c[1] / block_cells + nblocks[1] * (c[2] / block_cells));
+        return b * block_cells * block_cells * block_cells + c[0] % block_cells +
+               block_cells * (c[1] % block_cells + block_cells * (c[2] % block_cells));
+    }
+    CellCoord block_counts() const {
+        CellCoord n;
+        for (int a = 0; a < 3; ++a)
+            n[a] = (grid_.dims()[a] + block_cells - 1) / block_cells;
+        return n;
+    }
+    /// Drops the empty slots and renumbers the spheres block by block and cell by cell, so that
+    /// neighbours lie close in memory; the triangulation's tags and `in_dt` follow.
+    void compact_in_cell_order(DelaunayCells* dt, std::vector<std::uint8_t>* in_dt);
 
     /// Runs `place` on every seed, block by block: the blocks of one colour in parallel, each
     /// in seed order. Returns the number of seeds placed.
@@ -244,7 +267,7 @@ private:
 
     std::size_t live() const {
         return static_cast<std::size_t>(
-            std::count_if(r_.begin(), r_.end(), [](double r) { return r > 0; }));
+            std::count_if(s_.begin(), s_.end(), [](const Ball& b) { return b.r > 0; }));
     }
 
     const mesh::TetMesh& mesh_;
@@ -254,18 +277,16 @@ private:
     int threads_ = 1;
     std::vector<std::array<int, 4>> combos_;
     mesh::MeshTopology topo_;
-    std::vector<Vec3> c_;
-    std::vector<double> r_;
+    // Centre and radius side by side: the neighbour loops read both of a sphere at once, and
+    // from random slots, so one cache line per sphere beats two arrays.
+    std::vector<Ball> s_;
     std::vector<Origin> origin_;
     NeighbourGrid grid_;
 };
 
 template <class Place>
 std::size_t Packer::run_in_blocks(const std::vector<Seed>& seeds, Place place) {
-    const CellCoord& dims = grid_.dims();
-    CellCoord nblocks;
-    for (int a = 0; a < 3; ++a)
-        nblocks[a] = (dims[a] + block_cells - 1) / block_cells;
+    const CellCoord nblocks = block_counts();
     const std::size_t block_count = static_cast<std::size_t>(nblocks[0] * nblocks[1] * nblocks[2]);
     // Counting sort of the seeds by block, keeping their order within a block.
     std::vector<std::size_t> block_of(seeds.size());
@@ -312,6 +333,46 @@ std::size_t Packer::run_in_blocks(const std::vector<Seed>& seeds, Place place) {
     return placed;
 }
 
+void Packer::compact_in_cell_order(DelaunayCells* dt, std::vector<std::uint8_t>* in_dt) {
+    const CellCoord nblocks = block_counts();
+    const auto keys = static_cast<std::size_t>(nblocks[0] * nblocks[1] * nblocks[2] * block_cells *
+                                               block_cells * block_cells);
+    std::vector<std::size_t> start(keys + 1, 0);
+    std::vector<std::int64_t> key(s_.size(), -1);
+    for (std::size_t s = 0; s < s_.size(); ++s)
+        if (s_[s].r > 0) {
+            key[s] = block_key(grid_.coords(s_[s].c), nblocks);
+            ++start[static_cast<std::size_t>(key[s]) + 1];
+        }
+    for (std::size_t k = 0; k < keys; ++k)
+        start[k + 1] += start[k];
+    std::vector<std::int64_t> renumber(s_.size(), -1);
+    std::vector<Ball> balls(start[keys]);
+    std::vector<Origin> origins(start[keys]);
+    std::vector<std::uint8_t> inserted(in_dt ? start[keys] : 0);
+    for (std::size_t s = 0; s < s_.size(); ++s)
+        if (key[s] >= 0) {
+            const std::size_t t = start[static_cast<std::size_t>(key[s])]++;
+            renumber[s] = static_cast<std::int64_t>(t);
+            balls[t] = s_[s];
+            origins[t] = origin_[s];
+            if (in_dt)
+                inserted[t] = s < in_dt->size() ? (*in_dt)[s] : 0;
+        }
+    s_ = std::move(balls);
+    origin_ = std::move(origins);
+    if (in_dt)
+        *in_dt = std::move(inserted);
+    if (dt)
+        dt->retag([&](std::int64_t tag) {
+            if (tag >= 0)
+                return renumber[static_cast<std::size_t>(tag)];
+            const std::int64_t code = -1 - tag;
+            return -1 - (renumber[static_cast<std::size_t>(code / 6)] * 6 + code % 6);
+        });
+    rebuild_grid();
+}
+
 void Packer::place_at_nodes_and_edges() {
     const auto& nodes = mesh_.nodes;
     const std::size_t nn = nodes.size(), ne = topo_.edges.size();
@@ -326,8 +387,8 @@ void Packer::place_at_nodes_and_edges() {
     const auto n_nodes = static_cast<std::int64_t>(nn);
 #pragma omp parallel for num_threads(threads_)
     for (std::int64_t i = 0; i < n_nodes; ++i) {
-        c_[i] = nodes[i];
-        r_[i] = std::clamp(0.25 * shortest[i], rmin_, rmax_);
+        s_[i].c = nodes[i];
+        s_[i].r = std::clamp(0.25 * shortest[i], rmin_, rmax_);
     }
     const auto n_edges = static_cast<std::int64_t>(ne);
 #pragma omp parallel for num_threads(threads_)
@@ -339,8 +400,8 @@ void Packer::place_at_nodes_and_edges() {
             r = rmin_;
         if (r > rmax_)
             r = rmean_ + (rmax_ - rmean_) * uniform01(o_.seed, static_cast<std::uint64_t>(i));
-        c_[n_nodes + i] = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])};
-        r_[n_nodes + i] = r;
+        s_[n_nodes + i].c = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])};
+        s_[n_nodes + i].r = r;
     }
 }
 
@@ -349,22 +410,22 @@ std::size_t Packer::respect_box_faces() {
     // sphere inside both it and the box that touches the face: radius (r + h) / 2, h the
     // distance of its centre to the face.
     std::size_t removed = 0;
-    const auto n = static_cast<std::int64_t>(c_.size());
+    const auto n = static_cast<std::int64_t>(s_.size());
 #pragma omp parallel for num_threads(threads_) reduction(+ : removed)
     for (std::int64_t s = 0; s < n; ++s) {
-        if (r_[s] <= 0)
+        if (s_[s].r <= 0)
             continue;
         for (int f = 0; f < 6; ++f) {
-            const double h = face_distance(c_[s], f);
-            if (h >= r_[s])
+            const double h = face_distance(s_[s].c, f);
+            if (h >= s_[s].r)
                 continue;
-            const double r = 0.5 * (r_[s] + h);
+            const double r = 0.5 * (s_[s].r + h);
             const int a = f / 2;
-            c_[s][a] = f % 2 == 0 ? box_.min[a] + r : box_.max[a] - r;
-            r_[s] = r;
+            s_[s].c[a] = f % 2 == 0 ? box_.min[a] + r : box_.max[a] - r;
+            s_[s].r = r;
         }
-        if (r_[s] < rmin_) {
-            r_[s] = 0;
+        if (s_[s].r < rmin_) {
+            s_[s].r = 0;
             ++removed;
         }
     }
@@ -373,29 +434,29 @@ std::size_t Packer::respect_box_faces() {
 
 std::size_t Packer::cancel_overlaps() {
     rebuild_grid();
-    const auto n = static_cast<std::int64_t>(c_.size());
-    std::vector<double> factor(c_.size(), 1.0);
+    const auto n = static_cast<std::int64_t>(s_.size());
+    std::vector<double> factor(s_.size(), 1.0);
 #pragma omp parallel for num_threads(threads_) schedule(static, 4096)
     for (std::int64_t s = 0; s < n; ++s) {
-        if (r_[s] <= 0)
+        if (s_[s].r <= 0)
             continue;
         double f = 1;
-        grid_.for_each_near(grid_.coords(c_[s]), [&](std::int64_t t) {
+        grid_.for_each_near(grid_.coords(s_[s].c), [&](std::int64_t t) {
             if (t == s)
                 return;
-            const double d = dist(c_[s], c_[t]);
-            if (d - r_[s] - r_[t] < -tol_)
-                f = std::min(f, d / (r_[s] + r_[t]));
+            const double d = dist(s_[s].c, s_[t].c);
+            if (d - s_[s].r - s_[t].r < -tol_)
+                f = std::min(f, d / (s_[s].r + s_[t].r));
         });
         factor[s] = f;
     }
     std::size_t removed = 0;
     for (std::int64_t s = 0; s < n; ++s) {
-        if (r_[s] <= 0)
+        if (s_[s].r <= 0)
             continue;
-        r_[s] *= factor[s];
-        if (r_[s] < rmin_) {
-            r_[s] = 0;
+        s_[s].r *= factor[s];
+        if (s_[s].r < rmin_) {
+            s_[s].r = 0;
             ++removed;
         }
     }
@@ -408,17 +469,17 @@ std::size_t Packer::fill_voids_once(DelaunayCells& dt, std::vector<std::uint8_t>
     // they are near: cells between a sphere and its mirror describe the void along the face.
     std::vector<Vec3> points;
     std::vector<std::int64_t> tags;
-    in_dt.resize(c_.size(), 0);
-    for (std::size_t s = 0; s < c_.size(); ++s) {
-        if (r_[s] <= 0 || in_dt[s])
+    in_dt.resize(s_.size(), 0);
+    for (std::size_t s = 0; s < s_.size(); ++s) {
+        if (s_[s].r <= 0 || in_dt[s])
             continue;
         in_dt[s] = 1;
-        points.push_back(c_[s]);
+        points.push_back(s_[s].c);
         tags.push_back(static_cast<std::int64_t>(s));
         for (int f = 0; f < 6; ++f) {
-            const double h = face_distance(c_[s], f);
-            if (h - r_[s] < 2 * rmax_) {
-                Vec3 m = c_[s];
+            const double h = face_distance(s_[s].c, f);
+            if (h - s_[s].r < 2 * rmax_) {
+                Vec3 m = s_[s].c;
                 const int a = f / 2;
                 m[a] += (f % 2 == 0 ? -2 : 2) * h;
                 points.push_back(m);
@@ -430,7 +491,6 @@ std::size_t Packer::fill_voids_once(DelaunayCells& dt, std::vector<std::uint8_t>
 
     struct Candidate {
         double void_volume;
-        std::array<std::int64_t, 4> key;
         Vec3 centre;
         double radius;
     };
@@ -439,9 +499,11 @@ std::size_t Packer::fill_voids_once(DelaunayCells& dt, std::vector<std::uint8_t>
     std::vector<std::array<std::int64_t, 4>> batch;
     constexpr std::size_t batch_size = 1 << 18;
     batch.reserve(batch_size);
+    std::vector<Candidate> found;
+    std::vector<std::uint8_t> ok;
     auto evaluate = [&]() {
-        std::vector<Candidate> found(batch.size());
-        std::vector<std::uint8_t> ok(batch.size(), 0);
+        found.resize(batch.size());
+        ok.assign(batch.size(), 0);
         const auto n = static_cast<std::int64_t>(batch.size());
 #pragma omp parallel for num_threads(threads_) schedule(static, 1024)
         for (std::int64_t i = 0; i < n; ++i) {
@@ -453,18 +515,18 @@ std::size_t Packer::fill_voids_once(DelaunayCells& dt, std::vector<std::uint8_t>
             int faces_seen = 0;
             for (int k = 0; k < 4; ++k) {
                 if (tag[k] >= 0) {
-                    p[k] = c_[tag[k]];
-                    r[k] = r_[tag[k]];
+                    p[k] = s_[tag[k]].c;
+                    r[k] = s_[tag[k]].r;
                     con[ncon++] = Constraint::sphere(p[k], r[k]);
                     ++nreal;
                 } else {
                     const std::int64_t code = -1 - tag[k];
                     const std::int64_t s = code / 6;
                     const int f = static_cast<int>(code % 6);
-                    p[k] = c_[s];
+                    p[k] = s_[s].c;
                     const int a = f / 2;
-                    p[k][a] += (f % 2 == 0 ? -2 : 2) * face_distance(c_[s], f);
-                    r[k] = r_[s];
+                    p[k][a] += (f % 2 == 0 ? -2 : 2) * face_distance(s_[s].c, f);
+                    r[k] = s_[s].r;
                     if (!(faces_seen & (1 << f))) {
                         faces_seen |= 1 << f;
                         con[ncon++] = face_constraint(f);
@@ -478,8 +540,6 @@ std::size_t Packer::fill_voids_once(DelaunayCells& dt, std::vector<std::uint8_t>
                 continue;
             Candidate c;
             c.void_volume = v;
-            c.key = tag;
-            std::sort(c.key.begin(), c.key.end());
             bool solved = false;
             if (ncon == 4) {
                 std::array<TangentSphere, 2> sol;
@@ -517,10 +577,10 @@ std::size_t Packer::fill_voids_once(DelaunayCells& dt, std::vector<std::uint8_t>
             evaluate();
     });
     evaluate();
-    // Largest voids first (SpherePadder), ties broken by the cell's spheres.
-    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-        return a.void_volume != b.void_volume ? a.void_volume > b.void_volume : a.key < b.key;
-    });
+    // Largest voids first (SpherePadder); ties keep the (deterministic) order of the cells.
+    std::stable_sort(
+        candidates.begin(), candidates.end(),
+        [](const Candidate& a, const Candidate& b) { return a.void_volume > b.void_volume; });
     const std::int64_t base = new_slots(candidates.size(), Origin::void_fill);
     std::vector<Seed> seeds(candidates.size());
     for (std::size_t i = 0; i < candidates.size(); ++i)
@@ -529,18 +589,7 @@ std::size_t Packer::fill_voids_once(DelaunayCells& dt, std::vector<std::uint8_t>
     candidates = {};
     const std::size_t added = run_in_blocks(
         seeds, [this](const Seed& s, std::vector<Neighbour>& nb) { return place_in_void(s, nb); });
-    // Drop the unused slots of this pass.
-    std::size_t keep = static_cast<std::size_t>(base);
-    for (std::size_t s = static_cast<std::size_t>(base); s < c_.size(); ++s)
-        if (r_[s] > 0) {
-            c_[keep] = c_[s];
-            r_[keep] = r_[s];
-            ++keep;
-        }
-    c_.resize(keep);
-    r_.resize(keep);
-    origin_.resize(keep);
-    rebuild_grid();
+    compact_in_cell_order(&dt, &in_dt);
     return added;
 }
 
@@ -550,9 +599,12 @@ PackResult Packer::run(const PackProgress& progress) {
     auto t0 = clock::now();
     auto stage = [&](const std::string& name, std::size_t added, std::size_t removed) {
         const auto t1 = clock::now();
-        result.stages.push_back(
-            {name, added, removed, live(), std::chrono::duration<double>(t1 - t0).count()});
-        t0 = t1;
+        double solid = 0;
+        for (const auto& b : s_)
+            solid += sphere_volume(b.r);
+        result.stages.push_back({name, added, removed, live(), solid / box_.volume(),
+                                 std::chrono::duration<double>(t1 - t0).count()});
+        t0 = clock::now();
         if (progress)
             progress(name, result.stages.back().total);
     };
@@ -576,9 +628,9 @@ PackResult Packer::run(const PackProgress& progress) {
         std::vector<Seed> seeds(topo_.faces.size());
         for (std::size_t f = 0; f < topo_.faces.size(); ++f) {
             const auto& v = topo_.faces[f];
-            const Vec3& a = c_[edge_slot(v[0], v[1])];
-            const Vec3& b = c_[edge_slot(v[1], v[2])];
-            const Vec3& c = c_[edge_slot(v[0], v[2])];
+            const Vec3& a = s_[edge_slot(v[0], v[1])].c;
+            const Vec3& b = s_[edge_slot(v[1], v[2])].c;
+            const Vec3& c = s_[edge_slot(v[0], v[2])].c;
             seeds[f] = {
                 {(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3},
                 base + static_cast<std::int64_t>(f),
@@ -619,29 +671,15 @@ PackResult Packer::run(const PackProgress& progress) {
         std::vector<Seed> seeds;
         const std::size_t first_face_slot = nodes.size() + topo_.edges.size();
         for (std::size_t s = 0; s < first_face_slot; ++s)
-            if (r_[s] <= 0)
-                seeds.push_back({c_[s], static_cast<std::int64_t>(s), 0});
+            if (s_[s].r <= 0)
+                seeds.push_back({s_[s].c, static_cast<std::int64_t>(s), 0});
         stage("repack_removed", place_seeded(seeds), 0);
-    }
-    // Compact: drop the unused seed slots.
-    {
-        std::size_t keep = 0;
-        for (std::size_t s = 0; s < c_.size(); ++s)
-            if (r_[s] > 0) {
-                c_[keep] = c_[s];
-                r_[keep] = r_[s];
-                origin_[keep] = origin_[s];
-                ++keep;
-            }
-        c_.resize(keep);
-        r_.resize(keep);
-        origin_.resize(keep);
-        rebuild_grid();
     }
     // Void filling until a pass adds nothing.
     {
         DelaunayCells dt;
         std::vector<std::uint8_t> in_dt;
+        compact_in_cell_order(nullptr, nullptr);
         for (int it = 1; it <= o_.fill_iterations_max; ++it) {
             const std::size_t added = fill_voids_once(dt, in_dt);
             result.fill_iterations = it;
@@ -651,16 +689,16 @@ PackResult Packer::run(const PackProgress& progress) {
         }
     }
     // Tangent solutions may touch a face up to rounding; make "inside" exact.
-    for (std::size_t s = 0; s < c_.size(); ++s)
+    for (std::size_t s = 0; s < s_.size(); ++s)
         for (int f = 0; f < 6; ++f)
-            r_[s] = std::min(r_[s], face_distance(c_[s], f));
+            s_[s].r = std::min(s_[s].r, face_distance(s_[s].c, f));
 
     auto& p = result.packing;
     p.box = box_;
-    p.position.reserve(c_.size());
-    p.radius.reserve(c_.size());
-    for (std::size_t s = 0; s < c_.size(); ++s)
-        p.add(c_[s], r_[s]);
+    p.position.reserve(s_.size());
+    p.radius.reserve(s_.size());
+    for (std::size_t s = 0; s < s_.size(); ++s)
+        p.add(s_[s].c, s_[s].r);
     result.origin = origin_;
     return result;
 }

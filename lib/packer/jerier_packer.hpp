@@ -48,9 +48,10 @@ struct PackerOptions {
 
 struct StageReport {
     std::string stage;
-    std::size_t added = 0;   // spheres added (or re-placed) by the stage
-    std::size_t removed = 0; // spheres removed by the stage
-    std::size_t total = 0;   // spheres after the stage
+    std::size_t added = 0;     // spheres added (or re-placed) by the stage
+    std::size_t removed = 0;   // spheres removed by the stage
+    std::size_t total = 0;     // spheres after the stage
+    double solid_fraction = 0; // after the stage
     double seconds = 0;
 };
 
