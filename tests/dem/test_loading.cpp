@@ -238,3 +238,37 @@ TEST(Scenes, UniaxialCompressionWithClampedPlatensPeaks) {
     EXPECT_GT(r.summary.peak_stress, 5e6);
     expect_energy_balance(r.history, 0.01);
 }
+
+TEST(LeaveOut, AnElasticRunNeverSearchesContactsNorIntegratesRotations) {
+    omp_set_num_threads(1);
+    auto m = mortar(false);
+    m.shear_normal_stiffness_ratio = 0;
+    const auto s = make_scene(LoadingType::uniaxial_compression, m, specimen(), 5e-4, 2000);
+    auto sim = prepare(s, specimen());
+    EXPECT_FALSE(sim.engine->particles().has_rotations());
+    sim.test->run(s.output, {});
+    EXPECT_FALSE(sim.engine->contact_detection_active());
+    EXPECT_EQ(sim.engine->model().list().size(), sim.links.pairs.size());
+}
+
+TEST(LeaveOut, ContactDetectionStartsWhenALinkBreaks) {
+    omp_set_num_threads(1);
+    auto s = make_scene(LoadingType::uniaxial_compression, mortar(true), specimen(), 0.004, 20000);
+    s.loading.stop_post_peak_fraction = 0.5;
+    s.loading.post_peak_min_strain = 2e-4;
+    auto sim = prepare(s, specimen());
+    EXPECT_TRUE(sim.engine->particles().has_rotations());
+    bool dormant_before_breakage = true;
+    std::int64_t contacts = 0;
+    loading::RunCallbacks cb;
+    cb.history = [&](const HistoryRecord& h) {
+        if (h.links_broken_tension + h.links_broken_shear == 0)
+            dormant_before_breakage =
+                dormant_before_breakage && !sim.engine->contact_detection_active();
+        contacts = std::max(contacts, h.contacts);
+    };
+    sim.test->run(s.output, cb);
+    EXPECT_TRUE(dormant_before_breakage);
+    EXPECT_TRUE(sim.engine->contact_detection_active());
+    EXPECT_GT(contacts, 0); // broken links closing again, and new pairs touching
+}

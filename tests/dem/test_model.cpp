@@ -333,3 +333,35 @@ TEST(Lattice, SimpleCubicModulusIsKnOverTwoR) {
         (b.stress_internal[2] - a.stress_internal[2]) / (b.strain[2] - a.strain[2]);
     EXPECT_NEAR(internal, kn / (2 * r), 0.01 * kn / (2 * r));
 }
+
+TEST(Engine, UnlinkedSpheresCollideAsALinearContact) {
+    // Two equal spheres, not linked, approach head-on, touch, and bounce off: with no damping
+    // the peak force is v_rel √(μ K_N) and the velocities reverse.
+    const double r = 1e-3, e = 1e9, v = 0.05;
+    auto p = two_spheres(r, r, 2.6 * r);
+    auto params = uniform(elastic_material(e, 0.0));
+    auto model = std::make_unique<model::ConcreteModel>(params, p, std::vector<engine::Pair>{});
+    p.velocity[0] = {v, 0, 0};
+    p.velocity[1] = {-v, 0, 0};
+    engine::EngineOptions o;
+    o.damping = 0;
+    o.verlet_skin = 0.3 * r;
+    o.time_step_safety = 0.05; // resolve the contact's half period (π √(μ/K)) in ~40 steps
+    engine::Engine eng(p, std::move(model), o);
+    const double kn = e * M_PI * r * r / (2 * r), mu = 0.5 * eng.particles().mass[0];
+    double peak = 0;
+    bool touched = false;
+    for (int i = 0; i < 200000; ++i) {
+        eng.step(false);
+        const auto& l = eng.model().list();
+        if (l.size() == 1)
+            peak = std::max(peak, l.force[0].norm());
+        touched = touched || peak > 0;
+        if (touched && eng.particles().velocity[0][0] < 0 && l.force[0].norm() == 0)
+            break;
+    }
+    ASSERT_TRUE(eng.contact_detection_active());
+    EXPECT_NEAR(peak, 2 * v * std::sqrt(mu * kn), 0.01 * 2 * v * std::sqrt(mu * kn));
+    EXPECT_NEAR(eng.particles().velocity[0][0], -v, 0.01 * v);
+    EXPECT_NEAR(eng.particles().velocity[1][0], v, 0.01 * v);
+}

@@ -337,13 +337,12 @@ StepMeasures Engine::step(bool measure) {
                 const double fd = f[a] - lambda * std::abs(f[a]) * sign(v_mid);
                 const double v_new = v[a] + fd * inv_m * dt;
                 dissipated += (f[a] - fd) * 0.5 * (v[a] + v_new) * dt;
-                ke_before += v[a] * v[a];
-                ke_after += v_new * v_new;
+                if (measure) {
+                    ke_before += 0.5 * v[a] * v[a] / inv_m;
+                    ke_after += 0.5 * v_new * v_new / inv_m;
+                }
                 v[a] = v_new;
             }
-            double mass_scale = 0.5 / inv_m;
-            ke_before *= mass_scale;
-            ke_after *= mass_scale;
             if (rotations) {
                 Vec3& w = p_.angular_velocity[i];
                 const Vec3 t = -p_.radius[i] * m;
@@ -353,8 +352,10 @@ StepMeasures Engine::step(bool measure) {
                     const double td = t[a] - lambda * std::abs(t[a]) * sign(w_mid);
                     const double w_new = w[a] + td * inv_i * dt;
                     dissipated += (t[a] - td) * 0.5 * (w[a] + w_new) * dt;
-                    ke_before += 0.5 * w[a] * w[a] / inv_i;
-                    ke_after += 0.5 * w_new * w_new / inv_i;
+                    if (measure) {
+                        ke_before += 0.5 * w[a] * w[a] / inv_i;
+                        ke_after += 0.5 * w_new * w_new / inv_i;
+                    }
                     w[a] = w_new;
                 }
             }

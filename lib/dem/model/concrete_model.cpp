@@ -177,29 +177,32 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
         }
 
         Vec3 force = fn * g.normal;
-        Vec3 fs = shear_force_[k];
         if constexpr (Shear) {
+            Vec3 fs = shear_force_[k];
+            const double fs_squared = fs.squaredNorm();
             // A separated contact with no shear force has nothing to update.
-            if (st == link || fn > 0 || fs.squaredNorm() > 0) {
+            if (st == link || fn > 0 || fs_squared > 0) {
                 const Vec3* wa = w ? w + a : nullptr;
                 const Vec3* wb = w ? w + b : nullptr;
+                const double inv_radius_sum = 1.0 / (radius[a] + radius[b]);
                 const auto kin =
-                    engine::shear_kinematics(g, radius[a], radius[b], v[a], v[b], wa, wb, dt);
-                if (fs.squaredNorm() > 0)
-                    fs = engine::rotate_shear_force(fs, kin.previous_normal, g.normal,
-                                                    kin.mid_normal, wa, wb, dt);
+                    engine::shear_kinematics(g, radius[a], inv_radius_sum, v[a], v[b], wa, wb, dt);
+                if (fs_squared > 0)
+                    fs = engine::rotate_shear_force(fs, kin, g.normal, wa, wb, dt);
                 const laws::ShearParameters sp = law.shear(kn, area_[k]);
                 const Vec3 rotated = fs;
                 fs -= sp.ks * kin.displacement;
-                const double trial = fs.norm();
+                const double trial_squared = fs.squaredNorm();
                 if (st == link) {
                     if constexpr (Breakable) {
-                        if (trial > laws::link_shear_strength(sp, fn)) {
+                        const double strength = laws::link_shear_strength(sp, fn);
+                        if (strength < 0 || trial_squared > strength * strength) {
                             // Shear rupture: the link becomes a contact at D_init.
                             const double before = laws::link_normal_stored_energy(cp, tp, ls, fn) +
-                                                  laws::shear_stored_energy(sp, trial * trial);
+                                                  laws::shear_stored_energy(sp, trial_squared);
                             fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
                             const double limit = laws::contact_shear_strength(sp, fn);
+                            const double trial = std::sqrt(trial_squared);
                             if (trial > limit)
                                 fs *= std::max(limit, 0.0) / trial;
                             rupture_release_[k] += before -
@@ -211,17 +214,20 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
                         }
                     }
                 } else if (tensile_rupture) {
-                    rupture_release_[k] += laws::shear_stored_energy(sp, trial * trial);
+                    rupture_release_[k] += laws::shear_stored_energy(sp, trial_squared);
                     fs.setZero();
                 } else {
-                    const auto rm = laws::shear_return_mapping(
-                        trial, rotated.dot(fs), laws::contact_shear_strength(sp, fn), sp.ks);
-                    fs *= rm.scale;
-                    friction_work_[k] += rm.dissipated;
+                    const double limit = laws::contact_shear_strength(sp, fn);
+                    if (trial_squared > limit * limit) {
+                        const auto rm = laws::shear_return_mapping(std::sqrt(trial_squared),
+                                                                   rotated.dot(fs), limit, sp.ks);
+                        fs *= rm.scale;
+                        friction_work_[k] += rm.dissipated;
+                    }
                 }
                 shear_force_[k] = fs;
                 force += fs;
-                list_.moment[k] = (g.distance / (radius[a] + radius[b])) * g.normal.cross(fs);
+                list_.moment[k] = inv_radius_sum * g.branch.cross(fs);
             }
         }
         state_[k] = st;
@@ -267,8 +273,14 @@ void ConcreteModel::tangent_stiffness(const engine::Particles& p, std::vector<do
     for (std::size_t k = 0; k < n; ++k) {
         const PairLaw& law = laws_[type_[k]];
         const auto cp = law.compression(kn_[k], d_ref_[k]);
-        const double fn = normal_force(p, k);
-        const bool carries = state_[k] == link || fn > 0;
+        // Links always carry; a contact carries while closer than its zero-force distance.
+        bool carries = state_[k] == link;
+        if (!carries) {
+            const auto a = static_cast<std::size_t>(list_.first[k]);
+            const auto b = static_cast<std::size_t>(list_.second[k]);
+            const double distance = (p.position[b] - p.position[a]).norm();
+            carries = distance < d_ref_[k] - laws::compression_plastic_closing(cp, {delta_max_[k]});
+        }
         // The unloading slope of a consolidated interaction is K_N3; otherwise K_N bounds every
         // branch it can follow next (K_N2 < K_N, softening unloads with K_N).
         const double consolidated = delta_max_[k] > cp.delta_cons ? cp.kn3 : cp.kn;

@@ -1,0 +1,109 @@
+// How the approximations of dem-run trade accuracy against cost, on a uniaxial compression test
+// that breaks links (500 spheres): the time-step safety factor, the strain rate (quasi-static
+// error) and the numerical damping. For each: CPU time, steps, peak stress and its deviation
+// from the most careful run, and the energy-balance error.
+#include "dem/simulation.hpp"
+#include "test_packings.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <omp.h>
+#include <time.h>
+
+using namespace tomodem;
+using namespace tomodem::dem;
+
+namespace {
+
+double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+Scene base() {
+    model::InteractionMaterial m;
+    m.micro_young_modulus = 18e9;
+    m.shear_normal_stiffness_ratio = 0.2;
+    m.compaction_onset_strain = 0.002;
+    m.consolidation_strain = 0.03;
+    m.compaction_stiffness_ratio = 0.2;
+    m.consolidation_stiffness_ratio = 4;
+    m.tensile_strength = 3.5e6;
+    m.softening = 2;
+    m.cohesion = 10e6;
+    m.link_friction_angle = 30 * M_PI / 180;
+    m.contact_friction_angle = 20 * M_PI / 180;
+    Scene s;
+    s.parameters.pair = {m, m, m};
+    s.parameters.density = {2250, 2250, 2250};
+    s.loading.type = loading::LoadingType::uniaxial_compression;
+    s.loading.axial_strain_rate = 2.0;
+    s.loading.stop_axial_strain = 0.006;
+    s.loading.stop_post_peak_fraction = 0.7;
+    s.loading.post_peak_min_strain = 5e-4;
+    s.output.history_interval = 100;
+    return s;
+}
+
+struct Result {
+    double cpu = 0, peak = 0, balance = 0;
+    std::int64_t steps = 0;
+};
+
+Result run(const Scene& s, const packing::Packing& pk) {
+    auto sim = prepare(s, pk);
+    const double t0 = cpu_seconds();
+    loading::HistoryRecord last;
+    loading::RunCallbacks cb;
+    cb.history = [&](const loading::HistoryRecord& h) { last = h; };
+    const auto sum = sim.test->run(s.output, cb);
+    Result r;
+    r.cpu = cpu_seconds() - t0;
+    r.steps = sum.steps;
+    r.peak = sum.peak_stress;
+    const double out = last.elastic + last.kinetic + last.damping + last.friction + last.fracture +
+                       last.compaction;
+    r.balance = (last.boundary_work - out) / last.boundary_work;
+    return r;
+}
+
+void table(const char* title, const char* parameter, const std::vector<double>& values,
+           const std::function<void(Scene&, double)>& set, const packing::Packing& pk) {
+    std::printf("== %s\n%12s %10s %10s %12s %14s %14s\n", title, parameter, "CPU s", "steps",
+                "peak MPa", "peak dev. %", "energy err. %");
+    std::vector<Result> rs;
+    for (double v : values) {
+        Scene s = base();
+        set(s, v);
+        rs.push_back(run(s, pk));
+    }
+    if (rs.empty())
+        return;
+    const double reference = rs[0].peak; // the first value is the most careful
+    for (std::size_t i = 0; i < values.size(); ++i)
+        std::printf("%12g %10.2f %10lld %12.3f %14.3f %14.3f\n", values[i], rs[i].cpu,
+                    static_cast<long long>(rs[i].steps), 1e-6 * rs[i].peak,
+                    100 * (rs[i].peak - reference) / reference, 100 * rs[i].balance);
+    std::printf("\n");
+}
+
+} // namespace
+
+int main() {
+    omp_set_num_threads(1);
+    const auto pk = test::jittered_fcc(5, 1e-3, 0.2, 0.25, 3);
+    std::printf("uniaxial compression, %zu spheres, illustrative mortar; deviations against the "
+                "first row\n\n",
+                pk.size());
+    table(
+        "time-step safety factor (dt = s √2 min √(m/K))", "s", {0.1, 0.2, 0.4, 0.6, 0.8, 1.0},
+        [](Scene& s, double v) { s.numerics.time_step_safety = v; }, pk);
+    table(
+        "axial strain rate (quasi-static error)", "rate 1/s", {0.25, 0.5, 1, 2, 4, 8, 16},
+        [](Scene& s, double v) { s.loading.axial_strain_rate = v; }, pk);
+    table(
+        "Cundall damping", "lambda_d", {0.1, 0.2, 0.3, 0.4, 0.6},
+        [](Scene& s, double v) { s.numerics.damping = v; }, pk);
+}
