@@ -62,8 +62,9 @@ int main(int argc, char** argv) {
                    "(default: the centroid of the specimen)")
         ->expected(3);
     app.add_option("--rule", rule,
-                   "centre: phase at the sphere centre (the paper); volume: "
-                   "majority of the voxels in the sphere")
+                   "centre: phase at the sphere centre (the paper; keeps the fractions); volume: "
+                   "majority of the voxels in the sphere (smooths: thin aggregates and small "
+                   "pores lose spheres)")
         ->check(CLI::IsMember({"centre", "volume"}))
         ->capture_default_str();
     app.add_option("--vtu", vtu,

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -37,13 +38,17 @@ struct ProcessRun {
 };
 
 /// Runs an executable with its stdout and stderr discarded; rusage gives CPU time and peak RSS.
-ProcessRun run_process(const std::vector<std::string>& args) {
+/// `passive` sets OMP_WAIT_POLICY=passive: idle threads sleep instead of spinning, which matters
+/// on a machine shared with other jobs.
+ProcessRun run_process(const std::vector<std::string>& args, bool passive) {
     std::fflush(stdout); // or the child would print our buffered lines again
     const auto t0 = std::chrono::steady_clock::now();
     const pid_t pid = fork();
     if (pid == 0) {
         std::freopen("/dev/null", "w", stdout);
         std::freopen("/dev/null", "w", stderr);
+        if (passive)
+            setenv("OMP_WAIT_POLICY", "passive", 1);
         std::vector<char*> argv;
         for (const auto& a : args)
             argv.push_back(const_cast<char*>(a.c_str()));
@@ -97,11 +102,14 @@ int main(int argc, char** argv) {
         "1. pack-spheres speed, 20 mm cube, radius ratio 4 (%d cores; wall times on a shared "
         "machine, CPU time beside)\n",
         cores);
-    std::printf("%10s %9s %7s %9s %9s %10s %9s %8s %11s\n", "target", "spheres", "threads",
-                "pack_s", "cpu_s", "spheres/s", "peak_MB", "speedup", "cost_slope");
+    double load[3] = {0, 0, 0};
+    getloadavg(load, 3);
+    std::printf("   load average of the machine at the start: %.2f\n", load[0]);
+    std::printf("%10s %9s %7s %8s %9s %9s %10s %9s %8s %11s\n", "target", "spheres", "threads",
+                "wait", "pack_s", "cpu_s", "spheres/s", "peak_MB", "speedup", "cost_slope");
     nlohmann::json report_100k;
-    std::vector<std::array<double, 3>> baseline(2,
-                                                {0, 0, 0}); // spheres, seconds per thread setting
+    // Spheres and seconds of the 10k run, per setting.
+    std::vector<std::array<double, 2>> baseline(3, {0, 0});
     for (double target : {1e4, 1e5, 1e6}) {
         if (target > max_spheres)
             continue;
@@ -110,12 +118,14 @@ int main(int argc, char** argv) {
         const auto mesh_path = dir / "mesh.h5";
         mesh::write_mesh(mesh_path, m, "{}");
         double single = 0;
-        for (int k = 0; k < 2; ++k) {
+        for (int k = 0; k < 3; ++k) {
             const int threads = k == 0 ? 1 : cores;
+            const bool passive = k == 2;
             const auto report = dir / "r.json";
             const auto run =
                 run_process({pack, "-q", "-m", mesh_path.string(), "-o", (dir / "p.h5").string(),
-                             "--threads", std::to_string(threads), "--report", report.string()});
+                             "--threads", std::to_string(threads), "--report", report.string()},
+                            passive);
             if (run.exit_code != 0) {
                 std::printf("pack-spheres failed (exit %d)\n", run.exit_code);
                 return 1;
@@ -131,9 +141,10 @@ int main(int argc, char** argv) {
                 slope = fmt::format("{:.3f}",
                                     std::log(s / baseline[k][1]) / std::log(n / baseline[k][0]));
             else
-                baseline[k] = {n, s, 0};
-            std::printf("%10.0f %9.0f %7d %9.2f %9.2f %10.0f %9.0f %8.2f %11s\n", target, n,
-                        threads, s, run.cpu_s, n / s, run.peak_mb, single / s, slope.c_str());
+                baseline[k] = {n, s};
+            std::printf("%10.0f %9.0f %7d %8s %9.2f %9.2f %10.0f %9.0f %8.2f %11s\n", target, n,
+                        threads, passive ? "passive" : "default", s, run.cpu_s, n / s, run.peak_mb,
+                        single / s, slope.c_str());
             if (target == 1e5 && k == 0)
                 report_100k = j;
         }

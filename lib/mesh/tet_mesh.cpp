@@ -1,6 +1,7 @@
 #include "mesh/tet_mesh.hpp"
 
 #include "core/error.hpp"
+#include "mesh/vec3.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,18 +11,10 @@ namespace tomodem::mesh {
 
 namespace {
 
-Point sub(const Point& a, const Point& b) {
-    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-double dot(const Point& a, const Point& b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Point cross(const Point& a, const Point& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double norm(const Point& a) {
-    return std::sqrt(dot(a, a));
-}
+using geometry::cross;
+using geometry::dot;
+using geometry::norm;
+using geometry::sub;
 
 constexpr double pi = 3.14159265358979323846;
 

@@ -1,23 +1,15 @@
 #include "packer/sphere_geometry.hpp"
 
+#include "mesh/vec3.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace tomodem::packer {
 
-namespace {
-
-Vec3 sub(const Vec3& a, const Vec3& b) {
-    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-double dot(const Vec3& a, const Vec3& b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Vec3 cross(const Vec3& a, const Vec3& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
-} // namespace
+using geometry::cross;
+using geometry::dot;
+using geometry::sub;
 
 int tangent_spheres(const std::array<Constraint, 4>& con, std::array<TangentSphere, 2>& out) {
     int ref = -1;

@@ -1,5 +1,6 @@
 #include "tag/laguerre.hpp"
 
+#include "mesh/vec3.hpp"
 #include "vtk/vtk_xml.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -13,15 +14,9 @@ namespace tomodem::tag {
 
 namespace {
 
-Vec3 sub(const Vec3& a, const Vec3& b) {
-    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-double dot(const Vec3& a, const Vec3& b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Vec3 cross(const Vec3& a, const Vec3& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
+using geometry::cross;
+using geometry::dot;
+using geometry::sub;
 
 double face_area(const Polyhedron& p, const std::vector<int>& f) {
     Vec3 s{0, 0, 0};

@@ -1,0 +1,2 @@
+tomodem_bench(bench_tag SOURCES bench_tag.cpp
+  DEPS tomodem::tag tomodem::packer tomodem::mesh tomodem::phantom fmt::fmt)
