@@ -4,3 +4,5 @@ tomodem_module(segment
   SOURCES local_std.cpp histogram.cpp components.cpp background.cpp pores.cpp distance.cpp aggregates.cpp phases.cpp scoring.cpp figures.cpp
   DEPS tomodem::volume tomodem::core OpenMP::OpenMP_CXX fmt::fmt)
 target_link_libraries(tomodem_segment PRIVATE ${OpenCV_LIBS})
+# sqrt of values that are non-negative by construction: no errno, so loops over it vectorize.
+target_compile_options(tomodem_segment PRIVATE -fno-math-errno)

@@ -33,6 +33,11 @@ struct BoxWindow {
 volume::Volume<float> local_std(const volume::Volume<std::uint16_t>& gray, const BoxWindow& window,
                                 const volume::Volume<std::uint8_t>* support = nullptr);
 
+/// The same into `out`, whose storage is reused when it already has the scan's size (allocating
+/// and first touching a new volume costs about as much as filtering it).
+void local_std(const volume::Volume<std::uint16_t>& gray, const BoxWindow& window,
+               const volume::Volume<std::uint8_t>* support, volume::Volume<float>& out);
+
 /// The same filter by the textbook loop over every window voxel, O(window volume) per voxel.
 /// A reference for tests and the baseline of the benchmarks; never used by the tools.
 volume::Volume<float> local_std_naive(const volume::Volume<std::uint16_t>& gray,
