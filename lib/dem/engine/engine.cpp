@@ -16,22 +16,20 @@ double sign(double v) {
 }
 
 /// Per-thread partial sums added in thread order, so a sum does not depend on which thread
-/// finishes first.
+/// finishes first. Each thread's sums sit on their own cache line.
 struct OrderedSums {
-    explicit OrderedSums(int count)
-        : values(static_cast<std::size_t>(omp_get_max_threads()) * 8 *
-                     static_cast<std::size_t>(count),
-                 0.0),
-          stride(8 * count) {}
-    double* of(int thread) { return values.data() + static_cast<std::size_t>(thread * stride); }
-    double total(int i) const {
+    explicit OrderedSums(std::size_t count)
+        : stride((count + 7) / 8 * 8),
+          values(stride * static_cast<std::size_t>(omp_get_max_threads()), 0.0) {}
+    double* of(int thread) { return values.data() + stride * static_cast<std::size_t>(thread); }
+    double total(std::size_t i) const {
         double s = 0;
-        for (std::size_t t = 0; t < values.size(); t += static_cast<std::size_t>(stride))
-            s += values[t + static_cast<std::size_t>(i)];
+        for (std::size_t t = 0; t < values.size(); t += stride)
+            s += values[t + i];
         return s;
     }
+    std::size_t stride;
     std::vector<double> values;
-    int stride; // padded to keep threads on separate cache lines
 };
 
 } // namespace
@@ -194,7 +192,7 @@ void Engine::update_time_step() {
         for (auto j = second_start_[i]; j < second_start_[i + 1]; ++j)
             add(static_cast<std::size_t>(second_items_[static_cast<std::size_t>(j)]));
         for (int w = 0; w < 6; ++w)
-            if (near_walls_.empty() ? false : (near_walls_[i] >> w) & 1u)
+            if ((near_walls_[i] >> w) & 1u)
                 kt[w / 2] += p_.wall_stiffness[i];
         double local = INFINITY;
         for (int a = 0; a < 3; ++a) {

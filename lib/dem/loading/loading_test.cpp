@@ -95,51 +95,67 @@ double LoadingTest::current_length(int a, const engine::StepMeasures* m) const {
     return length0_[sa] * (1 + e);
 }
 
-double LoadingTest::face_area(int axis) const {
+std::array<double, 3> LoadingTest::lengths(const engine::StepMeasures* m) const {
+    return {current_length(0, m), current_length(1, m), current_length(2, m)};
+}
+
+double LoadingTest::reference_length(int a) const {
+    return face_[static_cast<std::size_t>(a)] == Face::platen
+               ? platen_gauge0_
+               : length0_[static_cast<std::size_t>(a)];
+}
+
+double LoadingTest::normal_stress(int a, const std::array<double, 3>& length,
+                                  const engine::StepMeasures* m) const {
+    // Platens only load the loading axis, whose lateral faces are free, so every area is the
+    // product of the two other current lengths.
     double area = 1;
-    for (int a = 0; a < 3; ++a)
-        if (a != axis) {
-            // The clamped gauge is shorter than the specimen; areas use the specimen length.
-            const double l = current_length(a, nullptr);
-            area *= face_[static_cast<std::size_t>(a)] == Face::platen
-                        ? l / platen_gauge0_ * length0_[static_cast<std::size_t>(a)]
-                        : l;
-        }
+    for (int b = 0; b < 3; ++b)
+        if (b != a)
+            area *= length[static_cast<std::size_t>(b)];
+    switch (face_[static_cast<std::size_t>(a)]) {
+    case Face::wall: {
+        const auto lo = static_cast<std::size_t>(engine::wall_index(a, -1));
+        const auto hi = static_cast<std::size_t>(engine::wall_index(a, 1));
+        const double f = m ? m->wall_force[lo] + m->wall_force[hi]
+                           : engine_.walls()[lo].force + engine_.walls()[hi].force;
+        return -f / (2 * area);
+    }
+    case Face::platen: {
+        const auto& r = m ? m->platen_reaction : engine_.platen_reaction();
+        return (r[0] - r[1]) / (2 * area);
+    }
+    case Face::free:
+        break;
+    }
+    return 0.0;
+}
+
+double LoadingTest::face_area(int axis) const {
+    const auto l = lengths(nullptr);
+    double area = 1;
+    for (int b = 0; b < 3; ++b)
+        if (b != axis)
+            area *= l[static_cast<std::size_t>(b)];
     return area;
 }
 
 double LoadingTest::axial_strain_now() const {
-    const int a = spec_.axis;
-    const double l0 = face_[static_cast<std::size_t>(a)] == Face::platen
-                          ? platen_gauge0_
-                          : length0_[static_cast<std::size_t>(a)];
-    return current_length(a, nullptr) / l0 - 1;
+    return current_length(spec_.axis, nullptr) / reference_length(spec_.axis) - 1;
 }
 
 double LoadingTest::axial_stress_now() const {
-    const int a = spec_.axis;
-    const double area = face_area(a);
-    if (face_[static_cast<std::size_t>(a)] == Face::platen) {
-        const auto& r = engine_.platen_reaction();
-        return (r[0] - r[1]) / (2 * area);
-    }
-    const auto& w = engine_.walls();
-    return -(w[static_cast<std::size_t>(engine::wall_index(a, -1))].force +
-             w[static_cast<std::size_t>(engine::wall_index(a, 1))].force) /
-           (2 * area);
+    return normal_stress(spec_.axis, lengths(nullptr), nullptr);
 }
 
 double LoadingTest::lateral_stress_now() const {
+    const auto l = lengths(nullptr);
     double sum = 0, count = 0;
-    for (int a = 0; a < 3; ++a) {
-        if (a == spec_.axis || face_[static_cast<std::size_t>(a)] != Face::wall)
-            continue;
-        const auto& w = engine_.walls();
-        sum -= (w[static_cast<std::size_t>(engine::wall_index(a, -1))].force +
-                w[static_cast<std::size_t>(engine::wall_index(a, 1))].force) /
-               (2 * face_area(a));
-        count += 1;
-    }
+    for (int a = 0; a < 3; ++a)
+        if (a != spec_.axis && face_[static_cast<std::size_t>(a)] == Face::wall) {
+            sum += normal_stress(a, l, nullptr);
+            count += 1;
+        }
     return count > 0 ? sum / count : 0.0;
 }
 
@@ -187,38 +203,19 @@ HistoryRecord LoadingTest::record(const engine::StepMeasures& m) const {
     r.time = m.time;
     r.time_step = m.time_step;
     r.phase = phase_;
-    std::array<double, 3> length{};
-    double volume = 1;
+    const auto length = lengths(&m);
     for (int a = 0; a < 3; ++a) {
         const auto sa = static_cast<std::size_t>(a);
-        length[sa] = current_length(a, &m);
-        volume *= face_[sa] == Face::platen ? length[sa] : length[sa];
-        const double l0 = face_[sa] == Face::platen ? platen_gauge0_ : length0_[sa];
-        r.strain[sa] = face_[sa] == Face::free ? m.fitted_strain(a, a) : length[sa] / l0 - 1;
+        r.strain[sa] =
+            face_[sa] == Face::free ? m.fitted_strain(a, a) : length[sa] / reference_length(a) - 1;
+        r.stress_walls[sa] = normal_stress(a, length, &m);
     }
     r.strain[3] = m.fitted_strain(1, 2);
     r.strain[4] = m.fitted_strain(0, 2);
     r.strain[5] = m.fitted_strain(0, 1);
-    for (int a = 0; a < 3; ++a) {
-        const auto sa = static_cast<std::size_t>(a);
-        double area = 1;
-        for (int b = 0; b < 3; ++b)
-            if (b != a)
-                area *= face_[static_cast<std::size_t>(b)] == Face::platen
-                            ? length[static_cast<std::size_t>(b)] / platen_gauge0_ *
-                                  length0_[static_cast<std::size_t>(b)]
-                            : length[static_cast<std::size_t>(b)];
-        if (face_[sa] == Face::wall)
-            r.stress_walls[sa] =
-                -(m.wall_force[static_cast<std::size_t>(engine::wall_index(a, -1))] +
-                  m.wall_force[static_cast<std::size_t>(engine::wall_index(a, 1))]) /
-                (2 * area);
-        else if (face_[sa] == Face::platen)
-            r.stress_walls[sa] = (m.platen_reaction[0] - m.platen_reaction[1]) / (2 * area);
-    }
     // With clamped platens the external forces act at the layers' centres, so the internal
     // average is over the volume between them (the gauge length).
-    const Eigen::Matrix3d s = m.stress_moment / volume;
+    const Eigen::Matrix3d s = m.stress_moment / (length[0] * length[1] * length[2]);
     r.stress_internal = {s(0, 0), s(1, 1), s(2, 2), s(1, 2), s(0, 2), s(0, 1)};
     r.wall_position = m.wall_position;
     r.unbalanced_force_ratio = m.unbalanced_force_ratio;
@@ -359,9 +356,10 @@ RunSummary LoadingTest::run(const OutputSpec& output, const RunCallbacks& cb) {
             const std::int64_t broken =
                 have_last ? last.links_broken_tension + last.links_broken_shear : 0;
             cb.progress(phase_name(), fraction,
-                        fmt::format("step {}, axial strain {:.4f} %, stress {:.3f} MPa, {} broken "
-                                    "links",
-                                    engine_.steps(), 100 * axial_strain, -1e-6 * stress, broken));
+                        fmt::format("step {}, axial strain {:+.4f} %, {} {:+.3f} MPa (tension +), "
+                                    "{} broken links",
+                                    engine_.steps(), 100 * axial_strain,
+                                    triaxial ? "deviator" : "axial stress", 1e-6 * stress, broken));
         }
         if (stopping && output.snapshot_at_end)
             take_snapshot = true;

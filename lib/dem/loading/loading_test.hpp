@@ -98,7 +98,14 @@ public:
 private:
     enum class Face { free, wall, platen };
     void set_wall_velocities();
+    /// Current length along `a`, from `m` (a measured step) or the engine's current state.
     double current_length(int a, const engine::StepMeasures* m) const;
+    std::array<double, 3> lengths(const engine::StepMeasures* m) const;
+    /// L_a0: the initial length, or the initial distance between the clamped layers' centroids.
+    double reference_length(int a) const;
+    /// σ_aa from the walls or platens, tension positive (0 on a free face).
+    double normal_stress(int a, const std::array<double, 3>& length,
+                         const engine::StepMeasures* m) const;
     double axial_strain_now() const;
     double axial_stress_now() const;
     double lateral_stress_now() const;

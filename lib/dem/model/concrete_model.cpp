@@ -29,6 +29,9 @@ PairLaw make_law(const InteractionMaterial& m, laws::CohesionReading reading) {
     return l;
 }
 
+/// Fraction of δ_cons from which the time step counts an interaction as consolidated.
+constexpr double consolidation_margin = 0.9;
+
 double interaction_cross_section(double ra, double rb) {
     const double r = std::min(ra, rb);
     return M_PI * r * r;
@@ -164,8 +167,10 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
             fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
         }
         if constexpr (Compaction) {
-            stiffened =
-                stiffened || (old_delta_max <= cp.delta_cons && cs.delta_max > cp.delta_cons);
+            // The time step already counts K_N3 from 0.9 δ_cons on (tangent_stiffness); only a
+            // jump across that margin within one update interval calls for an early update.
+            stiffened = stiffened || (old_delta_max <= consolidation_margin * cp.delta_cons &&
+                                      cs.delta_max > cp.delta_cons);
             delta_max_[k] = cs.delta_max;
         }
         if constexpr (Breakable) {
@@ -282,8 +287,10 @@ void ConcreteModel::tangent_stiffness(const engine::Particles& p, std::vector<do
             carries = distance < d_ref_[k] - laws::compression_plastic_closing(cp, {delta_max_[k]});
         }
         // The unloading slope of a consolidated interaction is K_N3; otherwise K_N bounds every
-        // branch it can follow next (K_N2 < K_N, softening unloads with K_N).
-        const double consolidated = delta_max_[k] > cp.delta_cons ? cp.kn3 : cp.kn;
+        // branch it can follow next (K_N2 < K_N, softening unloads with K_N). Counting K_N3 a
+        // little before consolidation keeps the step safe until the next update.
+        const double consolidated =
+            delta_max_[k] > consolidation_margin * cp.delta_cons ? cp.kn3 : cp.kn;
         normal[k] = carries ? std::max(consolidated, cp.kn) : 0.0;
         shear[k] = carries ? law.shear_ratio * kn_[k] : 0.0;
     }
