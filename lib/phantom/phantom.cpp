@@ -183,20 +183,28 @@ private:
                            y1 = std::min<std::int64_t>(d.ny - 1, hi(e.centre.y()));
         const std::int64_t z0 = std::max<std::int64_t>(0, lo(e.centre.z())),
                            z1 = std::min<std::int64_t>(d.nz - 1, hi(e.centre.z()));
+        // A voxel that touches another inclusion of this phase, or lies inside and off the host.
+        auto rejects = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+            const Eigen::Vector3d p(x + 0.5, y + 0.5, z + 0.5);
+            if (!e.contains(p, 1.0))
+                return false;
+            const auto label = labels_(x, y, z);
+            return label == phase || (label != host && e.contains(p, 0.0));
+        };
+        // Most late attempts overlap earlier inclusions: the same test on every third voxel
+        // finds that far sooner than the full scan below, with the same outcome.
+        for (std::int64_t z = z0; z <= z1; z += 3)
+            for (std::int64_t y = y0; y <= y1; y += 3)
+                for (std::int64_t x = x0; x <= x1; x += 3)
+                    if (rejects(x, y, z))
+                        return false;
         cells_.clear();
         for (std::int64_t z = z0; z <= z1; ++z)
             for (std::int64_t y = y0; y <= y1; ++y)
                 for (std::int64_t x = x0; x <= x1; ++x) {
-                    const Eigen::Vector3d p(x + 0.5, y + 0.5, z + 0.5);
-                    if (!e.contains(p, 1.0))
-                        continue;
-                    const auto label = labels_(x, y, z);
-                    const bool inside = e.contains(p, 0.0);
-                    if (label == phase)
-                        return false; // touches another inclusion of this phase
-                    if (inside && label != host)
+                    if (rejects(x, y, z))
                         return false;
-                    if (inside)
+                    if (e.contains(Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5), 0.0))
                         cells_.push_back(labels_.index(x, y, z));
                 }
         if (cells_.empty())
