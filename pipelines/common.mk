@@ -18,6 +18,20 @@ BIN ?= $(ROOT)/build/bin
 
 .PHONY: FORCE help
 
+empty :=
+space := $(empty) $(empty)
+comma := ,
+
+# A test's name gives its loading: uc, ut, hydro, tx<N> (triaxial at N MPa).
+test_type = $(strip $(if $(filter uc,$(1)),uniaxial_compression,\
+              $(if $(filter ut,$(1)),uniaxial_tension,\
+              $(if $(filter hydro,$(1)),hydrostatic,\
+              $(if $(filter tx%,$(1)),triaxial,\
+              $(error test '$(1)': its name must be uc, ut, hydro or tx<MPa>))))))
+# uc, ut and hydro first, then the triaxial tests by increasing confinement.
+order_tests = $(filter uc,$(1)) $(filter ut,$(1)) $(filter hydro,$(1)) $(if $(filter tx%,$(1)),\
+  $(addprefix tx,$(shell printf '%s\n' $(patsubst tx%,%,$(filter tx%,$(1))) | sort -g)))
+
 # Recipe of a stage's parameter file: $(call write_params,WORDS) keeps the target equal to
 # WORDS, one per line, and touches it only when they change, so the stages that depend on it
 # rerun exactly when one of their parameters changed (here or on the command line).

@@ -9,9 +9,9 @@
 #   05-specimen    tag-phases           06-tests/<t>   dem-run, one folder per test
 #   07-curves/<t>  extract-curves       08-figures     one figure per test type, limit states
 # Tests: uc (uniaxial compression), ut (uniaxial tension), hydro (hydrostatic) and tx<N>
-# (triaxial at N MPa) for N in CONFINEMENTS. With -j, independent tests run in parallel.
-# Each stage writes the parameters it runs with to <folder>/params (rewritten only when they
-# change) and depends on it: a changed parameter reruns exactly the stages downstream of it.
+# (triaxial at N MPa) for N in CONFINEMENTS. With -j, independent stages and tests run in
+# parallel. Each stage writes the parameters it runs with to <folder>/params (rewritten only
+# when they change) and depends on it: a changed parameter reruns exactly the stages downstream.
 # A stage whose tool is not built yet is skipped with everything after it (`make status`).
 
 ## Inputs and locations (override on the command line):
@@ -20,30 +20,92 @@ include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 SCAN ?= $(ROOT)/sample_data/scan
 ##   OUT=<dir>          where every stage writes its folder        [out/concrete]
 OUT  ?= out/concrete
+##   LABELS=<vdb>       phase labels to tag the spheres with, instead of segmenting SCAN
+##                      (e.g. sample_data/truth.vdb, the phantom's ground truth)
+LABELS ?=
 ##   CONFINEMENTS="..." triaxial confining pressures, MPa          [50 100 200 400 650]
 CONFINEMENTS ?= 50 100 200 400 650
 ##   TESTS="..."        the tests to run                           [uc ut hydro tx<each>]
 TESTS ?= uc ut hydro $(addprefix tx,$(CONFINEMENTS))
 
-.PHONY: all status
+## Specimen (03-mesh, 04-packing, 05-specimen):
+##   CUBE_EDGE=<m>      edge of the specimen cube, inside the scanned cylinder [0.018]
+CUBE_EDGE ?= 0.018
+##   SPHERES=<n>        spheres wanted in the packing (the paper: 9449)       [9449]
+SPHERES ?= 9449
+##   RADIUS_RATIO=<r>   rmax / rmin of the packing                             [4]
+RADIUS_RATIO ?= 4
+##   PACKING_SEED=<n>   seed of the packing                                    [1]
+PACKING_SEED ?= 1
+##   TAG_RULE=centre|volume  phase of a sphere: at its centre (the paper) or by majority [centre]
+TAG_RULE ?= centre
+##   CUBE_CENTRE="x y z" where the cube sits in the scan, m      [the specimen's centroid]
+CUBE_CENTRE ?=
+
+.PHONY: all status specimen
 .DEFAULT_GOAL := all
 
-# The stage chain, in order; a stage runs only when its tool and those of every earlier stage
-# exist, so the pipeline runs (partly) while the suite is being built.
-CHAIN_TOOLS := segment-pores segment-aggregates mesh-cube pack-spheres tag-phases dem-run \
-               extract-curves
-have_tool = $(wildcard $(BIN)/$(1))
-available_prefix = $(if $(1),$(if $(call have_tool,$(firstword $(1))),$(firstword $(1)) \
-                   $(call available_prefix,$(wordlist 2,999,$(1)))))
-AVAILABLE := $(strip $(call available_prefix,$(CHAIN_TOOLS)))
-MISSING   := $(filter-out $(AVAILABLE),$(CHAIN_TOOLS))
-stage_available = $(filter $(1),$(AVAILABLE))
+MESH_DIR     := $(OUT)/03-mesh
+PACKING_DIR  := $(OUT)/04-packing
+SPECIMEN_DIR := $(OUT)/05-specimen
+SPECIMEN     := $(SPECIMEN_DIR)/specimen.h5
 
-RESULTS_DIR := $(OUT)/06-tests
+# Which stages can run: each needs its tool and the stages before it.
+have = $(wildcard $(BIN)/$(1))
+SEGMENTATION_OK := $(if $(LABELS),yes,$(and $(call have,segment-pores),$(call have,segment-aggregates)))
+PACKING_OK      := $(and $(call have,mesh-cube),$(call have,pack-spheres))
+SPECIMEN_OK     := $(and $(SEGMENTATION_OK),$(PACKING_OK),$(call have,tag-phases))
+TESTS_OK        := $(and $(SPECIMEN_OK),$(call have,dem-run))
+CURVES_OK       := $(and $(TESTS_OK),$(call have,extract-curves))
+CHAIN_TOOLS := $(if $(LABELS),,segment-pores segment-aggregates) mesh-cube pack-spheres \
+               tag-phases dem-run extract-curves
+MISSING := $(foreach t,$(CHAIN_TOOLS),$(if $(call have,$(t)),,$(t)))
+
+# --- 01-02: segmentation (wired when segment-pores and segment-aggregates land) --------------
+ifeq ($(LABELS),)
+LABELS_FILE := $(OUT)/02-aggregates/phases.vdb
+else
+LABELS_FILE := $(LABELS)
+endif
+
+# --- 03: the tetrahedral mesh of the cube ------------------------------------------------------
+MESH_ARGS = --cube $(CUBE_EDGE) --spheres $(SPHERES) --radius-ratio $(RADIUS_RATIO)
+$(MESH_DIR)/params: FORCE
+	$(call write_params,$(MESH_ARGS))
+$(MESH_DIR)/mesh.h5: $(MESH_DIR)/params $(BIN)/mesh-cube
+	$(BIN)/mesh-cube -o $@ $(MESH_ARGS) --vtu $(@D)/mesh.vtu --report $(@D)/report.json -q
+
+# --- 04: the sphere packing (Jerier et al. 2009) ------------------------------------------------
+PACKING_ARGS = --spheres $(SPHERES) --radius-ratio $(RADIUS_RATIO) --seed $(PACKING_SEED)
+$(PACKING_DIR)/params: FORCE
+	$(call write_params,$(PACKING_ARGS))
+$(PACKING_DIR)/packing.h5: $(MESH_DIR)/mesh.h5 $(PACKING_DIR)/params $(BIN)/pack-spheres
+	$(BIN)/pack-spheres -m $< -o $@ $(PACKING_ARGS) --vtp $(@D)/packing.vtp \
+	  --report $(@D)/report.json -q
+
+# --- 05: phases of the spheres from the segmented scan ------------------------------------------
+TAG_ARGS = --rule $(TAG_RULE) $(if $(CUBE_CENTRE),--centre $(CUBE_CENTRE))
+$(SPECIMEN_DIR)/params: FORCE
+	$(call write_params,$(TAG_ARGS))
+$(SPECIMEN): $(PACKING_DIR)/packing.h5 $(LABELS_FILE) $(SPECIMEN_DIR)/params $(BIN)/tag-phases
+	$(BIN)/tag-phases -p $< -l $(LABELS_FILE) -o $@ $(TAG_ARGS) --vtu $(@D)/cells.vtu \
+	  --report $(@D)/report.json -q
+##   specimen    the numerical concrete specimen (05-specimen/specimen.h5)
+specimen: $(SPECIMEN)
+
+# --- 06: loading tests; 07-08: curves and figures -----------------------------------------------
+MATERIALS_MODEL     ?= $(PIPELINES)/materials/model.toml
+MATERIALS_MORTAR    ?= $(PIPELINES)/materials/mortar.toml
+MATERIALS_AGGREGATE ?= $(PIPELINES)/materials/rock.toml
+MATERIALS_INTERFACE ?= $(PIPELINES)/materials/interface.toml
+include $(PIPELINES)/tests.mk
+RESULTS_DIR := $(TESTS_DIR)
 include $(PIPELINES)/curves.mk
 
-# Final outputs of the stages that can run.
-PIPELINE_OUTPUTS := $(if $(call stage_available,extract-curves),$(CURVES_OUTPUTS) $(FIGURES_OUTPUTS))
+# The outputs of the furthest stages that can run.
+PIPELINE_OUTPUTS := $(if $(CURVES_OK),$(CURVES_OUTPUTS) $(FIGURES_OUTPUTS),\
+  $(if $(TESTS_OK),$(TESTS_OUTPUTS),$(if $(SPECIMEN_OK),$(SPECIMEN),\
+  $(if $(PACKING_OK),$(PACKING_DIR)/packing.h5))))
 
 ## Targets:
 ##   all         every stage whose tool is built (default)
@@ -51,5 +113,5 @@ all: $(PIPELINE_OUTPUTS)
 
 ##   status      which stages can run with the tools in BIN
 status:
-	@echo "stages whose tool is built: $(or $(AVAILABLE),none)"
-	@echo "stages not available yet:   $(or $(MISSING),none)"
+	@echo "tools not built yet: $(or $(MISSING),none)"
+	@echo "runs up to: $(if $(CURVES_OK),figures,$(if $(TESTS_OK),tests,$(if $(SPECIMEN_OK),specimen,$(if $(PACKING_OK),packing,nothing))))"

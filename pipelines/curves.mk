@@ -22,9 +22,6 @@ OUT ?= out/curves
 ##   RESULTS_DIR=<dir>        where <test>/result.h5 are         [$(OUT)/06-tests]
 RESULTS_DIR ?= $(OUT)/06-tests
 ##   TESTS="uc tx50 ..."      tests to draw                       [every <test>/result.h5 there]
-# uc, ut and hydro first, then the triaxial tests by increasing confinement.
-order_tests = $(filter uc,$(1)) $(filter ut,$(1)) $(filter hydro,$(1)) $(if $(filter tx%,$(1)),\
-  $(addprefix tx,$(shell printf '%s\n' $(patsubst tx%,%,$(filter tx%,$(1))) | sort -g)))
 TESTS ?= $(call order_tests,\
   $(patsubst $(RESULTS_DIR)/%/result.h5,%,$(wildcard $(RESULTS_DIR)/*/result.h5)))
 CURVES_DIR  ?= $(OUT)/07-curves
@@ -46,11 +43,6 @@ EXPERIMENTAL_triaxial ?=
 
 EXTRACT_CURVES := $(BIN)/extract-curves
 
-test_type = $(strip $(if $(filter uc,$(1)),uniaxial_compression,\
-              $(if $(filter ut,$(1)),uniaxial_tension,\
-              $(if $(filter hydro,$(1)),hydrostatic,\
-              $(if $(filter tx%,$(1)),triaxial,\
-              $(error test '$(1)': its name must be uc, ut, hydro or tx<MPa>))))))
 curves_args_of = $(if $(filter hydrostatic,$(call test_type,$(1))),\
   --hydrostatic-fit-range $(CURVES_HYDRO_FIT_RANGE),--fit-range $(CURVES_FIT_RANGE)) \
   --stress $(CURVES_STRESS) --smoothing $(CURVES_SMOOTHING)

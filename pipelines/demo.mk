@@ -3,16 +3,42 @@
 # minutes on two cores, then prints where the figures are. Called from the repository root as
 #   make -f pipelines/demo.mk BIN=<abs build>/bin
 # Every concrete.mk parameter can still be overridden on the command line.
+#
+# Demo size: 1000 spheres in a 16 mm cube, fast loading (strain rates of 10-50 /s, a 0.3 ms
+# hydrostatic ramp to 650 MPa) and short triaxial tests. Such rates are only a few wave transits
+# to the uniaxial peak, so the demo's strengths are not converged values: `make report` shows
+# how the error falls with slower loading, more spheres and a smaller time step.
 
-OUT  ?= out/demo
-include $(dir $(lastword $(MAKEFILE_LIST)))concrete.mk
+OUT          ?= out/demo
+SPHERES      ?= 1000
+CUBE_EDGE    ?= 0.016
+STRAIN_RATE  ?= 50
+STRAIN_RATE_uc ?= 10
+STRAIN_RATE_ut ?= 10
+PRESSURE_RATE ?= 2e12
+STOP_STRAIN_uc ?= 0.004
+STOP_STRAIN_ut ?= 0.001
+$(foreach n,50 100 200 400 650,$(eval STOP_STRAIN_tx$(n) ?= $(shell awk 'BEGIN { print 0.005 + $(n) / 4e4 }')))
+HISTORY_INTERVAL ?= 20
+
+DEMO_MK := $(lastword $(MAKEFILE_LIST))
+include $(dir $(DEMO_MK))common.mk
+# Until segment-pores and segment-aggregates are built, the phantom's ground truth stands in
+# for their phase labels.
+ifeq ($(LABELS)$(wildcard $(BIN)/segment-pores)$(wildcard $(BIN)/segment-aggregates),)
+LABELS := $(ROOT)/sample_data/truth.vdb
+DEMO_NOTE := phase labels from the phantom's ground truth: segment-pores/segment-aggregates not built
+endif
+include $(dir $(DEMO_MK))concrete.mk
 
 .DEFAULT_GOAL := demo
 .PHONY: demo
 ##   demo        the pipeline on sample_data/ at demo size; prints where the results are
 demo: all
 	@echo "demo: scan $(SCAN)"
-	@echo "demo: stages run: $(or $(AVAILABLE),none yet)"
+	@$(if $(DEMO_NOTE),echo "demo: $(DEMO_NOTE)",true)
 	@$(if $(MISSING),echo "demo: stages whose tool is not built yet: $(MISSING)",true)
 	@$(if $(wildcard $(FIGURES_DIR)/*.png),echo "demo: figures in $(abspath $(FIGURES_DIR))/:" \
 	  $(notdir $(wildcard $(FIGURES_DIR)/*.png)),echo "demo: no figures yet (they need dem-run)")
+	@$(if $(wildcard $(FIGURES_DIR)/limit-states.csv),echo "demo: limit states against \
+	  confinement: $(abspath $(FIGURES_DIR))/limit-states.csv",true)

@@ -150,3 +150,158 @@ TEST(Pipelines, HelpListsTargetsAndParameters) {
         }
     }
 }
+
+namespace {
+
+/// A BIN directory for concrete.mk: the real specimen tools and extract-curves behind wrappers
+/// that log each call, and fake-dem-run for dem-run.
+struct ConcreteBin {
+    fs::path dir, log;
+    bool complete = true;
+
+    explicit ConcreteBin(const fs::path& scratch)
+        : dir(scratch / "bin"), log(scratch / "calls.log") {
+        fs::create_directories(dir);
+        for (const char* tool : {"mesh-cube", "pack-spheres", "tag-phases", "extract-curves"}) {
+            const fs::path real = fs::path(TOMODEM_BIN_DIR) / tool;
+            complete = complete && fs::exists(real);
+            std::ofstream(dir / tool)
+                << "#!/usr/bin/env bash\necho \"" << tool << " $*\" >> \"$PIPELINE_LOG\"\nexec "
+                << real.string() << " \"$@\"\n";
+            fs::permissions(dir / tool, fs::perms::owner_all, fs::perm_options::add);
+        }
+        fs::copy_file(test::source_dir() / "tests" / "pipelines" / "fake-dem-run", dir / "dem-run");
+    }
+
+    /// make -f concrete.mk with this BIN, a small specimen from the phantom's true labels.
+    std::string make(const fs::path& out, const std::string& args) const {
+        return "PIPELINE_LOG=" + log.string() + " SYNTHETIC_RESULT=" + synthetic +
+               " make --no-print-directory -f " +
+               (test::source_dir() / "pipelines" / "concrete.mk").string() +
+               " BIN=" + dir.string() + " OUT=" + out.string() +
+               " LABELS=" + (test::source_dir() / "sample_data" / "truth.vdb").string() +
+               " SPHERES=300 CUBE_EDGE=0.012 " + args;
+    }
+
+    /// Calls logged since the last take(), then the log is cleared.
+    std::string take() const {
+        const std::string calls = slurp(log);
+        fs::remove(log);
+        return calls;
+    }
+};
+
+std::size_t calls_of(const std::string& log, const std::string& tool) {
+    return count(log, "\n" + tool + " ") + (log.rfind(tool + " ", 0) == 0 ? 1 : 0);
+}
+
+} // namespace
+
+TEST(ConcretePipeline, RunsEveryStageOnceInDependencyOrderThenHasNothingLeftToDo) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    if (!bin.complete)
+        GTEST_SKIP() << "the specimen tools are not in this build";
+    const auto out = dir / "out";
+    const auto r = sh(bin.make(out, "-j2"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const std::string log = bin.take();
+    EXPECT_EQ(calls_of(log, "mesh-cube"), 1u) << log;
+    EXPECT_EQ(calls_of(log, "pack-spheres"), 1u);
+    EXPECT_EQ(calls_of(log, "tag-phases"), 1u);
+    EXPECT_EQ(calls_of(log, "dem-run"), 8u); // uc ut hydro tx50 tx100 tx200 tx400 tx650
+    // 8 tests + 4 figures (one per test type) + the summary.
+    EXPECT_EQ(calls_of(log, "extract-curves"), 13u);
+    EXPECT_LT(log.find("mesh-cube"), log.find("pack-spheres"));
+    EXPECT_LT(log.find("pack-spheres"), log.find("tag-phases"));
+    EXPECT_LT(log.find("tag-phases"), log.find("dem-run"));
+    for (const char* f : {"03-mesh/mesh.h5", "04-packing/packing.h5", "05-specimen/specimen.h5",
+                          "06-tests/tx650/scene.toml", "06-tests/tx650/result.h5",
+                          "07-curves/ut/curves.csv", "08-figures/triaxial.png",
+                          "08-figures/uniaxial_tension.svg", "08-figures/limit-states.csv"})
+        EXPECT_TRUE(fs::exists(out / f)) << f;
+    // Every stage records its parameters.
+    EXPECT_NE(slurp(out / "04-packing" / "params").find("--spheres\n300\n"), std::string::npos);
+    const std::string scene = slurp(out / "06-tests" / "tx650" / "scene.toml");
+    EXPECT_NE(scene.find("type = \"triaxial\"\n"), std::string::npos) << scene;
+    EXPECT_NE(scene.find("confining_pressure = 650e6\n"), std::string::npos) << scene;
+    EXPECT_NE(scene.find("[materials.aggregate]\n"), std::string::npos) << scene;
+
+    ASSERT_EQ(sh(bin.make(out, "-j2")).exit_code, 0);
+    EXPECT_EQ(bin.take(), "");
+}
+
+TEST(ConcretePipeline, AChangedParameterRerunsExactlyTheStagesDownstreamOfIt) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    if (!bin.complete)
+        GTEST_SKIP() << "the specimen tools are not in this build";
+    const auto out = dir / "out";
+    ASSERT_EQ(sh(bin.make(out, "-j2 CONFINEMENTS='50 200'")).exit_code, 0);
+    bin.take();
+
+    // One test's strain rate: that test, its curves, its figure and the summary.
+    auto r = sh(bin.make(out, "CONFINEMENTS='50 200' STRAIN_RATE_tx200=0.1"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    std::string log = bin.take();
+    EXPECT_EQ(calls_of(log, "dem-run"), 1u) << log;
+    EXPECT_NE(log.find("06-tests/tx200/scene.toml"), std::string::npos) << log;
+    EXPECT_EQ(calls_of(log, "extract-curves"), 3u) << log;
+    EXPECT_EQ(calls_of(log, "tag-phases"), 0u) << log;
+
+    // The packing seed: packing, tags, every test and curve; not the mesh.
+    r = sh(bin.make(out, "CONFINEMENTS='50 200' STRAIN_RATE_tx200=0.1 PACKING_SEED=2"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    log = bin.take();
+    EXPECT_EQ(calls_of(log, "mesh-cube"), 0u) << log;
+    EXPECT_EQ(calls_of(log, "pack-spheres"), 1u) << log;
+    EXPECT_EQ(calls_of(log, "tag-phases"), 1u) << log;
+    EXPECT_EQ(calls_of(log, "dem-run"), 5u) << log;
+
+    // A material fragment: every test, not the specimen.
+    fs::copy_file(test::source_dir() / "pipelines" / "materials" / "mortar.toml",
+                  dir / "mortar.toml");
+    std::ofstream(dir / "mortar.toml", std::ios::app) << "# edited\n";
+    r = sh(bin.make(out, "CONFINEMENTS='50 200' STRAIN_RATE_tx200=0.1 PACKING_SEED=2 "
+                         "MATERIALS_MORTAR=" +
+                             (dir / "mortar.toml").string()));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    log = bin.take();
+    EXPECT_EQ(calls_of(log, "pack-spheres"), 0u) << log;
+    EXPECT_EQ(calls_of(log, "dem-run"), 5u) << log;
+}
+
+TEST(ConcretePipeline, AFailedTestLeavesNoResultAndTheOthersGoOn) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    if (!bin.complete)
+        GTEST_SKIP() << "the specimen tools are not in this build";
+    const auto out = dir / "out";
+    const auto r =
+        sh("FAKE_FAIL=tx200 " + bin.make(out, "-k CONFINEMENTS='50 200' TESTS='uc tx50 tx200'"));
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.out.find("simulated failure"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(out / "06-tests" / "tx200" / "result.h5")); // .DELETE_ON_ERROR
+    EXPECT_TRUE(fs::exists(out / "07-curves" / "tx50" / "curves.csv"));
+    EXPECT_TRUE(fs::exists(out / "08-figures" / "uniaxial_compression.png"));
+    EXPECT_FALSE(fs::exists(out / "08-figures" / "triaxial.png"));
+}
+
+TEST(ConcretePipeline, DryRunShowsTheWiringWithoutRunningAnything) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    if (!bin.complete)
+        GTEST_SKIP() << "the specimen tools are not in this build";
+    const auto out = dir / "out";
+    const auto r = sh(bin.make(out, "-n"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_EQ(bin.take(), "");
+    EXPECT_FALSE(fs::exists(out / "03-mesh" / "mesh.h5"));
+    EXPECT_EQ(count(r.out, "/dem-run " + (out / "06-tests").string()), 8u) << r.out;
+    EXPECT_LT(r.out.find("/mesh-cube "), r.out.find("/pack-spheres "));
+    EXPECT_LT(r.out.find("/tag-phases "), r.out.find("/dem-run "));
+    EXPECT_NE(r.out.find("--plot " + (out / "08-figures" / "triaxial").string()),
+              std::string::npos);
+    const auto status = sh(bin.make(out, "status"));
+    EXPECT_NE(status.out.find("runs up to: figures"), std::string::npos) << status.out;
+}

@@ -1,0 +1,93 @@
+# pipelines/tests.mk: the loading tests of one specimen with dem-run, one folder per test.
+#
+# Included by concrete.mk, mortar.mk and rock.mk after they set SPECIMEN (the packing to load),
+# the material fragments (MATERIALS_*) and TESTS. Test names give the loading:
+#   uc  uniaxial compression   ut  uniaxial tension   hydro  hydrostatic   tx<N>  triaxial, N MPa
+# Each test's scene, $(TESTS_DIR)/<test>/scene.toml, is written from the material fragments and
+# the parameters below; it is rewritten only when its text changes, and it is the parameter file
+# of the test: editing a fragment or a parameter reruns exactly the tests it changes.
+
+ifndef TESTS_MK_INCLUDED
+TESTS_MK_INCLUDED := 1
+include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
+
+DEM_RUN   := $(BIN)/dem-run
+TESTS_DIR ?= $(OUT)/06-tests
+
+## Loading tests (tests.mk; parameters of every test unless suffixed _<test>):
+##   STRAIN_RATE=<1/s>          axial strain rate                            [0.2]
+STRAIN_RATE ?= 0.2
+##   PRESSURE_RATE=<Pa/s>       rate of the hydrostatic ramp                 [20e9]
+PRESSURE_RATE ?= 20e9
+##   HYDRO_PRESSURE=<Pa>        target of the hydrostatic test               [650e6]
+HYDRO_PRESSURE ?= 650e6
+##   STOP_STRAIN_<test>         axial strain that ends a test  [uc 0.006, ut 0.0015, tx<N> 0.01+N/1e4]
+STOP_STRAIN_uc ?= 0.006
+STOP_STRAIN_ut ?= 0.0015
+##   POST_PEAK_FRACTION         end a test once the stress falls below this fraction of its peak
+##                              (none: run to the strain)                   [0.5]
+POST_PEAK_FRACTION ?= 0.5
+##   UC_PLATENS=walls|clamped   uniaxial compression between frictionless walls or clamped layers
+UC_PLATENS ?= walls
+##   TIME_STEP_SAFETY, DAMPING  numerics                                     [0.4, 0.3]
+TIME_STEP_SAFETY ?= 0.4
+DAMPING ?= 0.3
+##   HISTORY_INTERVAL=<steps>   history sampling                             [100]
+HISTORY_INTERVAL ?= 100
+##   SNAPSHOT_STRAINS="a b"     ParaView snapshots at these axial strains    [none]
+SNAPSHOT_STRAINS ?=
+##   DEM_THREADS=<n>            threads per dem-run (0: all; with -jN use 1)  [0]
+DEM_THREADS ?= 0
+
+# A parameter of test t: VAR_t if set, else VAR.
+param = $(if $(filter-out undefined,$(origin $(1)_$(2))),$($(1)_$(2)),$($(1)))
+loading_of = $(call test_type,$(1))
+is_axial = $(filter-out hydrostatic,$(call loading_of,$(1)))
+is_pressure = $(filter hydrostatic triaxial,$(call loading_of,$(1)))
+confinement_pa = $(if $(filter hydro,$(1)),$(call param,HYDRO_PRESSURE,$(1)),$(patsubst tx%,%,$(1))e6)
+stop_strain = $(if $(filter tx%,$(1)),$(if $(filter-out undefined,$(origin STOP_STRAIN_$(1))),\
+  $(STOP_STRAIN_$(1)),$(shell awk 'BEGIN { print 0.01 + $(patsubst tx%,%,$(1)) / 1e4 }')),\
+  $(STOP_STRAIN_$(1)))
+# The scene lines after the material fragments, one shell word each.
+scene_lines = \
+  '[numerics]' 'damping = $(call param,DAMPING,$(1))' \
+  'time_step_safety = $(call param,TIME_STEP_SAFETY,$(1))' \
+  '[loading]' 'type = "$(call loading_of,$(1))"' \
+  $(if $(filter uc,$(1)),'platens = "$(call param,UC_PLATENS,$(1))"') \
+  $(if $(call is_axial,$(1)),'axial_strain_rate = $(call param,STRAIN_RATE,$(1))') \
+  $(if $(call is_pressure,$(1)),'confining_pressure = $(call confinement_pa,$(1))' \
+    'pressure_rate = $(call param,PRESSURE_RATE,$(1))') \
+  '[stop]' \
+  $(if $(call is_axial,$(1)),'axial_strain = $(call stop_strain,$(1))' \
+    $(if $(filter-out none,$(call param,POST_PEAK_FRACTION,$(1))),\
+      'post_peak_stress_fraction = $(call param,POST_PEAK_FRACTION,$(1))')) \
+  '[output]' 'history_interval = $(call param,HISTORY_INTERVAL,$(1))' \
+  $(if $(call param,SNAPSHOT_STRAINS,$(1)),\
+    'snapshot_strains = [$(subst $(space),$(comma)$(space),$(strip $(call param,SNAPSHOT_STRAINS,$(1))))]')
+
+MATERIAL_FRAGMENTS = $(MATERIALS_MODEL) $(MATERIALS_MORTAR) $(MATERIALS_AGGREGATE) \
+                     $(MATERIALS_INTERFACE)
+
+$(TESTS_DIR)/%/scene.toml: FORCE $(MATERIAL_FRAGMENTS)
+	@mkdir -p $(@D)
+	@{ echo '# dem-run scene of test $*, written by pipelines/tests.mk from the fragments in'; \
+	   echo '# pipelines/materials/ and the pipeline parameters: change those, not this file.'; \
+	   echo '[model]'; cat $(MATERIALS_MODEL); \
+	   echo '[materials.mortar]'; cat $(MATERIALS_MORTAR); \
+	   $(if $(MATERIALS_AGGREGATE),echo '[materials.aggregate]'; cat $(MATERIALS_AGGREGATE);) \
+	   $(if $(MATERIALS_INTERFACE),echo '[interface]'; cat $(MATERIALS_INTERFACE);) \
+	   printf '%s\n' $(call scene_lines,$*); } > $@.new
+	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
+
+$(TESTS_DIR)/%/result.h5 $(TESTS_DIR)/%/report.json: $(TESTS_DIR)/%/scene.toml $(SPECIMEN) \
+    $(DEM_RUN)
+	$(DEM_RUN) $< -o $(@D)/result.h5 --packing $(SPECIMEN) --threads $(DEM_THREADS) \
+	  --report $(@D)/report.json $(DEM_RUN_FLAGS)
+DEM_RUN_FLAGS ?= -q
+
+TESTS_OUTPUTS = $(foreach t,$(TESTS),$(TESTS_DIR)/$(t)/result.h5)
+.PHONY: tests
+##   tests       every dem-run test (06-tests/<test>/result.h5)
+tests: $(TESTS_OUTPUTS)
+
+endif
