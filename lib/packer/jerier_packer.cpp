@@ -44,9 +44,13 @@ const char* origin_name(Origin o) {
 
 namespace {
 
-// Blocks of 4^3 cells: a placement reads cells within 2 of its seed's cell and writes within 1,
-// so two blocks one block apart never see each other's writes (3 cells would do).
-constexpr std::int64_t block_cells = 4;
+// Placement is scheduled on "units", pairs of grid cells (at least 2 rmax wide), grouped in blocks
+// of 4^3 units. A placement reads within 3 rmax of its seed and within 2 rmax of the sphere it
+// places, which must lie in a unit next to the seed's: reads stay within 2 units of the seed's
+// unit and writes within 1, so two blocks one block apart never see each other's writes.
+constexpr std::int64_t cells_per_unit = 2;
+constexpr std::int64_t block_units = 4;
+constexpr std::int64_t block_cells = block_units * cells_per_unit;
 
 struct Neighbour {
     double gap;
@@ -101,7 +105,7 @@ public:
         rmean_ = 0.5 * (rmin_ + rmax_);
         tol_ = o.max_overlap_rate * rmin_;
         box_eps_ = 1e-9 * rmin_;
-        grid_ = NeighbourGrid(box_, 2 * rmax_);
+        grid_ = NeighbourGrid(box_, rmax_);
         threads_ = o.threads > 0 ? o.threads : omp_get_max_threads();
         // SpherePadder orders each quadruple by position in the sorted list; the first
         // combinations_max of them are tried, so they all contain the two nearest neighbours.
@@ -124,29 +128,31 @@ private:
         n[a] = f % 2 == 0 ? 1.0 : -1.0;
         return Constraint::plane(n, f % 2 == 0 ? box_.min[a] : -box_.max[a]);
     }
+    CellCoord unit_of(const Vec3& p) const {
+        const CellCoord c = grid_.coords(p);
+        return {c[0] / cells_per_unit, c[1] / cells_per_unit, c[2] / cells_per_unit};
+    }
     static bool within_one(const CellCoord& a, const CellCoord& b) {
         return std::abs(a[0] - b[0]) <= 1 && std::abs(a[1] - b[1]) <= 1 &&
                std::abs(a[2] - b[2]) <= 1;
     }
     /// A sphere (p, r) fits if it stays in the box, overlaps no sphere by more than the
-    /// tolerance, and its cell neighbours the seed's (the condition blocks rely on).
-    bool fits(const Vec3& p, double r, const CellCoord& seed_cell, std::int64_t exclude) const {
+    /// tolerance, and its unit neighbours the seed's (the condition blocks rely on).
+    bool fits(const Vec3& p, double r, const CellCoord& seed_unit, std::int64_t exclude) const {
         for (int f = 0; f < 6; ++f)
             if (face_distance(p, f) < r - box_eps_)
                 return false;
-        const CellCoord cell = grid_.coords(p);
-        if (!within_one(cell, seed_cell))
+        if (!within_one(unit_of(p), seed_unit))
             return false;
-        return !grid_.any_near(cell, [&](std::int64_t s) {
+        return !grid_.any_within(p, r + rmax_, [&](std::int64_t s) {
             return s != exclude && dist(p, s_[s].c) - r - s_[s].r < -tol_;
         });
     }
-    /// Neighbours of a sphere (p, r) sorted by gap: spheres of the 27 cells around `cell` and
-    /// the box faces closer than a cell.
-    void sorted_neighbours(const Vec3& p, double r, const CellCoord& cell,
-                           std::vector<Neighbour>& out) const {
+    /// Neighbours of a sphere (p, r) by gap: the spheres within 3 rmax and the box faces
+    /// within 4 rmax.
+    void sorted_neighbours(const Vec3& p, double r, std::vector<Neighbour>& out) const {
         out.clear();
-        grid_.for_each_near(cell, [&](std::int64_t s) {
+        grid_.for_each_within(p, 3 * rmax_, [&](std::int64_t s) {
             out.push_back({dist(p, s_[s].c) - r - s_[s].r, s});
         });
         for (int f = 0; f < 6; ++f) {
@@ -163,8 +169,8 @@ private:
     /// SpherePadder's place_sphere_4contacts: a sphere seeded at p, tangent to four of its
     /// nearest neighbours.
     bool place_4contacts(const Seed& seed, std::vector<Neighbour>& nb) {
-        const CellCoord cell = grid_.coords(seed.point);
-        sorted_neighbours(seed.point, rmin_, cell, nb);
+        const CellCoord unit = unit_of(seed.point);
+        sorted_neighbours(seed.point, rmin_, nb);
         const std::size_t keep =
             std::min<std::size_t>(nb.size(), static_cast<std::size_t>(o_.neighbours));
         std::partial_sort(nb.begin(), nb.begin() + static_cast<std::ptrdiff_t>(keep), nb.end());
@@ -179,7 +185,7 @@ private:
             for (int i = 0; i < n; ++i) {
                 const auto& s = sol[i];
                 if (s.radius < rmin_ || s.radius > rmax_ ||
-                    !fits(s.centre, s.radius, cell, seed.slot))
+                    !fits(s.centre, s.radius, unit, seed.slot))
                     continue;
                 commit(seed.slot, s.centre, s.radius);
                 return true;
@@ -198,12 +204,15 @@ private:
         if (gap < -box_eps_)
             return false;
         // Most candidates overlap a sphere placed from a neighbouring cell of the same void:
-        // stop at the first overlap.
-        if (grid_.any_near(grid_.coords(p), [&](std::int64_t s) {
-                gap = std::min(gap, dist(p, s_[s].c) - seed.radius - s_[s].r);
-                return gap < -tol_;
+        // look for an overlap first, stopping at the first one, then for the nearest sphere
+        // within reach of growth up to rmax.
+        if (grid_.any_within(p, seed.radius + rmax_, [&](std::int64_t s) {
+                return dist(p, s_[s].c) - seed.radius - s_[s].r < -tol_;
             }))
             return false;
+        grid_.for_each_within(p, 2 * rmax_, [&](std::int64_t s) {
+            gap = std::min(gap, dist(p, s_[s].c) - seed.radius - s_[s].r);
+        });
         const double r = std::min(rmax_, seed.radius + gap);
         if (r < rmin_)
             return false;
@@ -233,11 +242,13 @@ private:
                 grid_.insert(static_cast<std::int64_t>(s), s_[s].c);
     }
 
-    std::int64_t block_key(const CellCoord& c, const CellCoord& nblocks) const {
-        const std::int64_t b =
-            c[0] / block_cells +
-            nblocks[0] * (c[1] / block_cells + nblocks[1] * (c[2] / block_cells));
-        return b * block_cells * block_cells * block_cells + c[0] % block_cells +
+    static std::int64_t block_of(const CellCoord& cell, const CellCoord& nblocks) {
+        return cell[0] / block_cells +
+               nblocks[0] * (cell[1] / block_cells + nblocks[1] * (cell[2] / block_cells));
+    }
+    /// Block first, then the cell within the block.
+    static std::int64_t block_key(const CellCoord& c, const CellCoord& nblocks) {
+        return block_of(c, nblocks) * block_cells * block_cells * block_cells + c[0] % block_cells +
                block_cells * (c[1] % block_cells + block_cells * (c[2] % block_cells));
     }
     CellCoord block_counts() const {
@@ -289,14 +300,11 @@ std::size_t Packer::run_in_blocks(const std::vector<Seed>& seeds, Place place) {
     const CellCoord nblocks = block_counts();
     const std::size_t block_count = static_cast<std::size_t>(nblocks[0] * nblocks[1] * nblocks[2]);
     // Counting sort of the seeds by block, keeping their order within a block.
-    std::vector<std::size_t> block_of(seeds.size());
+    std::vector<std::size_t> block(seeds.size());
     std::vector<std::size_t> start(block_count + 1, 0);
     for (std::size_t i = 0; i < seeds.size(); ++i) {
-        const CellCoord c = grid_.coords(seeds[i].point);
-        block_of[i] = static_cast<std::size_t>(
-            c[0] / block_cells +
-            nblocks[0] * (c[1] / block_cells + nblocks[1] * (c[2] / block_cells)));
-        ++start[block_of[i] + 1];
+        block[i] = static_cast<std::size_t>(block_of(grid_.coords(seeds[i].point), nblocks));
+        ++start[block[i] + 1];
     }
     for (std::size_t b = 0; b < block_count; ++b)
         start[b + 1] += start[b];
@@ -304,7 +312,7 @@ std::size_t Packer::run_in_blocks(const std::vector<Seed>& seeds, Place place) {
     {
         std::vector<std::size_t> fill(start.begin(), start.end() - 1);
         for (std::size_t i = 0; i < seeds.size(); ++i)
-            order[fill[block_of[i]]++] = i;
+            order[fill[block[i]]++] = i;
     }
     std::size_t placed = 0;
     for (int colour = 0; colour < 8; ++colour) {
@@ -441,7 +449,7 @@ std::size_t Packer::cancel_overlaps() {
         if (s_[s].r <= 0)
             continue;
         double f = 1;
-        grid_.for_each_near(grid_.coords(s_[s].c), [&](std::int64_t t) {
+        grid_.for_each_within(s_[s].c, s_[s].r + rmax_, [&](std::int64_t t) {
             if (t == s)
                 return;
             const double d = dist(s_[s].c, s_[t].c);

@@ -1,8 +1,8 @@
 #pragma once
 // A uniform cell grid over the box for neighbour queries while spheres are being placed: one
 // singly linked list per cell (head per cell, next per sphere slot), so inserting a sphere
-// allocates nothing. With a cell edge of twice the largest radius, any sphere that can touch a
-// sphere centred in cell c has its centre in c or one of its 26 neighbours.
+// allocates nothing. A query visits the cells that meet a cube around a point: a sphere of
+// radius r can only touch spheres whose centres lie within r + rmax.
 #include "packer/sphere_geometry.hpp"
 #include "packing/packing.hpp"
 
@@ -54,17 +54,14 @@ public:
     }
     void clear() { std::fill(head_.begin(), head_.end(), -1); }
 
-    /// True if pred(slot) holds for some sphere in the 27 cells around c (stops at the first).
-    template <class Pred> bool any_near(const CellCoord& c, Pred&& pred) const {
-        const std::int64_t x0 = std::max<std::int64_t>(0, c[0] - 1),
-                           x1 = std::min(dims_[0] - 1, c[0] + 1);
-        const std::int64_t y0 = std::max<std::int64_t>(0, c[1] - 1),
-                           y1 = std::min(dims_[1] - 1, c[1] + 1);
-        const std::int64_t z0 = std::max<std::int64_t>(0, c[2] - 1),
-                           z1 = std::min(dims_[2] - 1, c[2] + 1);
-        for (std::int64_t z = z0; z <= z1; ++z)
-            for (std::int64_t y = y0; y <= y1; ++y)
-                for (std::int64_t x = x0; x <= x1; ++x)
+    /// True if pred(slot) holds for some sphere whose centre lies in a cell meeting the cube
+    /// of half-width `range` around p (stops at the first).
+    template <class Pred> bool any_within(const Vec3& p, double range, Pred&& pred) const {
+        const CellCoord lo = coords({p[0] - range, p[1] - range, p[2] - range});
+        const CellCoord hi = coords({p[0] + range, p[1] + range, p[2] + range});
+        for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+            for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+                for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
                     for (std::int64_t s = head_[static_cast<std::size_t>(cell({x, y, z}))]; s >= 0;
                          s = next_[static_cast<std::size_t>(s)])
                         if (pred(s))
@@ -72,9 +69,9 @@ public:
         return false;
     }
 
-    /// Calls f(slot) for every sphere in the 27 cells around c.
-    template <class F> void for_each_near(const CellCoord& c, F&& f) const {
-        any_near(c, [&](std::int64_t s) {
+    /// Calls f(slot) for every sphere any_within would visit.
+    template <class F> void for_each_within(const Vec3& p, double range, F&& f) const {
+        any_within(p, range, [&](std::int64_t s) {
             f(s);
             return false;
         });
