@@ -3,6 +3,7 @@
 // error) and the numerical damping. For each: CPU time, steps, peak stress and its deviation
 // from the most careful run, and the energy-balance error.
 #include "dem/simulation.hpp"
+#include "test_materials.hpp"
 #include "test_packings.hpp"
 
 #include <cmath>
@@ -23,27 +24,12 @@ double cpu_seconds() {
 }
 
 Scene base() {
-    model::InteractionMaterial m;
-    m.micro_young_modulus = 18e9;
-    m.shear_normal_stiffness_ratio = 0.2;
-    m.compaction_onset_strain = 0.002;
-    m.consolidation_strain = 0.03;
-    m.compaction_stiffness_ratio = 0.2;
-    m.consolidation_stiffness_ratio = 4;
-    m.tensile_strength = 3.5e6;
-    m.softening = 2;
-    m.cohesion = 10e6;
-    m.link_friction_angle = 30 * M_PI / 180;
-    m.contact_friction_angle = 20 * M_PI / 180;
-    Scene s;
-    s.parameters.pair = {m, m, m};
-    s.parameters.density = {2250, 2250, 2250};
+    Scene s = test::uniform_scene(test::illustrative_mortar());
     s.loading.type = loading::LoadingType::uniaxial_compression;
     s.loading.axial_strain_rate = 2.0;
     s.loading.stop_axial_strain = 0.006;
     s.loading.stop_post_peak_fraction = 0.7;
     s.loading.post_peak_min_strain = 5e-4;
-    s.output.history_interval = 100;
     return s;
 }
 

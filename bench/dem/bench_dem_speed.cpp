@@ -4,6 +4,7 @@
 // memory per sphere; and the cost per step from 10k to 200k spheres.
 //   bench_dem_speed [--steps N] [--max-spheres N]
 #include "dem/simulation.hpp"
+#include "test_materials.hpp"
 #include "test_packings.hpp"
 
 #include <chrono>
@@ -23,22 +24,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-model::InteractionMaterial full_material() {
-    model::InteractionMaterial m;
-    m.micro_young_modulus = 18e9;
-    m.shear_normal_stiffness_ratio = 0.2;
-    m.compaction_onset_strain = 0.002;
-    m.consolidation_strain = 0.03;
-    m.compaction_stiffness_ratio = 0.2;
-    m.consolidation_stiffness_ratio = 4;
-    m.tensile_strength = 3.5e6;
-    m.softening = 2;
-    m.cohesion = 10e6;
-    m.link_friction_angle = 30 * M_PI / 180;
-    m.contact_friction_angle = 20 * M_PI / 180;
-    return m;
-}
-
 /// Unbreakable, no compaction; `shear` keeps the shear springs (and so the rotations).
 model::InteractionMaterial elastic_material(bool shear) {
     model::InteractionMaterial m;
@@ -48,13 +33,10 @@ model::InteractionMaterial elastic_material(bool shear) {
 }
 
 Scene scene_for(const model::InteractionMaterial& m) {
-    Scene s;
-    s.parameters.pair = {m, m, m};
-    s.parameters.density = {2250, 2250, 2250};
+    Scene s = test::uniform_scene(m);
     s.loading.type = loading::LoadingType::uniaxial_compression;
     s.loading.axial_strain_rate = 20; // fast: the benchmark measures cost, not a test
     s.loading.stop_axial_strain = 0.4;
-    s.output.history_interval = 100;
     return s;
 }
 
@@ -123,7 +105,7 @@ int main(int argc, char** argv) {
             max_spheres = static_cast<std::size_t>(std::atoll(argv[i + 1]));
     }
     const auto pk = packing_of(10000);
-    const auto full = scene_for(full_material());
+    const auto full = scene_for(test::illustrative_mortar());
     {
         auto sim = prepare(full, pk);
         std::printf("packing: %zu spheres, %zu cohesive links (%.2f per sphere, factor %.4f)\n\n",

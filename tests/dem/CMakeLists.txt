@@ -1,7 +1,7 @@
-# Packings built by the tests themselves (also used by bench/dem).
-add_library(tomodem_dem_test_packings STATIC support/test_packings.cpp)
+# Packings and materials the tests build for themselves (also used by bench/dem).
+add_library(tomodem_dem_test_packings STATIC support/test_packings.cpp support/test_materials.cpp)
 target_include_directories(tomodem_dem_test_packings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(tomodem_dem_test_packings PUBLIC tomodem::packing)
+target_link_libraries(tomodem_dem_test_packings PUBLIC tomodem::packing tomodem::dem)
 
 tomodem_test(test_dem_laws SOURCES test_laws.cpp DEPS tomodem::dem LABELS dem)
 tomodem_test(test_dem_model SOURCES test_model.cpp DEPS tomodem::dem tomodem_dem_test_packings

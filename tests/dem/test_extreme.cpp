@@ -3,6 +3,7 @@
 // above the critical one. Each run must stay finite, keep every sphere in the box (the engine
 // throws otherwise) and balance its energy within 1 %.
 #include "dem/simulation.hpp"
+#include "test_materials.hpp"
 #include "test_packings.hpp"
 
 #include <cmath>
@@ -17,27 +18,10 @@ using loading::LoadingType;
 namespace {
 
 model::InteractionMaterial compacting(double kn3_ratio) {
-    model::InteractionMaterial m;
-    m.micro_young_modulus = 18e9;
-    m.shear_normal_stiffness_ratio = 0.2;
-    m.compaction_onset_strain = 0.002;
+    auto m = test::illustrative_mortar();
     m.consolidation_strain = 0.02;
-    m.compaction_stiffness_ratio = 0.2;
     m.consolidation_stiffness_ratio = kn3_ratio;
-    m.tensile_strength = 3.5e6;
-    m.softening = 2;
-    m.cohesion = 10e6;
-    m.link_friction_angle = 30 * M_PI / 180;
-    m.contact_friction_angle = 20 * M_PI / 180;
     return m;
-}
-
-Scene base_scene(const model::InteractionMaterial& m) {
-    Scene s;
-    s.parameters.pair = {m, m, m};
-    s.parameters.density = {2250, 2250, 2250};
-    s.output.history_interval = 100;
-    return s;
 }
 
 double first_time_step(const Scene& s, const packing::Packing& pk) {
@@ -102,7 +86,7 @@ class Consolidation : public ::testing::TestWithParam<std::tuple<double, double>
 TEST_P(Consolidation, HydrostaticRampStaysStableAndBalanced) {
     omp_set_num_threads(1);
     const auto [kn3_ratio, pressure] = GetParam();
-    auto s = base_scene(compacting(kn3_ratio));
+    auto s = test::uniform_scene(compacting(kn3_ratio));
     s.loading.type = LoadingType::hydrostatic;
     s.loading.confining_pressure = pressure;
     s.loading.max_hold_fraction = 0.2;
@@ -128,7 +112,7 @@ INSTANTIATE_TEST_SUITE_P(StiffAndExtreme, Consolidation,
 TEST(StiffAndExtreme, RadiusRatioOfTenBreaksStably) {
     omp_set_num_threads(1);
     const auto pk = test::bidisperse(8, 1e-4, 10, 3); // the large sphere spans most of the box
-    auto s = base_scene(compacting(4));
+    auto s = test::uniform_scene(compacting(4));
     s.loading.type = LoadingType::uniaxial_compression;
     s.loading.stop_axial_strain = 0.005;
     s.loading.stop_post_peak_fraction = 0.5;
@@ -145,7 +129,7 @@ TEST(StiffAndExtreme, MostLinksBreakingUnderConfinementStaysBalanced) {
     auto m = compacting(4);
     m.tensile_strength = 0.3e6;
     m.cohesion = 0.6e6;
-    auto s = base_scene(m);
+    auto s = test::uniform_scene(m);
     s.loading.type = LoadingType::triaxial;
     s.loading.confining_pressure = 5e6;
     const double dt = first_time_step(s, specimen());
@@ -163,7 +147,7 @@ TEST(StiffAndExtreme, MostLinksBreakingUnderConfinementStaysBalanced) {
 
 TEST(StiffAndExtreme, AFixedTimeStepAboveTheCriticalOneIsRefused) {
     omp_set_num_threads(1);
-    auto s = base_scene(compacting(10));
+    auto s = test::uniform_scene(compacting(10));
     s.loading.type = LoadingType::uniaxial_compression;
     s.loading.stop_axial_strain = 1e-3;
     s.loading.axial_strain_rate = 1;
@@ -181,7 +165,7 @@ TEST(StiffAndExtreme, AFixedTimeStepAboveTheCriticalOneIsRefused) {
 
 TEST(StiffAndExtreme, ATimeStepThatConsolidationMakesTooLargeIsCaughtDuringTheRun) {
     omp_set_num_threads(1);
-    auto s = base_scene(compacting(100));
+    auto s = test::uniform_scene(compacting(100));
     s.specimen.wall_stiffness_factor = 1; // so the walls do not set the first critical step
     s.loading.type = LoadingType::hydrostatic;
     s.loading.confining_pressure = 650e6;

@@ -3,6 +3,7 @@
 // (halving the strain rate moves the peak by < 2 %, wall and internal stresses agree within
 // 2 %), determinism, and what each scene must hold (hydrostatic target, triaxial confinement).
 #include "dem/simulation.hpp"
+#include "test_materials.hpp"
 #include "test_packings.hpp"
 
 #include <cmath>
@@ -16,31 +17,14 @@ using loading::LoadingType;
 
 namespace {
 
-/// A mortar-like material (illustrative values, see examples/scenes).
 model::InteractionMaterial mortar(bool breakable) {
-    model::InteractionMaterial m;
-    m.micro_young_modulus = 20e9;
-    m.shear_normal_stiffness_ratio = 0.2;
-    m.compaction_onset_strain = 0.004;
-    m.consolidation_strain = 0.04;
-    m.compaction_stiffness_ratio = 0.3;
-    m.consolidation_stiffness_ratio = 3;
-    if (breakable) {
-        m.tensile_strength = 3e6;
-        m.softening = 2;
-        m.cohesion = 6e6;
-    }
-    m.link_friction_angle = 0.5;
-    m.contact_friction_angle = 0.35;
-    return m;
+    return breakable ? test::illustrative_mortar() : test::unbreakable_mortar();
 }
 
 /// A scene whose strain rate reaches `strain` in about `steps` steps.
 Scene make_scene(LoadingType type, const model::InteractionMaterial& m, const packing::Packing& pk,
                  double strain, double steps) {
-    Scene s;
-    s.parameters.pair = {m, m, m};
-    s.parameters.density = {2300, 2300, 2300};
+    Scene s = test::uniform_scene(m);
     s.loading.type = type;
     s.loading.stop_axial_strain = strain;
     s.output.history_interval = 50;
@@ -129,8 +113,9 @@ TEST(EnergyBalance, HoldsInTensionWithClampedPlatens) {
 
 TEST(QuasiStatic, HalvingTheStrainRateMovesThePeakByLessThanTwoPercent) {
     omp_set_num_threads(1);
-    auto s = make_scene(LoadingType::uniaxial_compression, mortar(true), specimen(), 0.004, 16000);
-    s.loading.stop_post_peak_fraction = 0.8;
+    // The peak comes after about 500 wave transits across the specimen.
+    auto s = make_scene(LoadingType::uniaxial_compression, mortar(true), specimen(), 0.004, 32000);
+    s.loading.stop_post_peak_fraction = 0.5;
     s.loading.post_peak_min_strain = 2e-4;
     const auto fast = run(s, specimen());
     s.loading.axial_strain_rate /= 2;
@@ -192,14 +177,17 @@ TEST(Determinism, SameOutputTwiceAndForOneOrTwoThreads) {
 
 TEST(Scenes, HydrostaticRampReachesItsTarget) {
     omp_set_num_threads(1);
+    // Below the compaction onset, so the cubic-symmetric packing deforms isotropically.
     auto s = make_scene(LoadingType::hydrostatic, mortar(true), specimen(), 1, 1);
-    s.loading.confining_pressure = 80e6;
-    s.loading.pressure_rate = 80e6 / 1e-3;
+    const double pressure = 40e6;
+    s.loading.confining_pressure = pressure;
+    s.loading.pressure_rate = pressure / 1e-3;
     const auto r = run(s, specimen());
     EXPECT_EQ(r.summary.stop_reason, "pressure_reached");
     const auto& last = r.history.back();
+    EXPECT_LT(last.compaction, 0.01 * last.boundary_work);
     for (int a = 0; a < 3; ++a) {
-        EXPECT_NEAR(-last.stress_walls[static_cast<std::size_t>(a)], 80e6, 0.01 * 80e6);
+        EXPECT_NEAR(-last.stress_walls[static_cast<std::size_t>(a)], pressure, 0.01 * pressure);
         EXPECT_NEAR(last.strain[static_cast<std::size_t>(a)], last.strain[0],
                     0.05 * std::abs(last.strain[0]));
     }

@@ -1,5 +1,7 @@
 #include "dem/engine/engine.hpp"
 
+#include "dem/engine/integrator.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -10,10 +12,6 @@
 namespace tomodem::dem::engine {
 
 namespace {
-
-double sign(double v) {
-    return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0);
-}
 
 /// Per-thread partial sums added in thread order, so a sum does not depend on which thread
 /// finishes first. Each thread's sums sit on their own cache line.
@@ -331,30 +329,26 @@ StepMeasures Engine::step(bool measure) {
                     v[a] = platen_velocity_[p_.clamp[i] - 1];
                     continue;
                 }
-                const double v_mid = v[a] + 0.5 * f[a] * inv_m * dt;
-                const double fd = f[a] - lambda * std::abs(f[a]) * sign(v_mid);
-                const double v_new = v[a] + fd * inv_m * dt;
-                dissipated += (f[a] - fd) * 0.5 * (v[a] + v_new) * dt;
+                const auto u = damped_leapfrog(v[a], f[a], inv_m, dt, lambda);
+                dissipated += u.dissipated;
                 if (measure) {
                     ke_before += 0.5 * v[a] * v[a] / inv_m;
-                    ke_after += 0.5 * v_new * v_new / inv_m;
+                    ke_after += 0.5 * u.velocity * u.velocity / inv_m;
                 }
-                v[a] = v_new;
+                v[a] = u.velocity;
             }
             if (rotations) {
                 Vec3& w = p_.angular_velocity[i];
                 const Vec3 t = -p_.radius[i] * m;
                 const double inv_i = p_.inverse_inertia[i];
                 for (int a = 0; a < 3; ++a) {
-                    const double w_mid = w[a] + 0.5 * t[a] * inv_i * dt;
-                    const double td = t[a] - lambda * std::abs(t[a]) * sign(w_mid);
-                    const double w_new = w[a] + td * inv_i * dt;
-                    dissipated += (t[a] - td) * 0.5 * (w[a] + w_new) * dt;
+                    const auto u = damped_leapfrog(w[a], t[a], inv_i, dt, lambda);
+                    dissipated += u.dissipated;
                     if (measure) {
                         ke_before += 0.5 * w[a] * w[a] / inv_i;
-                        ke_after += 0.5 * w_new * w_new / inv_i;
+                        ke_after += 0.5 * u.velocity * u.velocity / inv_i;
                     }
-                    w[a] = w_new;
+                    w[a] = u.velocity;
                 }
             }
             p_.damping_work[i] += dissipated;
