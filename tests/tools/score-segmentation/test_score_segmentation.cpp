@@ -1,0 +1,46 @@
+// score-segmentation from the command line.
+#include "segment_test_helpers.hpp"
+
+using namespace tomodem;
+
+TEST(ScoreSegmentationTool, TruthAgainstItselfAndAgainstAnotherPhantom) {
+    const auto dir = test::scratch_dir();
+    const auto truth = (test::source_dir() / "sample_data" / "truth.vdb").string();
+    auto r = test::run_tool("score-segmentation",
+                            {truth, "-t", truth, "--report", (dir / "r.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("confusion matrix"), std::string::npos);
+    auto rep = test::read_json(dir / "r.json");
+    for (const char* p : {"background", "mortar", "aggregate", "pore"})
+        EXPECT_DOUBLE_EQ(rep.at("phases").at(p).at("dice").get<double>(), 1.0) << p;
+    EXPECT_DOUBLE_EQ(rep.at("phases").at("pore").at("fraction_error").get<double>(), 0.0);
+
+    // Two phantoms of other seeds: same fractions by construction, unrelated geometry.
+    test::make_phantom(dir, 128, 45);
+    r = test::run_tool("score-segmentation", {(dir / "truth.vdb").string(), "-t", truth, "-q",
+                                              "--report", (dir / "r.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    rep = test::read_json(dir / "r.json");
+    EXPECT_LT(rep.at("phases").at("aggregate").at("dice").get<double>(), 0.6);
+    EXPECT_LT(std::abs(rep.at("phases").at("aggregate").at("fraction_error").get<double>()), 0.005);
+    std::uint64_t total = 0;
+    for (const auto& row : rep.at("confusion_matrix"))
+        for (const auto& v : row)
+            total += v.get<std::uint64_t>();
+    EXPECT_EQ(total, 128u * 128u * 128u);
+}
+
+TEST(ScoreSegmentationTool, MismatchedOrMissingVolumes) {
+    const auto dir = test::scratch_dir();
+    test::make_phantom(dir, 32, 46);
+    const auto truth = (test::source_dir() / "sample_data" / "truth.vdb").string();
+    test::expect_one_line_error(
+        test::run_tool("score-segmentation", {(dir / "truth.vdb").string(), "-t", truth}),
+        "score-segmentation", "voxels");
+    test::expect_one_line_error(
+        test::run_tool("score-segmentation", {truth, "-t", truth, "--grid", "nothing"}),
+        "score-segmentation", "no grid named 'nothing'");
+    test::expect_one_line_error(
+        test::run_tool("score-segmentation", {(dir / "none.vdb").string(), "-t", truth}),
+        "score-segmentation", "does not exist");
+}

@@ -1,0 +1,223 @@
+// segment-aggregates from the command line: the accuracy targets on 256^3 phantoms (default
+// noise, twice the noise, a seed no development run used), outputs, figures, bad input.
+#include "segment_test_helpers.hpp"
+
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+
+using namespace tomodem;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path sample_scan = test::source_dir() / "sample_data" / "scan";
+
+/// segment-pores then segment-aggregates on dir/scan, then score-segmentation against
+/// dir/truth.vdb; returns the score report.
+nlohmann::json segment_and_score(const fs::path& dir, std::vector<std::string> extra = {}) {
+    auto r = test::run_tool("segment-pores",
+                            {(dir / "scan").string(), "-o", (dir / "pores.vdb").string(), "-q"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::vector<std::string> args = {(dir / "scan").string(),
+                                     "--pores",
+                                     (dir / "pores.vdb").string(),
+                                     "-o",
+                                     (dir / "phases.vdb").string(),
+                                     "-q",
+                                     "--report",
+                                     (dir / "aggregates.json").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    r = test::run_tool("segment-aggregates", args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    r = test::run_tool("score-segmentation",
+                       {(dir / "phases.vdb").string(), "-t", (dir / "truth.vdb").string(), "-q",
+                        "--report", (dir / "score.json").string()});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return test::read_json(dir / "score.json");
+}
+
+void expect_accuracy_targets(const nlohmann::json& score) {
+    const auto& p = score.at("phases");
+    EXPECT_GE(p.at("pore").at("dice").get<double>(), 0.90);
+    EXPECT_GE(p.at("aggregate").at("dice").get<double>(), 0.90);
+    for (const char* phase : {"mortar", "aggregate", "pore"})
+        EXPECT_LT(std::abs(p.at(phase).at("fraction_error").get<double>()), 0.01) << phase;
+}
+
+} // namespace
+
+// The targets at 256^3: Dice >= 0.90 for pores and aggregates, each phase fraction within
+// 1 % (absolute). The seeds below were never used while the method was developed and calibrated.
+TEST(SegmentAggregatesTool, AccuracyTargetsAtDefaultNoise) {
+    const auto dir = test::scratch_dir();
+    test::make_phantom(dir, 256, 5101);
+    expect_accuracy_targets(segment_and_score(dir));
+}
+
+TEST(SegmentAggregatesTool, AccuracyTargetsAtTwiceTheNoise) {
+    const auto dir = test::scratch_dir();
+    test::make_phantom(dir, 256, 5102, {"--noise", "1200"});
+    expect_accuracy_targets(segment_and_score(dir));
+}
+
+TEST(SegmentAggregatesTool, AccuracyTargetsOnAnotherSeed) {
+    const auto dir = test::scratch_dir();
+    test::make_phantom(dir, 256, 5103);
+    expect_accuracy_targets(segment_and_score(dir));
+}
+
+TEST(SegmentAggregatesTool, OutputsReportAndFigures) {
+    const auto dir = test::scratch_dir();
+    auto r = test::run_tool("segment-pores",
+                            {sample_scan.string(), "-o", (dir / "pores.vdb").string(), "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = test::run_tool("segment-aggregates",
+                       {sample_scan.string(), "--pores", (dir / "pores.vdb").string(), "-o",
+                        (dir / "phases.vdb").string(), "--slice-png", (dir / "slice.png").string(),
+                        "--slice", "20", "--histogram-png", (dir / "hist.png").string(), "--report",
+                        (dir / "r.json").string(), "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+
+    const auto rep = test::read_json(dir / "r.json");
+    EXPECT_LT(rep.at("low_peak_std").get<double>(), rep.at("threshold_std").get<double>());
+    EXPECT_LT(rep.at("threshold_std").get<double>(), rep.at("high_peak_std").get<double>());
+    EXPECT_EQ(rep.at("threshold_source"), "valley");
+    EXPECT_EQ(rep.at("window_voxels"), (nlohmann::json{5, 5, 5}));
+    const auto& f = rep.at("fractions");
+    EXPECT_NEAR(f.at("mortar").get<double>() + f.at("aggregate").get<double>() +
+                    f.at("pore").get<double>(),
+                1.0, 1e-12);
+    EXPECT_GT(rep.at("aggregate_count").get<int>(), 50);
+    const auto& sizes = rep.at("size_distribution");
+    int counted = 0;
+    for (const auto& c : sizes.at("count"))
+        counted += c.get<int>();
+    EXPECT_EQ(counted, rep.at("aggregate_count").get<int>());
+    EXPECT_GE(rep.at("equivalent_diameter_m").at("min").get<double>(),
+              rep.at("min_aggregate_diameter_m").get<double>());
+
+    const auto grids = volume::list_vdb_grids(dir / "phases.vdb");
+    ASSERT_EQ(grids.size(), 2u);
+    for (const auto& g : grids) {
+        EXPECT_EQ(g.type, g.name == "phases" ? "int32" : "bool") << g.name;
+        EXPECT_TRUE(g.name == "phases" || g.name == "aggregates") << g.name;
+        EXPECT_TRUE(g.metadata.strings.count("provenance"));
+        EXPECT_TRUE(g.metadata.numbers.count("threshold_std"));
+    }
+    const auto phases = volume::read_vdb_labels(dir / "phases.vdb", "phases");
+    const auto aggregates = volume::read_vdb_mask(dir / "phases.vdb", "aggregates");
+    for (std::size_t i = 0; i < phases.size(); ++i)
+        ASSERT_EQ(aggregates.values[i] != 0, phases.values[i] == volume::aggregate) << i;
+
+    const cv::Mat slice = cv::imread((dir / "slice.png").string());
+    EXPECT_EQ(slice.cols, 2 * 128 * 4 + 10); // 128 pixels scaled by 4, two panels
+    const cv::Mat hist = cv::imread((dir / "hist.png").string());
+    EXPECT_EQ(hist.cols, 900);
+}
+
+TEST(SegmentAggregatesTool, EightBitScan) {
+    const auto dir = test::scratch_dir();
+    test::make_phantom(dir, 128, 43, {"--bit-depth", "8"});
+    const auto s = segment_and_score(dir);
+    EXPECT_GE(s.at("phases").at("aggregate").at("dice").get<double>(), 0.88);
+    EXPECT_LT(std::abs(s.at("phases").at("aggregate").at("fraction_error").get<double>()), 0.02);
+}
+
+TEST(SegmentAggregatesTool, NonCubicVoxels) {
+    // The sample with pairs of slices averaged: 0.25 x 0.25 x 0.5 mm voxels. The window stays
+    // cubic in millimetres (5 x 5 x 3 voxels) and the segmentation matches the truth's even slices.
+    const auto dir = test::scratch_dir();
+    const auto fine = volume::read_scan(sample_scan);
+    const auto fine_truth =
+        volume::read_vdb_labels(test::source_dir() / "sample_data" / "truth.vdb", "phases");
+    const auto& d = fine.gray.dims;
+    const std::array<double, 3> vs{fine.gray.voxel_size_m[0], fine.gray.voxel_size_m[1],
+                                   2 * fine.gray.voxel_size_m[2]};
+    volume::Volume<std::uint16_t> coarse({d.nx, d.ny, d.nz / 2}, vs);
+    volume::Volume<std::uint8_t> truth(coarse.dims, vs);
+    for (std::int64_t z = 0; z < d.nz / 2; ++z)
+        for (std::int64_t y = 0; y < d.ny; ++y)
+            for (std::int64_t x = 0; x < d.nx; ++x) {
+                coarse(x, y, z) = static_cast<std::uint16_t>(
+                    (fine.gray(x, y, 2 * z) + fine.gray(x, y, 2 * z + 1) + 1) / 2);
+                truth(x, y, z) = fine_truth(x, y, 2 * z);
+            }
+    test::write_mhd_scan(dir, "scan", coarse);
+    fs::rename(dir / "scan.mhd", dir / "coarse.mhd");
+    volume::VdbWriter w("{}");
+    w.add_labels("phases", truth);
+    w.write(dir / "truth.vdb");
+    const auto mhd = (dir / "coarse.mhd").string();
+    auto r = test::run_tool("segment-pores", {mhd, "-o", (dir / "pores.vdb").string(), "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = test::run_tool("segment-aggregates", {mhd, "--pores", (dir / "pores.vdb").string(), "-o",
+                                              (dir / "phases.vdb").string(), "-q", "--report",
+                                              (dir / "r.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(test::read_json(dir / "r.json").at("window_voxels"), (nlohmann::json{5, 5, 3}));
+    r = test::run_tool("score-segmentation",
+                       {(dir / "phases.vdb").string(), "-t", (dir / "truth.vdb").string(), "-q",
+                        "--report", (dir / "s.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto s = test::read_json(dir / "s.json").at("phases");
+    EXPECT_GE(s.at("aggregate").at("dice").get<double>(), 0.85);
+    EXPECT_GE(s.at("pore").at("dice").get<double>(), 0.85);
+}
+
+TEST(SegmentAggregatesTool, WindowTooLargeOrEvenAndMismatchedMasks) {
+    const auto dir = test::scratch_dir();
+    auto r = test::run_tool("segment-pores",
+                            {sample_scan.string(), "-o", (dir / "pores.vdb").string(), "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::vector<std::string> base = {sample_scan.string(), "--pores",
+                                           (dir / "pores.vdb").string(), "-o",
+                                           (dir / "phases.vdb").string()};
+    auto with = [&](std::vector<std::string> extra) {
+        auto args = base;
+        args.insert(args.end(), extra.begin(), extra.end());
+        return test::run_tool("segment-aggregates", args);
+    };
+    test::expect_one_line_error(with({"--window", "129"}), "segment-aggregates",
+                                "larger than the scan");
+    test::expect_one_line_error(with({"--window", "4"}), "segment-aggregates", "odd");
+    test::expect_one_line_error(with({"--slice", "500", "--slice-png", (dir / "s.png").string()}),
+                                "segment-aggregates", "outside the scan");
+    test::expect_one_line_error(with({"--voxel-size", "1e-3"}), "segment-aggregates", "voxel size");
+    // Masks of another scan.
+    test::make_phantom(dir, 32, 44);
+    test::expect_one_line_error(
+        test::run_tool("segment-aggregates",
+                       {(dir / "scan").string(), "--pores", (dir / "pores.vdb").string(), "-o",
+                        (dir / "phases.vdb").string()}),
+        "segment-aggregates", "masks");
+    EXPECT_FALSE(fs::exists(dir / "phases.vdb"));
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+}
+
+TEST(SegmentAggregatesTool, NoTwoPeaksSuggestsTheThreshold) {
+    // A cube of textureless noise: the filtered histogram has a single peak.
+    const auto dir = test::scratch_dir();
+    volume::Volume<std::uint16_t> noise({48, 48, 48}, {2.5e-4, 2.5e-4, 2.5e-4});
+    std::mt19937 rng(9);
+    std::normal_distribution<double> n(27000, 1500);
+    for (auto& v : noise.values)
+        v = static_cast<std::uint16_t>(n(rng));
+    const auto scan = test::write_mhd_scan(dir, "noise", noise).string();
+    auto r = test::run_tool("segment-pores", {scan, "-o", (dir / "pores.vdb").string(),
+                                              "--background", "keep", "--porosity", "0", "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::vector<std::string> base = {
+        scan, "--pores", (dir / "pores.vdb").string(), "-o", (dir / "phases.vdb").string(), "-q"};
+    test::expect_one_line_error(test::run_tool("segment-aggregates", base), "segment-aggregates",
+                                "--threshold");
+    auto args = base;
+    args.insert(args.end(), {"--threshold", "1400", "--report", (dir / "r.json").string()});
+    r = test::run_tool("segment-aggregates", args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto rep = test::read_json(dir / "r.json");
+    EXPECT_EQ(rep.at("threshold_source"), "given");
+    EXPECT_DOUBLE_EQ(rep.at("threshold_std").get<double>(), 1400);
+    EXPECT_FALSE(rep.at("peaks_found").get<bool>());
+}
