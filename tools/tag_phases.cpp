@@ -62,10 +62,11 @@ int main(int argc, char** argv) {
                    "(default: the centroid of the specimen)")
         ->expected(3);
     app.add_option("--rule", rule,
-                   "centre: phase at the sphere centre (the paper; keeps the fractions); volume: "
-                   "majority of the voxels in the sphere (smooths: thin aggregates and small "
-                   "pores lose spheres)")
-        ->check(CLI::IsMember({"centre", "volume"}))
+                   "centre: phase at the sphere centre (the paper); volume: majority of the "
+                   "voxels in the sphere (smooths: thin aggregates and small pores lose "
+                   "spheres); balanced: centre, then interface cells switch phase until the "
+                   "cell-weighted fractions match the segmented cube's")
+        ->check(CLI::IsMember({"centre", "volume", "balanced"}))
         ->capture_default_str();
     app.add_option("--vtu", vtu,
                    "Also write the Laguerre cells for ParaView (.vtu, cell data "
@@ -79,7 +80,11 @@ int main(int argc, char** argv) {
         const auto labels = volume::read_vdb_labels(labels_path, grid);
         tag::validate_labels(labels, labels_path);
         tag::TagOptions o;
-        o.rule = rule == "volume" ? tag::Rule::volume : tag::Rule::centre;
+        o.rule = rule == "volume"     ? tag::Rule::volume
+                 : rule == "balanced" ? tag::Rule::balanced
+                                      : tag::Rule::centre;
+        o.keep_cells = !vtu.empty();
+        o.threads = threads;
         if (!centre.empty())
             o.centre_m = tag::Vec3{centre[0], centre[1], centre[2]};
         cli::AtomicOutput out(output);
@@ -87,16 +92,11 @@ int main(int argc, char** argv) {
         if (!vtu.empty())
             vtu_out.emplace(vtu);
 
+        auto progress = run.progress("tagging and Laguerre cells", 1);
         const auto t = tag::tag_packing(packing, labels, o);
-        const std::size_t n = packing.size();
-        std::vector<tag::Vec3> scan_centres(n);
-        for (std::size_t i = 0; i < n; ++i)
-            for (int a = 0; a < 3; ++a)
-                scan_centres[i][a] = packing.position[i][a] + t.offset_m[a];
-        auto progress = run.progress("Laguerre cells", 1);
-        const auto cells = tag::laguerre_diagram(scan_centres, packing.radius, t.tagged.box,
-                                                 vtu_out.has_value(), threads);
         progress.finish();
+        const std::size_t n = packing.size();
+        const auto& cells = t.cells;
 
         const std::string prov = run.provenance().to_json_string();
         packing::write_packing(out.temp_path(), t.tagged, prov);
@@ -142,6 +142,8 @@ int main(int argc, char** argv) {
 
         auto& r = run.report();
         r["rule"] = rule;
+        if (o.rule == tag::Rule::balanced)
+            r["spheres_switched_by_balancing"] = t.switched;
         r["spheres_in"] = n;
         r["spheres_out"] = t.tagged.size();
         r["spheres_removed_in_pores"] = n - t.tagged.size();

@@ -240,6 +240,27 @@ LaguerreDiagram laguerre_diagram(const std::vector<Vec3>& c, const std::vector<d
     return d;
 }
 
+void for_each_power_owner(const std::vector<Vec3>& c, const std::vector<double>& r,
+                          std::size_t count, const std::function<Vec3(std::size_t)>& point,
+                          const std::function<void(std::size_t, std::int64_t)>& visit) {
+    if (c.empty())
+        return;
+    std::vector<std::pair<Regular::Weighted_point, std::int64_t>> points;
+    points.reserve(c.size());
+    for (std::size_t i = 0; i < c.size(); ++i)
+        points.emplace_back(
+            Regular::Weighted_point(K::Point_3(c[i][0], c[i][1], c[i][2]), r[i] * r[i]),
+            static_cast<std::int64_t>(i));
+    const Regular rt(points.begin(), points.end());
+    Regular::Cell_handle hint;
+    for (std::size_t k = 0; k < count; ++k) {
+        const Vec3 x = point(k);
+        const auto v = rt.nearest_power_vertex(K::Point_3(x[0], x[1], x[2]), hint);
+        hint = v->cell();
+        visit(k, v->info());
+    }
+}
+
 void write_laguerre_vtu(const std::filesystem::path& path, const LaguerreDiagram& d,
                         const std::vector<CellArray>& arrays, const std::string& provenance_json) {
     vtk::UnstructuredGrid g;

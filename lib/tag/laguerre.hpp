@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,12 @@ struct LaguerreDiagram {
 /// adjacency are returned. `threads` 0 for OpenMP's default.
 LaguerreDiagram laguerre_diagram(const std::vector<Vec3>& centres, const std::vector<double>& radii,
                                  const packing::Box& box, bool keep_cells, int threads = 0);
+
+/// Calls visit(k, i) for k in [0, count): i is the sphere whose Laguerre cell holds point(k)
+/// (the smallest power distance |x - c_i|^2 - r_i^2). Consecutive points should be close.
+void for_each_power_owner(const std::vector<Vec3>& centres, const std::vector<double>& radii,
+                          std::size_t count, const std::function<Vec3(std::size_t)>& point,
+                          const std::function<void(std::size_t, std::int64_t)>& visit);
 
 /// Clips a convex polyhedron to the half-space n.x <= offset (exposed for tests).
 void clip(Polyhedron& cell, const Vec3& normal, double offset, std::int64_t neighbour);

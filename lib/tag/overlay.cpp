@@ -166,6 +166,120 @@ PhaseFractions voxel_fractions(const Labels& l, const packing::Box& b) {
     return f;
 }
 
+namespace {
+
+/// What a Laguerre cell holds: voxel volume per phase (each voxel weighted by its overlap with
+/// the box, as voxel_fractions does) and per aggregate and pore component.
+struct CellContent {
+    std::array<double, 4> volume{0, 0, 0, 0};
+    std::vector<std::pair<std::int32_t, double>> aggregates, pores;
+};
+
+void add_to(std::vector<std::pair<std::int32_t, double>>& parts, std::int32_t id, double w) {
+    for (auto& [k, v] : parts)
+        if (k == id) {
+            v += w;
+            return;
+        }
+    parts.emplace_back(id, w);
+}
+
+std::int32_t largest(const std::vector<std::pair<std::int32_t, double>>& parts) {
+    std::int32_t id = -1;
+    double most = 0;
+    for (const auto& [k, v] : parts)
+        if (v > most) {
+            most = v;
+            id = k;
+        }
+    return id;
+}
+
+/// The balanced rule: starting from the centre rule, moves cell volume from the phases the
+/// assembly holds too much of to those it lacks, switching first the cells that hold the
+/// largest share of the lacking phase, as long as each switch brings the fractions closer to
+/// the segmented cube's. Convex aggregates and pores lose interface cells under the centre rule
+/// (a cell centred on a curved interface lies mostly outside it); this gives them back.
+std::size_t balance_phases(const Labels& l, const packing::Box& box, const VoxelRange& range,
+                           const Components& aggregates, const std::vector<Vec3>& centres,
+                           const std::vector<double>& radii, TagResult& t,
+                           std::vector<std::int32_t>& component) {
+    const std::size_t n = centres.size();
+    std::vector<CellContent> content(n);
+    const std::int64_t nx = range.hi[0] - range.lo[0], ny = range.hi[1] - range.lo[1];
+    auto voxel = [&](std::size_t k) {
+        const auto ki = static_cast<std::int64_t>(k);
+        return std::array<std::int64_t, 3>{range.lo[0] + ki % nx, range.lo[1] + (ki / nx) % ny,
+                                           range.lo[2] + ki / (nx * ny)};
+    };
+    auto overlap = [&](std::int64_t i, int a) {
+        const double vs = l.voxel_size_m[a];
+        return std::max(0.0, std::min((static_cast<double>(i) + 1) * vs, box.max[a]) -
+                                 std::max(static_cast<double>(i) * vs, box.min[a]));
+    };
+    for_each_power_owner(
+        centres, radii, range.count(),
+        [&](std::size_t k) {
+            const auto v = voxel(k);
+            return Vec3{(static_cast<double>(v[0]) + 0.5) * l.voxel_size_m[0],
+                        (static_cast<double>(v[1]) + 0.5) * l.voxel_size_m[1],
+                        (static_cast<double>(v[2]) + 0.5) * l.voxel_size_m[2]};
+        },
+        [&](std::size_t k, std::int64_t owner) {
+            const auto v = voxel(k);
+            const double w = overlap(v[0], 0) * overlap(v[1], 1) * overlap(v[2], 2);
+            const std::uint8_t ph = l(v[0], v[1], v[2]);
+            auto& c = content[static_cast<std::size_t>(owner)];
+            c.volume[ph] += w;
+            if (ph == Phase::aggregate)
+                add_to(c.aggregates, aggregates.at(v[0], v[1], v[2]), w);
+            if (ph == Phase::pore)
+                add_to(c.pores, t.pores.at(v[0], v[1], v[2]), w);
+        });
+
+    const auto cube = voxel_fractions(l, box);
+    const double cube_fraction[4] = {0, cube.mortar, cube.aggregate, cube.pore};
+    double total = 0, held[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < n; ++i) {
+        total += t.cells.volume_m3[i];
+        held[t.phase[i]] += t.cells.volume_m3[i];
+    }
+    std::size_t switched = 0;
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (std::uint8_t a = Phase::mortar; a <= Phase::pore; ++a)
+            for (std::uint8_t b = Phase::mortar; b <= Phase::pore; ++b) {
+                if (a == b || held[a] <= cube_fraction[a] * total ||
+                    held[b] >= cube_fraction[b] * total)
+                    continue;
+                std::vector<std::pair<double, std::size_t>> candidates;
+                for (std::size_t i = 0; i < n; ++i)
+                    if (t.phase[i] == a && content[i].volume[b] > 0 && t.cells.volume_m3[i] > 0)
+                        candidates.emplace_back(-content[i].volume[b] / t.cells.volume_m3[i], i);
+                std::sort(candidates.begin(), candidates.end());
+                for (const auto& [share, i] : candidates) {
+                    const double excess = held[a] - cube_fraction[a] * total;
+                    const double lack = cube_fraction[b] * total - held[b];
+                    const double v = t.cells.volume_m3[i];
+                    if (excess <= 0 || lack <= 0)
+                        break;
+                    if (std::abs(excess - v) + std::abs(lack - v) >= excess + lack)
+                        continue; // this cell would overshoot
+                    held[a] -= v;
+                    held[b] += v;
+                    t.phase[i] = b;
+                    component[i] = b == Phase::aggregate ? largest(content[i].aggregates) : -1;
+                    t.pore_id[i] = b == Phase::pore ? largest(content[i].pores) : -1;
+                    ++switched;
+                    changed = true;
+                }
+            }
+    }
+    return switched;
+}
+
+} // namespace
+
 TagResult tag_packing(const packing::Packing& p, const Labels& l, const TagOptions& o) {
     const Vec3 extent = {static_cast<double>(l.dims.nx) * l.voxel_size_m[0],
                          static_cast<double>(l.dims.ny) * l.voxel_size_m[1],
@@ -273,6 +387,14 @@ TagResult tag_packing(const packing::Packing& p, const Labels& l, const TagOptio
         component[i] = phase == Phase::aggregate ? agg : -1;
         t.pore_id[i] = phase == Phase::pore ? pore : -1;
     }
+
+    std::vector<Vec3> centres(n);
+    for (std::size_t i = 0; i < n; ++i)
+        for (int a = 0; a < 3; ++a)
+            centres[i][a] = p.position[i][a] + t.offset_m[a];
+    t.cells = laguerre_diagram(centres, p.radius, placed, o.keep_cells, o.threads);
+    if (o.rule == Rule::balanced)
+        t.switched = balance_phases(l, placed, range, aggregates, centres, p.radius, t, component);
 
     // Aggregate ids numbered 0..K-1 in the order of the components (scan order).
     std::vector<std::int32_t> compact(static_cast<std::size_t>(aggregates.count), -1);

@@ -16,8 +16,10 @@ namespace tomodem::tag {
 using Labels = volume::Volume<std::uint8_t>;
 
 enum class Rule {
-    centre, // the phase of the voxel holding the sphere centre (the paper)
-    volume  // the majority phase of the voxels whose centres lie in the sphere
+    centre,  // the phase of the voxel holding the sphere centre (the paper)
+    volume,  // the majority phase of the voxels whose centres lie in the sphere
+    balanced // centre, then the interface cells that best hold another phase switch to it
+             // until the cell-weighted fractions match the segmented cube's
 };
 
 /// Voxel index range [lo, hi) on each axis.
@@ -61,6 +63,8 @@ PhaseFractions voxel_fractions(const Labels& labels, const packing::Box& box);
 struct TagOptions {
     Rule rule = Rule::centre;
     std::optional<Vec3> centre_m; // where the box centre goes; default the specimen centroid
+    bool keep_cells = false;      // keep the Laguerre polyhedra (for write_laguerre_vtu)
+    int threads = 0;              // 0 for OpenMP's default
 };
 
 struct TagResult {
@@ -71,6 +75,8 @@ struct TagResult {
     std::vector<std::int64_t> kept;    // per tagged sphere, its index in the input
     std::int32_t aggregates = 0;       // distinct aggregate ids among the tagged spheres
     Components pores;                  // pore components of the voxels the box overlaps
+    LaguerreDiagram cells;             // of all input spheres, in the scan frame
+    std::size_t switched = 0;          // spheres the balanced rule gave another phase
 };
 
 /// Throws InputError for a box outside the specimen or a packing whose size cannot be in the

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <gtest/gtest.h>
+#include <random>
 
 using namespace tomodem;
 using volume::Phase;
@@ -180,4 +181,75 @@ TEST(ConnectedComponents, FaceNeighboursOnly) {
     EXPECT_NE(c.at(2, 1, 0), c.at(1, 0, 0));
     EXPECT_EQ(c.at(3, 3, 0), -1);
     EXPECT_EQ(c.at(9, 9, 9), -1);
+}
+
+TEST(Overlay, BalancedRuleMatchesTheCubeFractionsByChangingInterfaceSpheresOnly) {
+    // Ball-shaped aggregates and pores in mortar, and random non-overlapping spheres.
+    tag::Labels l({40, 40, 40}, {0.5e-3, 0.5e-3, 0.5e-3}, Phase::mortar);
+    const std::vector<std::array<double, 4>> balls = {{6e-3, 7e-3, 8e-3, 3e-3},
+                                                      {13e-3, 12e-3, 11e-3, 3.5e-3},
+                                                      {7e-3, 14e-3, 14e-3, 2.5e-3},
+                                                      {14e-3, 6e-3, 6e-3, 1e-3}};
+    for (std::int64_t z = 0; z < 40; ++z)
+        for (std::int64_t y = 0; y < 40; ++y)
+            for (std::int64_t x = 0; x < 40; ++x)
+                for (std::size_t b = 0; b < balls.size(); ++b) {
+                    const double dx = (x + 0.5) * 0.5e-3 - balls[b][0],
+                                 dy = (y + 0.5) * 0.5e-3 - balls[b][1],
+                                 dz = (z + 0.5) * 0.5e-3 - balls[b][2];
+                    if (dx * dx + dy * dy + dz * dz < balls[b][3] * balls[b][3])
+                        l(x, y, z) = b == 3 ? Phase::pore : Phase::aggregate;
+                }
+    packing::Packing p;
+    p.box = {{0, 0, 0}, {0.018, 0.018, 0.018}};
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0.0005, 0.0175), ur(2e-4, 5e-4);
+    for (int tries = 0; tries < 40000 && p.size() < 2500; ++tries) {
+        const std::array<double, 3> c = {u(rng), u(rng), u(rng)};
+        const double r = ur(rng);
+        bool free = true;
+        for (std::size_t j = 0; j < p.size() && free; ++j) {
+            const double dx = c[0] - p.position[j][0], dy = c[1] - p.position[j][1],
+                         dz = c[2] - p.position[j][2];
+            free = std::sqrt(dx * dx + dy * dy + dz * dz) > r + p.radius[j];
+        }
+        if (free)
+            p.add(c, r);
+    }
+    auto fractions = [&](const tag::TagResult& t) {
+        std::array<double, 4> f{0, 0, 0, 0};
+        double total = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            f[t.phase[i]] += t.cells.volume_m3[i];
+            total += t.cells.volume_m3[i];
+        }
+        for (auto& x : f)
+            x /= total;
+        return f;
+    };
+    const auto centre = tag::tag_packing(p, l, {tag::Rule::centre, std::nullopt, false, 0});
+    const auto balanced = tag::tag_packing(p, l, {tag::Rule::balanced, std::nullopt, false, 0});
+    const auto cube = tag::voxel_fractions(l, balanced.tagged.box);
+    const double want[4] = {0, cube.mortar, cube.aggregate, cube.pore};
+    const auto fc = fractions(centre), fb = fractions(balanced);
+    double largest_cell = 0;
+    for (double v : balanced.cells.volume_m3)
+        largest_cell = std::max(largest_cell, v / balanced.tagged.box.volume());
+    double centre_error = 0;
+    for (int ph = 1; ph <= 3; ++ph) {
+        EXPECT_LE(std::abs(fb[ph] - want[ph]), largest_cell) << ph;
+        centre_error += std::abs(fc[ph] - want[ph]);
+    }
+    EXPECT_GT(centre_error, 2 * largest_cell); // there was something to balance
+    // Only spheres whose cells straddle an interface change, and few of them.
+    EXPECT_GT(balanced.switched, 0u);
+    EXPECT_LT(balanced.switched, p.size() / 10);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        differ += centre.phase[i] != balanced.phase[i];
+    EXPECT_EQ(differ, balanced.switched);
+    // Aggregate ids stay consistent with the phases.
+    for (std::size_t k = 0; k < balanced.tagged.size(); ++k)
+        EXPECT_EQ(balanced.tagged.aggregate_id[k] >= 0,
+                  balanced.tagged.phase[k] == Phase::aggregate);
 }

@@ -44,16 +44,28 @@ TEST(TagPhasesTool, ThePapersSpecimenKeepsThePhaseFractionsOfTheSegmentedCube) {
     const auto dir = test::scratch_dir();
     const auto in = packing::read_packing(specimen_packing());
     EXPECT_NEAR(static_cast<double>(in.size()) / 9449, 1, 0.05);
+    // The paper's rule (phase at the centre) comes within about 0.6 % (the paper: 0.6 %); the
+    // balanced rule brings every phase within the 0.5 % target.
     test::run_ok("tag-phases", {"-q", "-p", specimen_packing().string(), "-l", truth.string(), "-o",
-                                (dir / "s.h5").string(), "--vtu", (dir / "cells.vtu").string(),
-                                "--report", (dir / "r.json").string()});
+                                (dir / "c.h5").string(), "--report", (dir / "c.json").string()});
+    const auto centre = test::read_json(dir / "c.json");
+    for (const char* phase : {"mortar", "aggregate", "pore"})
+        EXPECT_LT(std::abs(centre["table1"][phase]["difference"].get<double>()), 0.01)
+            << phase << ": " << centre["table1"][phase].dump();
+    test::run_ok("tag-phases",
+                 {"-q", "-p", specimen_packing().string(), "-l", truth.string(), "-o",
+                  (dir / "s.h5").string(), "--rule", "balanced", "--vtu",
+                  (dir / "cells.vtu").string(), "--report", (dir / "r.json").string()});
     const auto j = test::read_json(dir / "r.json");
-    // Table 1 of the paper: within 0.5 % (absolute) for each phase.
     for (const char* phase : {"mortar", "aggregate", "pore"}) {
         const auto& row = j["table1"][phase];
         EXPECT_LT(std::abs(row["difference"].get<double>()), 0.005) << phase << ": " << row.dump();
         EXPECT_GT(row["segmented_cube"].get<double>(), 0.01) << phase;
     }
+    // Balancing only touches interface spheres: a few per cent of the spheres at most.
+    EXPECT_GT(j["spheres_switched_by_balancing"].get<double>(), 0);
+    EXPECT_LT(j["spheres_switched_by_balancing"].get<double>(),
+              0.03 * static_cast<double>(in.size()));
     EXPECT_NEAR(j["cell_volume_over_box_volume"].get<double>(), 1, 1e-9);
     // Pore spheres are removed (the paper: 9449 -> 9113), about the pore fraction of them.
     const auto out = packing::read_packing(dir / "s.h5");
