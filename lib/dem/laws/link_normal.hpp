@@ -26,6 +26,17 @@ struct LinkNormalResult {
 inline LinkNormalResult link_normal_force(const CompressionParameters& c,
                                           const TensionParameters& t, LinkNormalState& s,
                                           double d_init, double distance) {
+    // A link that never left its elastic range and stays in it (most links, most steps):
+    // F_N = K_N (D_init − D), the same as the general path below.
+    const double closing = d_init - distance;
+    if (s.compression.delta_max <= c.delta_el && s.tension.u_max * t.kn <= t.f_max &&
+        closing <= c.delta_el && -closing * t.kn <= t.f_max) {
+        if (closing > s.compression.delta_max)
+            s.compression.delta_max = closing;
+        if (-closing > s.tension.u_max)
+            s.tension.u_max = -closing;
+        return {c.kn * closing, c.kn, false};
+    }
     const double u0 = tension_permanent_opening(t, s.tension);
     const double dp = compression_plastic_closing(c, s.compression);
     if (distance <= d_init + u0 - dp) {
