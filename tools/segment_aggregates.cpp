@@ -107,10 +107,10 @@ int main(int argc, char** argv) {
         run.add_input(input);
         run.add_input(pores_path);
 
-        auto progress = run.progress("segmenting aggregates", 4);
+        auto progress = run.progress("segmenting aggregates", 3);
         volume::Scan scan = volume::read_scan(input, read);
         auto& gray = scan.gray;
-        const auto& d = gray.dims;
+        const volume::Dims d = gray.dims;
         Mask pores = volume::read_vdb_mask(pores_path, "pores");
         Mask material = volume::read_vdb_mask(pores_path, "specimen");
         if (pores.dims != d || material.dims != d)
@@ -146,16 +146,42 @@ int main(int argc, char** argv) {
         o.boundary = boundary == "restore" ? segment::AggregateBoundary::restore
                                            : segment::AggregateBoundary::window;
         o.min_diameter_m = min_size_mm * 1e-3;
-        const segment::AggregateSegmentation a = segment::segment_aggregates(gray, material, o);
+        segment::AggregateSegmentation a = segment::segment_aggregates(gray, material, o);
         progress.update(2, "segmented");
 
         // Back from material to specimen: specimen = material or pore.
         Mask& specimen = material;
         for (std::size_t i = 0; i < specimen.size(); ++i)
             specimen.values[i] = specimen.values[i] || pores.values[i];
-        const Mask phases = segment::combine_phases(specimen, pores, a.aggregates);
+        Mask phases = segment::combine_phases(specimen, pores, a.aggregates);
         const auto counts = segment::phase_counts(phases);
         const auto fractions = segment::specimen_fractions(counts);
+
+        const std::string window_text =
+            fmt::format("{}x{}x{}", o.window.side_x(), o.window.side_y(), o.window.side_z());
+        if (slice_out)
+            segment::write_phase_slice_png(slice_out->temp_path(), gray, phases,
+                                           slice.value_or(d.nz / 2));
+        if (histogram_out) {
+            std::vector<segment::HistogramMark> marks = {
+                {a.low_peak_std, "aggregate peak"},
+                {a.high_peak_std, "mortar peak"},
+                {a.threshold_std, threshold ? "threshold (given)" : "valley threshold"}};
+            if (o.boundary == segment::AggregateBoundary::restore)
+                marks.push_back({a.core_threshold_std, "core threshold"});
+            segment::write_histogram_png(
+                histogram_out->temp_path(), a.std_histogram, a.peaks.smoothed, marks,
+                fmt::format("standard deviation in a {}-voxel window, inside the specimen",
+                            window_text),
+                "local standard deviation (gray levels)");
+        }
+        const std::array<double, 3> voxel_size_m = gray.voxel_size_m;
+        const int bit_depth = scan.bit_depth;
+        // The scan and the input masks are not needed any more: free them before the grids are
+        // built (a 1024^3 scan is 2 GiB, each mask 1 GiB).
+        scan = {};
+        pores = {};
+        specimen = {};
 
         volume::GridMetadata meta;
         meta.numbers["threshold_std"] = a.threshold_std;
@@ -171,27 +197,6 @@ int main(int argc, char** argv) {
         vdb.add_mask("aggregates", a.aggregates, meta);
         vdb.add_labels("phases", phases, phase_meta);
         vdb.write(out.temp_path());
-        progress.update(3, "volumes written");
-
-        const std::string window_text =
-            fmt::format("{}x{}x{}", o.window.side_x(), o.window.side_y(), o.window.side_z());
-        if (slice_out) {
-            segment::write_phase_slice_png(slice_out->temp_path(), gray, phases,
-                                           slice.value_or(d.nz / 2));
-        }
-        if (histogram_out) {
-            std::vector<segment::HistogramMark> marks = {
-                {a.low_peak_std, "aggregate peak"},
-                {a.high_peak_std, "mortar peak"},
-                {a.threshold_std, threshold ? "threshold (given)" : "valley threshold"}};
-            if (o.boundary == segment::AggregateBoundary::restore)
-                marks.push_back({a.core_threshold_std, "core threshold"});
-            segment::write_histogram_png(
-                histogram_out->temp_path(), a.std_histogram, a.peaks.smoothed, marks,
-                fmt::format("standard deviation in a {}-voxel window, inside the specimen",
-                            window_text),
-                "local standard deviation (gray levels)");
-        }
         out.commit();
         if (slice_out)
             slice_out->commit();
@@ -201,12 +206,11 @@ int main(int argc, char** argv) {
 
         auto& r = run.report();
         r["dims"] = {d.nx, d.ny, d.nz};
-        r["voxel_size_m"] = gray.voxel_size_m;
-        r["bit_depth"] = scan.bit_depth;
+        r["voxel_size_m"] = voxel_size_m;
+        r["bit_depth"] = bit_depth;
         r["window_voxels"] = {o.window.side_x(), o.window.side_y(), o.window.side_z()};
-        r["window_m"] = {o.window.side_x() * gray.voxel_size_m[0],
-                         o.window.side_y() * gray.voxel_size_m[1],
-                         o.window.side_z() * gray.voxel_size_m[2]};
+        r["window_m"] = {o.window.side_x() * voxel_size_m[0], o.window.side_y() * voxel_size_m[1],
+                         o.window.side_z() * voxel_size_m[2]};
         r["boundary"] = boundary;
         r["threshold_source"] = threshold ? "given" : "valley";
         r["threshold_std"] = a.threshold_std;

@@ -142,14 +142,13 @@ AggregateSegmentation segment_aggregates(const Gray& gray, const Mask& material,
     if (o.boundary == AggregateBoundary::restore) {
         const double radius = restore_radius_per_half_width * o.window.rx; // x voxels
         r.restore_radius_m = radius * gray.voxel_size_m[0];
-        const volume::Volume<float> d2 = squared_distance_to(cores, radius);
-        const auto limit = static_cast<float>(radius * radius * (1 + 1e-6));
-        r.aggregates = std::move(cores);
+        r.aggregates = within_distance(cores, radius);
+        cores = {};
         const auto n = static_cast<std::int64_t>(gray.size());
 #pragma omp parallel for schedule(static)
         for (std::int64_t i = 0; i < n; ++i) {
             const auto u = static_cast<std::size_t>(i);
-            r.aggregates.values[u] = material.values[u] && d2.values[u] <= limit;
+            r.aggregates.values[u] = r.aggregates.values[u] && material.values[u];
         }
     } else {
         r.aggregates = std::move(cores);

@@ -1,98 +1,121 @@
 #include "segment/distance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <omp.h>
 #include <vector>
 
 namespace tomodem::segment {
 
 namespace {
 
-constexpr float infinity = std::numeric_limits<float>::infinity();
+constexpr float far = std::numeric_limits<float>::infinity();
 
-/// One pass along a line: out[p] = min_q (f[q] + (w (p - q))^2), by the lower envelope of the
-/// parabolas rooted at the finite samples. `v` and `z` are scratch buffers.
-void envelope_1d(const float* f, float* out, std::int64_t n, double w, std::vector<std::int64_t>& v,
-                 std::vector<double>& z) {
-    v.resize(static_cast<std::size_t>(n));
-    z.resize(static_cast<std::size_t>(n + 1));
-    const double w2 = w * w;
-    std::int64_t k = -1;
-    for (std::int64_t q = 0; q < n; ++q) {
-        if (!std::isfinite(f[q]))
-            continue;
-        const double fq = f[q] + w2 * static_cast<double>(q) * static_cast<double>(q);
-        double s = 0;
-        while (k >= 0) {
-            const std::int64_t p = v[static_cast<std::size_t>(k)];
-            const double fp = f[p] + w2 * static_cast<double>(p) * static_cast<double>(p);
-            s = (fq - fp) / (2 * w2 * static_cast<double>(q - p));
-            if (s > z[static_cast<std::size_t>(k)])
-                break;
-            --k;
+/// Squared distances within one slice: along x from each voxel to the nearest set voxel of its
+/// row (two sweeps), then a min-plus over the rows within reach along y.
+class SliceDistance {
+public:
+    SliceDistance(const volume::Volume<std::uint8_t>& set, double radius)
+        : set_(set), nx_(set.dims.nx), ny_(set.dims.ny), row_(static_cast<std::size_t>(nx_)),
+          along_x_(static_cast<std::size_t>(nx_ * ny_)) {
+        const double wy = set.voxel_size_m[1] / set.voxel_size_m[0];
+        reach_y_ = static_cast<std::int64_t>(std::floor(radius / wy));
+        for (std::int64_t d = 0; d <= reach_y_; ++d)
+            offset_y_.push_back(static_cast<float>(wy * wy * static_cast<double>(d * d)));
+        reach_x_ = static_cast<std::int64_t>(std::floor(radius));
+    }
+
+    /// Squared distances of slice z into out (nx * ny values, far beyond the reach).
+    void compute(std::int64_t z, float* out) {
+        const std::uint8_t* s = set_.values.data() + static_cast<std::size_t>(z * nx_ * ny_);
+        for (std::int64_t y = 0; y < ny_; ++y) {
+            const std::uint8_t* m = s + y * nx_;
+            float* a = along_x_.data() + y * nx_;
+            std::int64_t last = -1 - reach_x_ - 1;
+            for (std::int64_t x = 0; x < nx_; ++x) {
+                if (m[x])
+                    last = x;
+                row_[static_cast<std::size_t>(x)] = x - last;
+            }
+            last = nx_ + reach_x_ + 1;
+            for (std::int64_t x = nx_ - 1; x >= 0; --x) {
+                if (m[x])
+                    last = x;
+                const std::int64_t d = std::min(row_[static_cast<std::size_t>(x)], last - x);
+                a[x] = d <= reach_x_ ? static_cast<float>(d * d) : far;
+            }
         }
-        ++k;
-        v[static_cast<std::size_t>(k)] = q;
-        z[static_cast<std::size_t>(k)] = k == 0 ? -std::numeric_limits<double>::infinity() : s;
-        z[static_cast<std::size_t>(k + 1)] = std::numeric_limits<double>::infinity();
-    }
-    if (k < 0) {
-        for (std::int64_t p = 0; p < n; ++p)
-            out[p] = infinity;
-        return;
-    }
-    std::int64_t j = 0;
-    for (std::int64_t p = 0; p < n; ++p) {
-        while (z[static_cast<std::size_t>(j + 1)] < static_cast<double>(p))
-            ++j;
-        const std::int64_t q = v[static_cast<std::size_t>(j)];
-        const double d = w * static_cast<double>(p - q);
-        out[p] = static_cast<float>(f[q] + d * d);
-    }
-}
-
-} // namespace
-
-volume::Volume<float> squared_distance_to(const volume::Volume<std::uint8_t>& set,
-                                          double max_distance) {
-    const auto& d = set.dims;
-    volume::Volume<float> dist(d, set.voxel_size_m, infinity);
-    const auto cap = static_cast<float>(max_distance * max_distance);
-    const auto n = static_cast<std::int64_t>(set.size());
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i)
-        if (set.values[static_cast<std::size_t>(i)])
-            dist.values[static_cast<std::size_t>(i)] = 0.0f;
-
-    const std::int64_t len[3] = {d.nx, d.ny, d.nz};
-    const std::int64_t stride[3] = {1, d.nx, d.nx * d.ny};
-    for (int axis = 0; axis < 3; ++axis) {
-        const double weight =
-            set.voxel_size_m[static_cast<std::size_t>(axis)] / set.voxel_size_m[0];
-        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-        const std::int64_t lines = n / len[axis];
-#pragma omp parallel
-        {
-            std::vector<float> in(static_cast<std::size_t>(len[axis])),
-                out(static_cast<std::size_t>(len[axis]));
-            std::vector<std::int64_t> v;
-            std::vector<double> z;
-#pragma omp for schedule(static)
-            for (std::int64_t l = 0; l < lines; ++l) {
-                const std::int64_t base = (l % len[a1]) * stride[a1] + (l / len[a1]) * stride[a2];
-                float* p = dist.values.data() + base;
-                for (std::int64_t i = 0; i < len[axis]; ++i)
-                    in[static_cast<std::size_t>(i)] = p[i * stride[axis]];
-                envelope_1d(in.data(), out.data(), len[axis], weight, v, z);
-                // Values beyond the bound cannot lead to a distance within it.
-                for (std::int64_t i = 0; i < len[axis]; ++i) {
-                    const float o = out[static_cast<std::size_t>(i)];
-                    p[i * stride[axis]] = o > cap ? infinity : o;
+        for (std::int64_t y = 0; y < ny_; ++y) {
+            float* o = out + y * nx_;
+            std::copy(along_x_.data() + y * nx_, along_x_.data() + (y + 1) * nx_, o);
+            for (std::int64_t d = 1; d <= reach_y_; ++d) {
+                const float add = offset_y_[static_cast<std::size_t>(d)];
+                for (std::int64_t y2 : {y - d, y + d}) {
+                    if (y2 < 0 || y2 >= ny_)
+                        continue;
+                    const float* a = along_x_.data() + y2 * nx_;
+                    for (std::int64_t x = 0; x < nx_; ++x)
+                        o[x] = std::min(o[x], a[x] + add);
                 }
             }
         }
     }
-    return dist;
+
+private:
+    const volume::Volume<std::uint8_t>& set_;
+    std::int64_t nx_, ny_, reach_x_ = 0, reach_y_ = 0;
+    std::vector<std::int64_t> row_;
+    std::vector<float> along_x_, offset_y_;
+};
+
+} // namespace
+
+volume::Volume<std::uint8_t> within_distance(const volume::Volume<std::uint8_t>& set,
+                                             double radius) {
+    const auto& d = set.dims;
+    volume::Volume<std::uint8_t> out(d, set.voxel_size_m, 0);
+    if (set.size() == 0 || !(radius >= 0))
+        return out;
+    const double wz = set.voxel_size_m[2] / set.voxel_size_m[0];
+    const auto reach_z = static_cast<std::int64_t>(std::floor(radius / wz));
+    const auto limit = static_cast<float>(radius * radius * (1 + 1e-9));
+    const auto plane = static_cast<std::size_t>(d.nx * d.ny);
+    const std::int64_t ring = 2 * reach_z + 1;
+    const std::int64_t slabs = std::min<std::int64_t>(omp_get_max_threads(), d.nz);
+#pragma omp parallel for schedule(static, 1)
+    for (std::int64_t slab = 0; slab < slabs; ++slab) {
+        const std::int64_t z0 = d.nz * slab / slabs, z1 = d.nz * (slab + 1) / slabs;
+        SliceDistance slice(set, radius);
+        // Squared in-slice distances of slices z - reach .. z + reach, slice k in slot k % ring.
+        std::vector<float> slots(static_cast<std::size_t>(ring) * plane);
+        std::vector<float> best(plane);
+        auto slot = [&](std::int64_t k) {
+            return slots.data() + static_cast<std::size_t>(k % ring) * plane;
+        };
+        for (std::int64_t k = std::max<std::int64_t>(0, z0 - reach_z);
+             k < std::min(d.nz, z0 + reach_z); ++k)
+            slice.compute(k, slot(k));
+        for (std::int64_t z = z0; z < z1; ++z) {
+            if (z + reach_z < d.nz)
+                slice.compute(z + reach_z, slot(z + reach_z));
+            std::copy(slot(z), slot(z) + plane, best.begin());
+            for (std::int64_t dz = 1; dz <= reach_z; ++dz) {
+                const auto add = static_cast<float>(wz * wz * static_cast<double>(dz * dz));
+                for (std::int64_t k : {z - dz, z + dz}) {
+                    if (k < 0 || k >= d.nz)
+                        continue;
+                    const float* s = slot(k);
+                    for (std::size_t i = 0; i < plane; ++i)
+                        best[i] = std::min(best[i], s[i] + add);
+                }
+            }
+            std::uint8_t* o = out.values.data() + static_cast<std::size_t>(z) * plane;
+            for (std::size_t i = 0; i < plane; ++i)
+                o[i] = best[i] <= limit;
+        }
+    }
+    return out;
 }
 
 } // namespace tomodem::segment
