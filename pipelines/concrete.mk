@@ -3,7 +3,8 @@
 #   make -f pipelines/concrete.mk [-j2] [SCAN=...] [OUT=...] [BIN=...] [PARAM=value ...]
 #   make -f pipelines/concrete.mk help
 #
-# Stages (tools in $(BIN)), each writing one folder of $(OUT):
+# Stages (tools in $(BIN)), each writing one folder of $(OUT) (03-04: packing.mk, 06: tests.mk,
+# 07-08: curves.mk):
 #   01-pores       segment-pores        02-aggregates  segment-aggregates
 #   03-mesh        mesh-cube            04-packing     pack-spheres
 #   05-specimen    tag-phases           06-tests/<t>   dem-run, one folder per test
@@ -28,15 +29,17 @@ CONFINEMENTS ?= 50 100 200 400 650
 ##   TESTS="..."        the tests to run                           [uc ut hydro tx<each>]
 TESTS ?= uc ut hydro $(addprefix tx,$(CONFINEMENTS))
 
-## Specimen (03-mesh, 04-packing, 05-specimen):
-##   CUBE_EDGE=<m>      edge of the specimen cube, inside the scanned cylinder [0.018]
-CUBE_EDGE ?= 0.018
-##   SPHERES=<n>        spheres wanted in the packing (the paper: 9449)       [9449]
-SPHERES ?= 9449
-##   RADIUS_RATIO=<r>   rmax / rmin of the packing                             [4]
-RADIUS_RATIO ?= 4
-##   PACKING_SEED=<n>   seed of the packing                                    [1]
-PACKING_SEED ?= 1
+## Segmentation (01-pores, 02-aggregates; skipped when LABELS is given):
+##   POROSITY=<f>       entrapped pore fraction of the concrete, measured (the paper: 3.5 %) [0.035]
+POROSITY ?= 0.035
+##   SEGMENT_WINDOW=<n> side of the standard-deviation window, voxels (odd) [segment-aggregates']
+SEGMENT_WINDOW ?=
+##   MIN_AGGREGATE_SIZE=<mm> smaller aggregates are removed            [segment-aggregates']
+MIN_AGGREGATE_SIZE ?=
+
+include $(PIPELINES)/packing.mk
+
+## Phases of the spheres (05-specimen):
 ##   TAG_RULE=centre|volume  phase of a sphere: at its centre (the paper) or by majority [centre]
 TAG_RULE ?= centre
 ##   CUBE_CENTRE="x y z" where the cube sits in the scan, m      [the specimen's centroid]
@@ -45,49 +48,50 @@ CUBE_CENTRE ?=
 .PHONY: all status specimen
 .DEFAULT_GOAL := all
 
-MESH_DIR     := $(OUT)/03-mesh
-PACKING_DIR  := $(OUT)/04-packing
 SPECIMEN_DIR := $(OUT)/05-specimen
 SPECIMEN     := $(SPECIMEN_DIR)/specimen.h5
 
 # Which stages can run: each needs its tool and the stages before it.
 have = $(wildcard $(BIN)/$(1))
 SEGMENTATION_OK := $(if $(LABELS),yes,$(and $(call have,segment-pores),$(call have,segment-aggregates)))
-PACKING_OK      := $(and $(call have,mesh-cube),$(call have,pack-spheres))
 SPECIMEN_OK     := $(and $(SEGMENTATION_OK),$(PACKING_OK),$(call have,tag-phases))
 TESTS_OK        := $(and $(SPECIMEN_OK),$(call have,dem-run))
 CURVES_OK       := $(and $(TESTS_OK),$(call have,extract-curves))
 CHAIN_TOOLS := $(if $(LABELS),,segment-pores segment-aggregates) mesh-cube pack-spheres \
                tag-phases dem-run extract-curves
-MISSING := $(foreach t,$(CHAIN_TOOLS),$(if $(call have,$(t)),,$(t)))
+MISSING := $(strip $(foreach t,$(CHAIN_TOOLS),$(if $(call have,$(t)),,$(t))))
 
-# --- 01-02: segmentation (wired when segment-pores and segment-aggregates land) --------------
-ifeq ($(LABELS),)
-LABELS_FILE := $(OUT)/02-aggregates/phases.vdb
-else
-LABELS_FILE := $(LABELS)
-endif
-
-# --- 03: the tetrahedral mesh of the cube ------------------------------------------------------
-MESH_ARGS = --cube $(CUBE_EDGE) --spheres $(SPHERES) --radius-ratio $(RADIUS_RATIO)
-$(MESH_DIR)/params: FORCE
-	$(call write_params,$(MESH_ARGS))
-$(MESH_DIR)/mesh.h5: $(MESH_DIR)/params $(BIN)/mesh-cube
-	$(BIN)/mesh-cube -o $@ $(MESH_ARGS) --vtu $(@D)/mesh.vtu --report $(@D)/report.json -q
-
-# --- 04: the sphere packing (Jerier et al. 2009) ------------------------------------------------
-PACKING_ARGS = --spheres $(SPHERES) --radius-ratio $(RADIUS_RATIO) --seed $(PACKING_SEED)
-$(PACKING_DIR)/params: FORCE
-	$(call write_params,$(PACKING_ARGS))
-$(PACKING_DIR)/packing.h5: $(MESH_DIR)/mesh.h5 $(PACKING_DIR)/params $(BIN)/pack-spheres
-	$(BIN)/pack-spheres -m $< -o $@ $(PACKING_ARGS) --vtp $(@D)/packing.vtp \
+# --- 01-02: segmentation of the scan (paper §2.1) ----------------------------------------------
+# The scan's files are the prerequisites: a slice directory's own date does not change with
+# its slices' content.
+SCAN_FILES := $(if $(wildcard $(SCAN)/.),$(wildcard $(SCAN)/*),$(SCAN) \
+              $(wildcard $(basename $(SCAN)).raw))
+PORES_DIR      := $(OUT)/01-pores
+AGGREGATES_DIR := $(OUT)/02-aggregates
+PORES_ARGS = --porosity $(POROSITY)
+AGGREGATES_ARGS = $(if $(SEGMENT_WINDOW),--window $(SEGMENT_WINDOW)) \
+                  $(if $(MIN_AGGREGATE_SIZE),--min-aggregate-size $(MIN_AGGREGATE_SIZE))
+$(PORES_DIR)/params: FORCE
+	$(call write_params,$(PORES_ARGS))
+$(PORES_DIR)/pores.vdb: $(SCAN_FILES) $(PORES_DIR)/params $(BIN)/segment-pores
+	$(BIN)/segment-pores $(SCAN) -o $@ $(PORES_ARGS) --report $(@D)/report.json -q
+$(AGGREGATES_DIR)/params: FORCE
+	$(call write_params,$(AGGREGATES_ARGS))
+$(AGGREGATES_DIR)/phases.vdb: $(SCAN_FILES) $(PORES_DIR)/pores.vdb $(AGGREGATES_DIR)/params \
+    $(BIN)/segment-aggregates
+	$(BIN)/segment-aggregates $(SCAN) --pores $(PORES_DIR)/pores.vdb -o $@ $(AGGREGATES_ARGS) \
+	  --slice-png $(@D)/slice.png --histogram-png $(@D)/histogram.png \
 	  --report $(@D)/report.json -q
+.PHONY: segmentation
+##   segmentation  the phase labels of the scan (02-aggregates/phases.vdb)
+segmentation: $(AGGREGATES_DIR)/phases.vdb
+LABELS_FILE := $(or $(LABELS),$(AGGREGATES_DIR)/phases.vdb)
 
 # --- 05: phases of the spheres from the segmented scan ------------------------------------------
 TAG_ARGS = --rule $(TAG_RULE) $(if $(CUBE_CENTRE),--centre $(CUBE_CENTRE))
 $(SPECIMEN_DIR)/params: FORCE
 	$(call write_params,$(TAG_ARGS))
-$(SPECIMEN): $(PACKING_DIR)/packing.h5 $(LABELS_FILE) $(SPECIMEN_DIR)/params $(BIN)/tag-phases
+$(SPECIMEN): $(PACKING) $(LABELS_FILE) $(SPECIMEN_DIR)/params $(BIN)/tag-phases
 	$(BIN)/tag-phases -p $< -l $(LABELS_FILE) -o $@ $(TAG_ARGS) --vtu $(@D)/cells.vtu \
 	  --report $(@D)/report.json -q
 ##   specimen    the numerical concrete specimen (05-specimen/specimen.h5)
@@ -105,7 +109,8 @@ include $(PIPELINES)/curves.mk
 # The outputs of the furthest stages that can run.
 PIPELINE_OUTPUTS := $(if $(CURVES_OK),$(CURVES_OUTPUTS) $(FIGURES_OUTPUTS),\
   $(if $(TESTS_OK),$(TESTS_OUTPUTS),$(if $(SPECIMEN_OK),$(SPECIMEN),\
-  $(if $(PACKING_OK),$(PACKING_DIR)/packing.h5))))
+  $(if $(PACKING_OK),$(PACKING))))) \
+  $(if $(and $(if $(LABELS),,yes),$(SEGMENTATION_OK)),$(AGGREGATES_DIR)/phases.vdb)
 
 ## Targets:
 ##   all         every stage whose tool is built (default)

@@ -162,7 +162,8 @@ struct ConcreteBin {
     explicit ConcreteBin(const fs::path& scratch)
         : dir(scratch / "bin"), log(scratch / "calls.log") {
         fs::create_directories(dir);
-        for (const char* tool : {"mesh-cube", "pack-spheres", "tag-phases", "extract-curves"}) {
+        for (const char* tool : {"segment-pores", "segment-aggregates", "mesh-cube", "pack-spheres",
+                                 "tag-phases", "extract-curves"}) {
             const fs::path real = fs::path(TOMODEM_BIN_DIR) / tool;
             complete = complete && fs::exists(real);
             std::ofstream(dir / tool)
@@ -173,13 +174,15 @@ struct ConcreteBin {
         fs::copy_file(test::source_dir() / "tests" / "pipelines" / "fake-dem-run", dir / "dem-run");
     }
 
-    /// make -f concrete.mk with this BIN, a small specimen from the phantom's true labels.
-    std::string make(const fs::path& out, const std::string& args) const {
+    /// make -f concrete.mk with this BIN and a small specimen, tagged from the phantom's true
+    /// labels unless `segment`.
+    std::string make(const fs::path& out, const std::string& args, bool segment = false) const {
+        const std::string labels =
+            segment ? "" : " LABELS=" + (test::source_dir() / "sample_data" / "truth.vdb").string();
         return "PIPELINE_LOG=" + log.string() + " SYNTHETIC_RESULT=" + synthetic +
                " make --no-print-directory -f " +
                (test::source_dir() / "pipelines" / "concrete.mk").string() +
-               " BIN=" + dir.string() + " OUT=" + out.string() +
-               " LABELS=" + (test::source_dir() / "sample_data" / "truth.vdb").string() +
+               " BIN=" + dir.string() + " OUT=" + out.string() + labels +
                " SPHERES=300 CUBE_EDGE=0.012 " + args;
     }
 
@@ -304,4 +307,62 @@ TEST(ConcretePipeline, DryRunShowsTheWiringWithoutRunningAnything) {
               std::string::npos);
     const auto status = sh(bin.make(out, "status"));
     EXPECT_NE(status.out.find("runs up to: figures"), std::string::npos) << status.out;
+}
+
+TEST(HomogeneousPipelines, MortarAndRockLoadTheUntaggedPackingWithOneMaterial) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    if (!bin.complete)
+        GTEST_SKIP() << "the specimen tools are not in this build";
+    const auto make = [&](const std::string& mk, const fs::path& out, const std::string& args) {
+        return sh("PIPELINE_LOG=" + bin.log.string() + " SYNTHETIC_RESULT=" + synthetic +
+                  " make --no-print-directory -f " +
+                  (test::source_dir() / "pipelines" / mk).string() + " BIN=" + bin.dir.string() +
+                  " OUT=" + out.string() + " SPHERES=300 CUBE_EDGE=0.012 " + args);
+    };
+    auto r = make("rock.mk", dir / "rock", "-j2");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    std::string log = bin.take();
+    EXPECT_EQ(calls_of(log, "tag-phases"), 0u) << log;
+    EXPECT_EQ(calls_of(log, "dem-run"), 3u) << log; // uc, hydro, tx50
+    const std::string scene = slurp(dir / "rock" / "06-tests" / "tx50" / "scene.toml");
+    const std::string rock = slurp(test::source_dir() / "pipelines" / "materials" / "rock.toml");
+    EXPECT_NE(scene.find("[materials.mortar]\n" + rock), std::string::npos) << scene;
+    EXPECT_EQ(scene.find("\n[materials.aggregate]\n"), std::string::npos);
+    EXPECT_EQ(scene.find("\n[interface]\n"), std::string::npos);
+    for (const char* f : {"uniaxial_compression.png", "hydrostatic.png", "triaxial.png"})
+        EXPECT_TRUE(fs::exists(dir / "rock" / "08-figures" / f)) << f;
+
+    r = make("mortar.mk", dir / "mortar", "-n CONFINEMENTS='50 100'");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_EQ(count(r.out, "/dem-run "), 3u) << r.out; // uc, tx50, tx100
+    EXPECT_NE(r.out.find("cat " +
+                         (test::source_dir() / "pipelines" / "materials" / "mortar.toml").string()),
+              std::string::npos)
+        << r.out;
+}
+
+TEST(ConcretePipeline, SegmentsTheScanWhenNoLabelsAreGiven) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    if (!bin.complete)
+        GTEST_SKIP() << "the segmentation or specimen tools are not in this build";
+    const auto out = dir / "out";
+    auto r = sh(bin.make(out, "-j2 TESTS=uc", true));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    std::string log = bin.take();
+    EXPECT_EQ(calls_of(log, "segment-pores"), 1u) << log;
+    EXPECT_EQ(calls_of(log, "segment-aggregates"), 1u) << log;
+    EXPECT_NE(log.find("-l " + (out / "02-aggregates" / "phases.vdb").string()), std::string::npos)
+        << log;
+    EXPECT_TRUE(fs::exists(out / "02-aggregates" / "slice.png"));
+    EXPECT_NE(slurp(out / "01-pores" / "params").find("--porosity\n0.035\n"), std::string::npos);
+
+    // The porosity: both segmentations, the tags and the test; not the mesh or the packing.
+    r = sh(bin.make(out, "TESTS=uc POROSITY=0.04", true));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    log = bin.take();
+    for (const char* tool : {"segment-pores", "segment-aggregates", "tag-phases", "dem-run"})
+        EXPECT_EQ(calls_of(log, tool), 1u) << tool << "\n" << log;
+    EXPECT_EQ(calls_of(log, "pack-spheres"), 0u) << log;
 }

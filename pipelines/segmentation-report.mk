@@ -1,0 +1,145 @@
+# pipelines/segmentation-report.mk: accuracy of the segmentation (paper §2.1) against its run
+# time, measured on make-phantom scans against their ground truth. For each scan (CASES: noise
+# level and seed), the segmentation runs with several standard-deviation windows, with the
+# restored boundary and with the paper's plain window threshold, and with background removal
+# slice by slice and on the volume; each run is scored (Dice per phase, phase-fraction errors)
+# and timed. Called from the repository root as `make segmentation-report`, or
+#   make -f pipelines/segmentation-report.mk BIN=<abs build>/bin OUT=<dir> [SIZE=256] ...
+# Outputs in OUT: runs.csv (one row per run), accuracy-vs-time.png, summary.txt (the issue's
+# targets on the default settings), and every run's files under <case>/.
+SRMK := $(lastword $(MAKEFILE_LIST))
+include $(dir $(SRMK))common.mk
+
+## Segmentation report:
+##   OUT=<dir>          where the report goes                        [out/segmentation-report]
+OUT ?= out/segmentation-report
+##   SIZE=<n>           phantom size, voxels per side                [256]
+SIZE ?= 256
+##   CASES="..."        phantoms as n<noise std>-s<seed>             [n600-s6101 n1200-s6102 n600-s6103]
+CASES ?= n600-s6101 n1200-s6102 n600-s6103
+##   WINDOWS="..."      standard-deviation windows, voxels (odd)     [3 5 7 9 11]
+WINDOWS ?= 3 5 7 9 11
+##   DEFAULT_WINDOW=<n> the tools' default, also run in volume mode [5]
+DEFAULT_WINDOW ?= 5
+
+.DEFAULT_GOAL := report
+.PHONY: report
+
+noise_of = $(patsubst n%,%,$(word 1,$(subst -, ,$(1))))
+seed_of  = $(patsubst s%,%,$(word 2,$(subst -, ,$(1))))
+time_fmt := %e %U %S %M
+
+# Runs of a case: <mode>-w<window>-<boundary>. The window sweep uses slice mode, both boundaries;
+# the default window also runs in volume mode.
+runs_of = $(foreach w,$(WINDOWS),slice-w$(w)-restore slice-w$(w)-window) \
+          volume-w$(DEFAULT_WINDOW)-restore
+run_mode     = $(word 1,$(subst -, ,$(1)))
+run_window   = $(patsubst w%,%,$(word 2,$(subst -, ,$(1))))
+run_boundary = $(word 3,$(subst -, ,$(1)))
+
+# $(call case_rules,CASE): the phantom and the pore masks of each mode.
+define case_rules
+$(OUT)/$(1)/truth.vdb: $(BIN)/make-phantom
+	@mkdir -p $$(@D)
+	$(BIN)/make-phantom --size $(SIZE) --noise $(call noise_of,$(1)) --seed $(call seed_of,$(1)) \
+	  -o $(OUT)/$(1)/scan -t $$@ -q
+$(foreach m,slice volume,
+$(OUT)/$(1)/pores-$(m).vdb: $(OUT)/$(1)/truth.vdb $(BIN)/segment-pores
+	/usr/bin/time -f '$(time_fmt)' -o $(OUT)/$(1)/pores-$(m).time \
+	  $(BIN)/segment-pores $(OUT)/$(1)/scan -o $$@ --mode $(m) -q)
+endef
+
+# $(call run_rules,CASE,RUN): one segmentation, its score and its CSV row.
+define run_rules
+$(OUT)/$(1)/$(2)/phases.vdb: $(OUT)/$(1)/pores-$(call run_mode,$(2)).vdb $(BIN)/segment-aggregates
+	@mkdir -p $$(@D)
+	/usr/bin/time -f '$(time_fmt)' -o $$(@D)/aggregates.time \
+	  $(BIN)/segment-aggregates $(OUT)/$(1)/scan --pores $$< -o $$@ \
+	  --window $(call run_window,$(2)) --boundary $(call run_boundary,$(2)) \
+	  --report $$(@D)/aggregates.json -q
+$(OUT)/$(1)/$(2)/score.json: $(OUT)/$(1)/$(2)/phases.vdb $(BIN)/score-segmentation
+	$(BIN)/score-segmentation $$< -t $(OUT)/$(1)/truth.vdb --report $$@ -q
+$(OUT)/$(1)/$(2)/row.csv: $(OUT)/$(1)/$(2)/score.json
+	@read pw pu ps pm < $(OUT)/$(1)/pores-$(call run_mode,$(2)).time; \
+	 read aw au as am < $$(@D)/aggregates.time; \
+	 jq -r --arg case $(1) --arg mode $(call run_mode,$(2)) --arg window $(call run_window,$(2)) \
+	   --arg boundary $(call run_boundary,$(2)) --arg pw $$$$pw --arg aw $$$$aw \
+	   --arg cpu $$$$(echo "$$$$pu $$$$ps $$$$au $$$$as" | awk '{print $$$$1+$$$$2+$$$$3+$$$$4}') \
+	   --arg rss $$$$(( (pm > am ? pm : am) / 1024 )) \
+	   '.phases as $$$$p | [$$$$case, "$(call noise_of,$(1))", "$(call seed_of,$(1))", $$$$mode, $$$$window,
+	    $$$$boundary, $$$$p.mortar.dice, $$$$p.aggregate.dice, $$$$p.pore.dice,
+	    $$$$p.mortar.fraction_error, $$$$p.aggregate.fraction_error, $$$$p.pore.fraction_error,
+	    ($$$$pw|tonumber), ($$$$aw|tonumber), (($$$$pw|tonumber) + ($$$$aw|tonumber)),
+	    ($$$$cpu|tonumber), ($$$$rss|tonumber)] | @csv' $$< > $$@
+endef
+
+$(foreach c,$(CASES),$(eval $(call case_rules,$(c))))
+$(foreach c,$(CASES),$(foreach r,$(runs_of),$(eval $(call run_rules,$(c),$(r)))))
+
+ROWS := $(foreach c,$(CASES),$(foreach r,$(runs_of),$(OUT)/$(c)/$(r)/row.csv))
+CSV_HEADER := case,noise_std,seed,mode,window_voxels,boundary,dice_mortar,dice_aggregate,\
+dice_pore,fraction_error_mortar,fraction_error_aggregate,fraction_error_pore,pores_wall_s,\
+aggregates_wall_s,total_wall_s,total_cpu_s,peak_rss_mib
+
+$(OUT)/runs.csv: $(ROWS)
+	@{ echo "# segmentation accuracy against run time on $(SIZE)^3 make-phantom scans"; \
+	   echo "# $$($(BIN)/segment-aggregates --version); $$(nproc) cores; fraction errors are" \
+	        "absolute (segmented - truth fraction of the specimen); times are wall seconds of" \
+	        "segment-pores and segment-aggregates"; \
+	   echo "$(CSV_HEADER)"; cat $^; } > $@
+	@echo "segmentation-report: $@ ($(words $(ROWS)) runs)"
+
+# Two panels: aggregate Dice and aggregate fraction error against the run's wall time, one
+# curve per scan and boundary rule, points labelled with the window.
+define plot_script
+set terminal pngcairo size 1300,520 font "sans,10"
+set output "$(OUT)/accuracy-vs-time.png"
+set datafile separator ","
+set multiplot layout 1,2 title "segmentation of $(SIZE)^3 phantoms: accuracy against run time (labels: window, voxels)"
+set xlabel "wall time of segment-pores + segment-aggregates, s"
+set grid
+set key bottom right
+cases = "$(CASES)"
+sel(c, m, b, v) = (strcol(1) eq c && strcol(4) eq m && strcol(6) eq b) ? v : NaN
+set ylabel "Dice, aggregates"
+set yrange [0.3:1]
+plot for [c in cases] "$(OUT)/runs.csv" skip 3 using 15:(sel(c, "slice", "restore", $$8)) \
+       with linespoints pt 7 title c." restored boundary", \
+     for [c in cases] "" skip 3 using 15:(sel(c, "slice", "window", $$8)) \
+       with linespoints pt 6 dt 2 title c." plain window threshold", \
+     for [c in cases] "" skip 3 using 15:(sel(c, "volume", "restore", $$8)) \
+       with points pt 5 ps 1.5 title c." volume mode, window $(DEFAULT_WINDOW)", \
+     for [c in cases] "" skip 3 using 15:(sel(c, "slice", "restore", $$8)):5 \
+       with labels offset 0,0.8 notitle, \
+     0.9 with lines lc "red" dt 3 title "target 0.90"
+set ylabel "aggregate fraction error, % of the specimen (absolute)"
+set yrange [*:*]
+plot for [c in cases] "$(OUT)/runs.csv" skip 3 using 15:(sel(c, "slice", "restore", 100*$$11)) \
+       with linespoints pt 7 title c." restored boundary", \
+     for [c in cases] "" skip 3 using 15:(sel(c, "slice", "window", 100*$$11)) \
+       with linespoints pt 6 dt 2 title c." plain window threshold", \
+     for [c in cases] "" skip 3 using 15:(sel(c, "slice", "restore", 100*$$11)):5 \
+       with labels offset 0,0.8 notitle, \
+     1 with lines lc "red" dt 3 title "target +-1 %", -1 with lines lc "red" dt 3 notitle
+unset multiplot
+endef
+export plot_script
+
+$(OUT)/accuracy-vs-time.png: $(OUT)/runs.csv
+	@echo "$$plot_script" | gnuplot
+	@echo "segmentation-report: $@"
+
+# The issue's targets on the tools' defaults (slice mode, window 5, restored boundary):
+# Dice >= 0.90 for pores and aggregates, each phase fraction within 1 % (absolute).
+$(OUT)/summary.txt: $(OUT)/runs.csv
+	@awk -F, 'NR > 3 && $$4 == "slice" && $$5 == $(DEFAULT_WINDOW) && $$6 == "\"restore\"" { \
+	    gsub(/"/, ""); ok = $$8 >= 0.9 && $$9 >= 0.9 && \
+	      ($$10 < 0 ? -$$10 : $$10) < 0.01 && ($$11 < 0 ? -$$11 : $$11) < 0.01 && \
+	      ($$12 < 0 ? -$$12 : $$12) < 0.01; fails += !ok; \
+	    printf "%-13s Dice pore %.4f aggregate %.4f mortar %.4f | fraction error mortar %+.3f %% " \
+	           "aggregate %+.3f %% pore %+.3f %% | %.1f s | %s\n", $$1, $$9, $$8, $$7, 100 * $$10, \
+	           100 * $$11, 100 * $$12, $$15, ok ? "meets the targets" : "MISSES the targets" } \
+	    END { exit fails > 0 }' $< > $@ || { cat $@; echo "segmentation-report: targets missed" >&2; exit 1; }
+	@cat $@
+
+report: $(OUT)/runs.csv $(OUT)/accuracy-vs-time.png $(OUT)/summary.txt
