@@ -38,6 +38,13 @@ bench: build
 	@set -e; for b in $(BUILD_DIR)/bench/*; do \
 	  [ -x "$$b" ] || continue; echo "== $$(basename $$b)"; "$$b"; done
 
+.PHONY: segmentation-report
+## segmentation-report : segmentation accuracy against run time on 256^3 phantoms (CSV, plot,
+##                       summary of the targets in $(BUILD_DIR)/segmentation-report/)
+segmentation-report: build
+	@$(MAKE) -f pipelines/segmentation-report.mk BIN=$(abspath $(BUILD_DIR))/bin \
+	  OUT=$(abspath $(BUILD_DIR))/segmentation-report
+
 ## format    : clang-format every C++ source in place
 format:
 	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
