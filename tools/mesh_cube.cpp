@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
         r["radius_edge_ratio_max"] = q.radius_edge_ratio_max;
         r["mesh_volume_over_box_volume"] = q.volume_m3 / o.box.volume();
         r["meshing_passes"] = result.passes;
+        r["cgal_cell_size_m"] = result.cell_size_m;
         r["meshing_seconds"] = seconds;
         run.info(
             fmt::format("wrote {}: {} nodes, {} tetrahedra, mean edge {:.4g} m, dihedral "

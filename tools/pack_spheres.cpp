@@ -149,6 +149,12 @@ int main(int argc, char** argv) {
                               {"seconds", s.seconds}});
         r["stages"] = stages;
         r["void_fill_iterations"] = result.fill_iterations;
+        std::array<std::size_t, packer::origin_count> by_origin{};
+        for (auto origin : result.origin)
+            ++by_origin[static_cast<std::size_t>(origin)];
+        for (int k = 0; k < packer::origin_count; ++k)
+            r["spheres_by_origin"][packer::origin_name(static_cast<packer::Origin>(k))] =
+                by_origin[k];
         r["seconds"] = seconds;
         r["spheres_per_second"] = static_cast<double>(st.spheres) / seconds;
         r["seed"] = o.seed;

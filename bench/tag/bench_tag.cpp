@@ -1,8 +1,9 @@
 // The paper's Table 1 against the number of spheres: how close the assembly's phase fractions
 // (Laguerre-cell weighted) come to the segmented cube's, for the centre and volume rules, on
 // make-phantom scans (their ground truth stands in for the segmentation), with the cost of each
-// step. A 20 mm cube centred in a 128^3 phantom (0.25 mm voxels, 28.8 mm cylinder).
-// Usage: bench_tag [--max-spheres N] (default 100000) [--phantoms K] (default 3).
+// step (tag_s: overlay and Laguerre cells). A 20 mm cube centred in a 128^3 phantom (0.25 mm
+// voxels, 28.8 mm cylinder). Usage: bench_tag [--max-spheres N] (default 100000) [--phantoms K]
+// (default 3).
 #include "mesh/box_mesher.hpp"
 #include "packer/jerier_packer.hpp"
 #include "packer/sizing.hpp"
@@ -46,9 +47,8 @@ int main(int argc, char** argv) {
         "Phase fractions of the assembly (Laguerre cells) minus those of the segmented cube, "
         "absolute %%, worst of %d phantoms; target 0.5\n",
         phantoms);
-    std::printf("%8s %8s %7s %8s %8s %8s %8s %10s %10s %8s %8s %9s\n", "target", "spheres", "rule",
-                "mortar", "aggreg", "pore", "worst", "pores_cube", "surviving", "pack_s", "tag_s",
-                "cells_s");
+    std::printf("%8s %8s %9s %8s %8s %8s %8s %10s %10s %8s %8s\n", "target", "spheres", "rule",
+                "mortar", "aggreg", "pore", "worst", "pores_cube", "surviving", "pack_s", "tag_s");
     for (double target : {1000.0, 3000.0, 9449.0, 30000.0, 100000.0}) {
         if (target > max_spheres)
             continue;
@@ -62,20 +62,14 @@ int main(int argc, char** argv) {
         const auto fit = packer::pack_to_count(mesh, po, target);
         const double pack_s = seconds_since(t0);
         const auto& p = fit.result.packing;
-        for (tag::Rule rule : {tag::Rule::centre, tag::Rule::volume}) {
-            double worst[4] = {0, 0, 0, 0}, tag_s = 0, cells_s = 0;
+        for (tag::Rule rule : {tag::Rule::centre, tag::Rule::volume, tag::Rule::balanced}) {
+            double worst[4] = {0, 0, 0, 0}, tag_s = 0;
             double pores = 0, surviving = 0;
             for (const auto& labels : scans) {
                 t0 = std::chrono::steady_clock::now();
-                const auto t = tag::tag_packing(p, labels, {rule, std::nullopt});
+                const auto t = tag::tag_packing(p, labels, {rule, std::nullopt, false, 0});
                 tag_s += seconds_since(t0) / static_cast<double>(scans.size());
-                std::vector<tag::Vec3> centres(p.size());
-                for (std::size_t i = 0; i < p.size(); ++i)
-                    for (int a = 0; a < 3; ++a)
-                        centres[i][a] = p.position[i][a] + t.offset_m[a];
-                t0 = std::chrono::steady_clock::now();
-                const auto cells = tag::laguerre_diagram(centres, p.radius, t.tagged.box, false);
-                cells_s += seconds_since(t0) / static_cast<double>(scans.size());
+                const auto& cells = t.cells;
                 double by_phase[4] = {0, 0, 0, 0}, total = 0;
                 for (std::size_t i = 0; i < p.size(); ++i) {
                     by_phase[t.phase[i]] += cells.volume_m3[i];
@@ -96,9 +90,12 @@ int main(int argc, char** argv) {
                 surviving += static_cast<double>(std::count(hit.begin(), hit.end(), 1)) /
                              static_cast<double>(scans.size());
             }
-            std::printf("%8.0f %8zu %7s %8.2f %8.2f %8.2f %8.2f %10.1f %10.1f %8.2f %8.3f %9.3f\n",
-                        target, p.size(), rule == tag::Rule::centre ? "centre" : "volume", worst[1],
-                        worst[2], worst[3], worst[0], pores, surviving, pack_s, tag_s, cells_s);
+            std::printf("%8.0f %8zu %9s %8.2f %8.2f %8.2f %8.2f %10.1f %10.1f %8.2f %8.3f\n",
+                        target, p.size(),
+                        rule == tag::Rule::centre   ? "centre"
+                        : rule == tag::Rule::volume ? "volume"
+                                                    : "balanced",
+                        worst[1], worst[2], worst[3], worst[0], pores, surviving, pack_s, tag_s);
         }
     }
     return 0;

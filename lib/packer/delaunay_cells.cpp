@@ -52,8 +52,4 @@ void DelaunayCells::retag(const std::function<std::int64_t(std::int64_t)>& f) {
         v->info() = f(v->info());
 }
 
-std::size_t DelaunayCells::vertex_count() const {
-    return impl_->dt.number_of_vertices();
-}
-
 } // namespace tomodem::packer

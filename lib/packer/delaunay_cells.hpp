@@ -23,7 +23,6 @@ public:
     void visit_new_cells(const std::function<void(const std::array<std::int64_t, 4>&)>& f);
     /// Replaces every vertex tag t by f(t).
     void retag(const std::function<std::int64_t(std::int64_t)>& f);
-    std::size_t vertex_count() const;
 
 private:
     struct Impl;

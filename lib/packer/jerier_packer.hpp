@@ -7,7 +7,11 @@
 //
 // Deviations from SpherePadder, all for the box specimen:
 // - the box faces are exact planes (SpherePadder used huge virtual spheres and warns that this
-//   is buggy): a sphere may touch them, never cross them;
+//   is buggy): a sphere may touch them, never cross them; node and edge spheres crossing a face
+//   become the largest sphere inside both them and the box (SpherePadder's rule); for void
+//   filling, the spheres near a face are mirrored in it so that the Delaunay cells reach it;
+// - void filling keeps one triangulation and examines only the cells created since the last
+//   pass (a cell whose four spheres are unchanged cannot gain room);
 // - overlaps are cancelled in one Jacobi pass (each sphere takes its worst factor), which is
 //   order independent;
 // - a void-filling sphere whose tangent radius exceeds rmax is kept at rmax instead of dropped;

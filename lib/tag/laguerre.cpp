@@ -37,6 +37,51 @@ using Cb = CGAL::Regular_triangulation_cell_base_3<K>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using Regular = CGAL::Regular_triangulation_3<K, Tds>;
 
+/// The voxel centres inside the box that cell i (local coordinates, relative to c[i]) holds:
+/// no sphere across one of its faces has a smaller power distance.
+void collect_voxels(const Polyhedron& cell, const std::vector<Vec3>& c,
+                    const std::vector<double>& r, std::int64_t i, const packing::Box& box,
+                    const VoxelLattice& lattice, std::vector<std::int64_t>& out) {
+    std::array<std::int64_t, 3> lo, hi;
+    for (int a = 0; a < 3; ++a) {
+        double vmin = HUGE_VAL, vmax = -HUGE_VAL;
+        for (const auto& v : cell.vertices) {
+            vmin = std::min(vmin, v[a] + c[i][a]);
+            vmax = std::max(vmax, v[a] + c[i][a]);
+        }
+        const double vs = lattice.voxel_size_m[a];
+        lo[a] = std::max(lattice.lo[a], static_cast<std::int64_t>(std::ceil(vmin / vs - 0.5)));
+        hi[a] = std::min(lattice.hi[a] - 1, static_cast<std::int64_t>(std::floor(vmax / vs - 0.5)));
+    }
+    std::vector<std::int64_t> across;
+    for (auto j : cell.face_neighbour)
+        if (j >= 0)
+            across.push_back(j);
+    auto power = [&](const Vec3& x, std::int64_t k) {
+        const Vec3 d = sub(x, c[k]);
+        return dot(d, d) - r[k] * r[k];
+    };
+    const std::int64_t nx = lattice.hi[0] - lattice.lo[0], ny = lattice.hi[1] - lattice.lo[1];
+    for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+        for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+            for (std::int64_t x = lo[0]; x <= hi[0]; ++x) {
+                const Vec3 p = {(static_cast<double>(x) + 0.5) * lattice.voxel_size_m[0],
+                                (static_cast<double>(y) + 0.5) * lattice.voxel_size_m[1],
+                                (static_cast<double>(z) + 0.5) * lattice.voxel_size_m[2]};
+                bool inside = true;
+                for (int a = 0; a < 3 && inside; ++a)
+                    inside = p[a] >= box.min[a] && p[a] <= box.max[a];
+                const double own = power(p, i);
+                for (std::size_t k = 0; k < across.size() && inside; ++k) {
+                    const double other = power(p, across[k]);
+                    inside = own < other || (own == other && i < across[k]);
+                }
+                if (inside)
+                    out.push_back((x - lattice.lo[0]) +
+                                  nx * ((y - lattice.lo[1]) + ny * (z - lattice.lo[2])));
+            }
+}
+
 } // namespace
 
 double Polyhedron::volume() const {
@@ -163,12 +208,15 @@ void clip(Polyhedron& p, const Vec3& n, double offset, std::int64_t neighbour) {
 }
 
 LaguerreDiagram laguerre_diagram(const std::vector<Vec3>& c, const std::vector<double>& r,
-                                 const packing::Box& box, bool keep_cells, int threads) {
+                                 const packing::Box& box, bool keep_cells, int threads,
+                                 const VoxelLattice* voxels) {
     const std::size_t n = c.size();
     LaguerreDiagram d;
     d.volume_m3.assign(n, 0.0);
     if (keep_cells)
         d.cells.resize(n);
+    if (voxels)
+        d.voxels.resize(n);
     if (n == 0)
         return d;
 
@@ -222,6 +270,8 @@ LaguerreDiagram laguerre_diagram(const std::vector<Vec3>& c, const std::vector<d
                 break;
         }
         d.volume_m3[i] = cell.volume();
+        if (voxels && !cell.vertices.empty())
+            collect_voxels(cell, c, r, i, box, *voxels, d.voxels[i]);
         for (std::size_t f = 0; f < cell.faces.size(); ++f)
             if (cell.face_neighbour[f] > i && face_area(cell, cell.faces[f]) > 0)
                 across[i].push_back(cell.face_neighbour[f]);
@@ -238,27 +288,6 @@ LaguerreDiagram laguerre_diagram(const std::vector<Vec3>& c, const std::vector<d
             d.adjacency.push_back({static_cast<std::int64_t>(i), j});
     }
     return d;
-}
-
-void for_each_power_owner(const std::vector<Vec3>& c, const std::vector<double>& r,
-                          std::size_t count, const std::function<Vec3(std::size_t)>& point,
-                          const std::function<void(std::size_t, std::int64_t)>& visit) {
-    if (c.empty())
-        return;
-    std::vector<std::pair<Regular::Weighted_point, std::int64_t>> points;
-    points.reserve(c.size());
-    for (std::size_t i = 0; i < c.size(); ++i)
-        points.emplace_back(
-            Regular::Weighted_point(K::Point_3(c[i][0], c[i][1], c[i][2]), r[i] * r[i]),
-            static_cast<std::int64_t>(i));
-    const Regular rt(points.begin(), points.end());
-    Regular::Cell_handle hint;
-    for (std::size_t k = 0; k < count; ++k) {
-        const Vec3 x = point(k);
-        const auto v = rt.nearest_power_vertex(K::Point_3(x[0], x[1], x[2]), hint);
-        hint = v->cell();
-        visit(k, v->info());
-    }
 }
 
 void write_laguerre_vtu(const std::filesystem::path& path, const LaguerreDiagram& d,

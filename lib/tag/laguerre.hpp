@@ -9,7 +9,6 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,18 +29,24 @@ struct LaguerreDiagram {
     std::vector<double> volume_m3;                      // per sphere; 0 for a hidden sphere
     std::vector<std::array<std::int64_t, 2>> adjacency; // spheres whose cells share a face, i < j
     std::vector<Polyhedron> cells;                      // per sphere, if geometry was kept
+    // Per sphere, the voxels of the lattice (if one was given) whose centres its cell holds,
+    // as indices into the lattice range (x fastest).
+    std::vector<std::vector<std::int64_t>> voxels;
+};
+
+/// Voxel centres at (i + 1/2) voxel size, i in [lo, hi) on each axis.
+struct VoxelLattice {
+    Vec3 voxel_size_m{1, 1, 1};
+    std::array<std::int64_t, 3> lo{0, 0, 0}, hi{0, 0, 0};
 };
 
 /// `keep_cells` keeps the polyhedra (for write_laguerre_vtu); otherwise only volumes and
-/// adjacency are returned. `threads` 0 for OpenMP's default.
+/// adjacency are returned. With `voxels`, each voxel centre inside the box goes to the cell of
+/// smallest power distance |x - c_i|^2 - r_i^2 (ties to the lower index). `threads` 0 for
+/// OpenMP's default.
 LaguerreDiagram laguerre_diagram(const std::vector<Vec3>& centres, const std::vector<double>& radii,
-                                 const packing::Box& box, bool keep_cells, int threads = 0);
-
-/// Calls visit(k, i) for k in [0, count): i is the sphere whose Laguerre cell holds point(k)
-/// (the smallest power distance |x - c_i|^2 - r_i^2). Consecutive points should be close.
-void for_each_power_owner(const std::vector<Vec3>& centres, const std::vector<double>& radii,
-                          std::size_t count, const std::function<Vec3(std::size_t)>& point,
-                          const std::function<void(std::size_t, std::int64_t)>& visit);
+                                 const packing::Box& box, bool keep_cells, int threads = 0,
+                                 const VoxelLattice* voxels = nullptr);
 
 /// Clips a convex polyhedron to the half-space n.x <= offset (exposed for tests).
 void clip(Polyhedron& cell, const Vec3& normal, double offset, std::int64_t neighbour);

@@ -201,10 +201,9 @@ std::int32_t largest(const std::vector<std::pair<std::int32_t, double>>& parts) 
 /// the segmented cube's. Convex aggregates and pores lose interface cells under the centre rule
 /// (a cell centred on a curved interface lies mostly outside it); this gives them back.
 std::size_t balance_phases(const Labels& l, const packing::Box& box, const VoxelRange& range,
-                           const Components& aggregates, const std::vector<Vec3>& centres,
-                           const std::vector<double>& radii, TagResult& t,
+                           const Components& aggregates, TagResult& t,
                            std::vector<std::int32_t>& component) {
-    const std::size_t n = centres.size();
+    const std::size_t n = t.phase.size();
     std::vector<CellContent> content(n);
     const std::int64_t nx = range.hi[0] - range.lo[0], ny = range.hi[1] - range.lo[1];
     auto voxel = [&](std::size_t k) {
@@ -217,25 +216,18 @@ std::size_t balance_phases(const Labels& l, const packing::Box& box, const Voxel
         return std::max(0.0, std::min((static_cast<double>(i) + 1) * vs, box.max[a]) -
                                  std::max(static_cast<double>(i) * vs, box.min[a]));
     };
-    for_each_power_owner(
-        centres, radii, range.count(),
-        [&](std::size_t k) {
-            const auto v = voxel(k);
-            return Vec3{(static_cast<double>(v[0]) + 0.5) * l.voxel_size_m[0],
-                        (static_cast<double>(v[1]) + 0.5) * l.voxel_size_m[1],
-                        (static_cast<double>(v[2]) + 0.5) * l.voxel_size_m[2]};
-        },
-        [&](std::size_t k, std::int64_t owner) {
-            const auto v = voxel(k);
+    for (std::size_t i = 0; i < n; ++i)
+        for (const std::int64_t k : t.cells.voxels[i]) {
+            const auto v = voxel(static_cast<std::size_t>(k));
             const double w = overlap(v[0], 0) * overlap(v[1], 1) * overlap(v[2], 2);
             const std::uint8_t ph = l(v[0], v[1], v[2]);
-            auto& c = content[static_cast<std::size_t>(owner)];
+            auto& c = content[i];
             c.volume[ph] += w;
             if (ph == Phase::aggregate)
                 add_to(c.aggregates, aggregates.at(v[0], v[1], v[2]), w);
             if (ph == Phase::pore)
                 add_to(c.pores, t.pores.at(v[0], v[1], v[2]), w);
-        });
+        }
 
     const auto cube = voxel_fractions(l, box);
     const double cube_fraction[4] = {0, cube.mortar, cube.aggregate, cube.pore};
@@ -392,9 +384,11 @@ TagResult tag_packing(const packing::Packing& p, const Labels& l, const TagOptio
     for (std::size_t i = 0; i < n; ++i)
         for (int a = 0; a < 3; ++a)
             centres[i][a] = p.position[i][a] + t.offset_m[a];
-    t.cells = laguerre_diagram(centres, p.radius, placed, o.keep_cells, o.threads);
+    const VoxelLattice lattice{l.voxel_size_m, range.lo, range.hi};
+    t.cells = laguerre_diagram(centres, p.radius, placed, o.keep_cells, o.threads,
+                               o.rule == Rule::balanced ? &lattice : nullptr);
     if (o.rule == Rule::balanced)
-        t.switched = balance_phases(l, placed, range, aggregates, centres, p.radius, t, component);
+        t.switched = balance_phases(l, placed, range, aggregates, t, component);
 
     // Aggregate ids numbered 0..K-1 in the order of the components (scan order).
     std::vector<std::int32_t> compact(static_cast<std::size_t>(aggregates.count), -1);

@@ -42,6 +42,14 @@ TEST(Laguerre, TwoSpheresSplitTheBoxAtTheirPowerPlane) {
     EXPECT_NEAR(d.volume_m3[1], 4 - plane, 1e-13);
     ASSERT_EQ(d.adjacency.size(), 1u);
     EXPECT_EQ(d.adjacency[0], (std::array<std::int64_t, 2>{0, 1}));
+    // Voxels of 0.1: centres at x = 0.05 ... 2.15 fall on the first side of x = 2.1875.
+    const tag::VoxelLattice lattice{{0.1, 0.1, 0.1}, {0, 0, 0}, {40, 10, 10}};
+    const auto v =
+        tag::laguerre_diagram({{1, 0.5, 0.5}, {3, 0.5, 0.5}}, {1.0, 0.5}, box, false, 1, &lattice);
+    ASSERT_EQ(v.voxels.size(), 2u);
+    EXPECT_EQ(v.voxels[0].size(), 2200u);
+    EXPECT_EQ(v.voxels[1].size(), 1800u);
+    EXPECT_EQ(v.voxels[1].front(), 22); // lattice index of voxel (22, 0, 0)
 }
 
 TEST(Laguerre, CellsTileTheBoxAndHoldTheirSpheres) {
