@@ -45,6 +45,12 @@ segmentation-report: build
 	@$(MAKE) -f pipelines/segmentation-report.mk BIN=$(abspath $(BUILD_DIR))/bin \
 	  OUT=$(abspath $(BUILD_DIR))/segmentation-report
 
+.PHONY: report
+## report    : error of E, Poisson's ratio and peak stress against dem-run time over spheres,
+##             strain rate and time-step factor (CSV, log-log plot, report.md in out/report/)
+report: build
+	@$(MAKE) --no-print-directory -f pipelines/report.mk BIN=$(abspath $(BUILD_DIR))/bin
+
 ## format    : clang-format every C++ source in place
 format:
 	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

@@ -91,33 +91,41 @@ $(OUT)/runs.csv: $(ROWS)
 	   echo "$(CSV_HEADER)"; cat $^; } > $@
 	@echo "segmentation-report: $@ ($(words $(ROWS)) runs)"
 
-# Two panels: aggregate Dice and aggregate fraction error against the run's wall time, one
-# curve per scan and boundary rule through the windows (points labelled with the window).
+# Three panels, one curve per scan and boundary rule through the windows: aggregate Dice
+# against the run's wall time (labels: window), then aggregate Dice and fraction error against
+# the window.
 define plot_script
-set terminal pngcairo size 1300,520 font "sans,10"
+set terminal pngcairo size 1600,560 font "sans,10"
 set output "$(OUT)/accuracy-vs-time.png"
 set datafile separator ","
-set multiplot layout 1,2 title "segmentation of $(SIZE)^3 phantoms: accuracy against run time (labels: window, voxels)"
-set xlabel "wall time of segment-pores + segment-aggregates, s"
+set multiplot layout 1,3 title "segmentation of $(SIZE)^3 make-phantom scans against their truth (slice mode unless marked; restored boundary: default, plain window threshold: the paper's)"
 set grid
-set key bottom right
 cases = "$(CASES)"
 # The runs of one scan, mode and boundary rule, in window order.
 runs(c, m, b) = sprintf("< awk -F, '$$1 == \"%s\" && $$4 == \"%s\" && $$6 == \"%s\"' $(OUT)/runs.csv", c, m, b)
 set ylabel "Dice, aggregates"
-set yrange [0.3:1]
-plot for [c in cases] runs(c, "slice", "restore") using 15:8 with linespoints pt 7 title c." restored boundary", \
-     for [c in cases] runs(c, "slice", "window") using 15:8 with linespoints pt 6 dt 2 title c." plain window threshold", \
-     for [c in cases] runs(c, "volume", "restore") using 15:8 with points pt 5 ps 1.5 title c." volume mode, window $(DEFAULT_WINDOW)", \
-     for [c in cases] runs(c, "slice", "restore") using 15:8:5 with labels offset 0,0.8 notitle, \
+set yrange [0:1]
+set xlabel "wall time of segment-pores + segment-aggregates, s"
+unset key
+plot for [c in cases] runs(c, "slice", "restore") using 15:8 with linespoints pt 7, \
+     for [c in cases] runs(c, "slice", "window") using 15:8 with linespoints pt 6 dt 2, \
+     for [c in cases] runs(c, "volume", "restore") using 15:8 with points pt 5 ps 1.5, \
+     for [c in cases] runs(c, "slice", "restore") using 15:8:5 with labels offset 0,0.8, \
+     0.9 with lines lc "red" dt 3
+set xlabel "standard-deviation window, voxels"
+set xtics ($(subst $(space),$(comma),$(strip $(WINDOWS))))
+set key bottom left
+plot for [c in cases] runs(c, "slice", "restore") using 5:8 with linespoints pt 7 title c." restored", \
+     for [c in cases] runs(c, "slice", "window") using 5:8 with linespoints pt 6 dt 2 title c." window threshold", \
+     for [c in cases] runs(c, "volume", "restore") using 5:8 with points pt 5 ps 1.5 title c." volume mode", \
      0.9 with lines lc "red" dt 3 title "target 0.90"
 set ylabel "aggregate fraction error, % of the specimen (absolute)"
 set yrange [*:*]
-plot for [c in cases] runs(c, "slice", "restore") using 15:(100*$$11) with linespoints pt 7 title c." restored boundary", \
-     for [c in cases] runs(c, "slice", "window") using 15:(100*$$11) with linespoints pt 6 dt 2 title c." plain window threshold", \
-     for [c in cases] runs(c, "volume", "restore") using 15:(100*$$11) with points pt 5 ps 1.5 title c." volume mode", \
-     for [c in cases] runs(c, "slice", "restore") using 15:(100*$$11):5 with labels offset 0,0.8 notitle, \
-     1 with lines lc "red" dt 3 title "target +-1 %", -1 with lines lc "red" dt 3 notitle
+unset key
+plot for [c in cases] runs(c, "slice", "restore") using 5:(100*$$11) with linespoints pt 7, \
+     for [c in cases] runs(c, "slice", "window") using 5:(100*$$11) with linespoints pt 6 dt 2, \
+     for [c in cases] runs(c, "volume", "restore") using 5:(100*$$11) with points pt 5 ps 1.5, \
+     1 with lines lc "red" dt 3, -1 with lines lc "red" dt 3
 unset multiplot
 endef
 export plot_script

@@ -68,16 +68,22 @@ scene_lines = \
 MATERIAL_FRAGMENTS = $(MATERIALS_MODEL) $(MATERIALS_MORTAR) $(MATERIALS_AGGREGATE) \
                      $(MATERIALS_INTERFACE)
 
-$(TESTS_DIR)/%/scene.toml: FORCE $(MATERIAL_FRAGMENTS)
+# $(call write_scene,TEST): the recipe writing the target scene of test TEST (loading from its
+# name, parameters VAR_TEST or VAR, also target-specific ones).
+define write_scene
 	@mkdir -p $(@D)
-	@{ echo '# dem-run scene of test $*, written by pipelines/tests.mk from the fragments in'; \
+	@{ echo '# dem-run scene of test $(1), written by pipelines/tests.mk from the fragments in'; \
 	   echo '# pipelines/materials/ and the pipeline parameters: change those, not this file.'; \
 	   echo '[model]'; cat $(MATERIALS_MODEL); \
 	   echo '[materials.mortar]'; cat $(MATERIALS_MORTAR); \
 	   $(if $(MATERIALS_AGGREGATE),echo '[materials.aggregate]'; cat $(MATERIALS_AGGREGATE);) \
 	   $(if $(MATERIALS_INTERFACE),echo '[interface]'; cat $(MATERIALS_INTERFACE);) \
-	   printf '%s\n' $(call scene_lines,$*); } > $@.new
+	   printf '%s\n' $(call scene_lines,$(1)); } > $@.new
 	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
+endef
+
+$(TESTS_DIR)/%/scene.toml: FORCE $(MATERIAL_FRAGMENTS)
+	$(call write_scene,$*)
 
 $(TESTS_DIR)/%/result.h5 $(TESTS_DIR)/%/report.json: $(TESTS_DIR)/%/scene.toml $(SPECIMEN) \
     $(DEM_RUN)

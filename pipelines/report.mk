@@ -1,0 +1,114 @@
+# pipelines/report.mk: `make report`, the error of the simulated test results against run time.
+#
+#   make -f pipelines/report.mk [BIN=...] [REPORT_OUT=out/report] [PARAM=value ...]
+#
+# For a uniaxial compression (uc) and a 200 MPa triaxial compression (tx200) of the sample
+# concrete, Young's modulus, Poisson's ratio and the peak (or limit) deviatoric stress are
+# computed over three one-factor sweeps around a base setting, each against its most accurate
+# run (its reference):
+#   (a) the number of spheres, REPORT_SPHERES, at the base rate and safety factor;
+#       reference: the most spheres;
+#   (b) the axial strain rate, REPORT_RATES, on the base specimen; reference: the slowest;
+#   (c) the time-step safety factor, REPORT_SAFETY, on the base specimen; reference: the smallest.
+# Outputs in REPORT_OUT: runs.csv (every run: settings, wall time, results), errors.csv (relative
+# errors against each sweep's reference), error-vs-time.{png,svg} (log-log), report.md (which
+# settings reach 1 %, 2 % and 5 % at least cost, and the caveats). The costs are dem-run's own
+# wall times on this machine: rerun on yours before choosing settings.
+
+REPORT_MK := $(lastword $(MAKEFILE_LIST))
+## Error against run time (report.mk):
+##   REPORT_OUT=<dir>          where the report goes                        [out/report]
+REPORT_OUT ?= out/report
+OUT := $(REPORT_OUT)
+##   REPORT_SPHERES="..."      sweep (a): spheres                 [2000 5000 10000 20000]
+REPORT_SPHERES ?= 2000 5000 10000 20000
+##   REPORT_RATES="..."        sweep (b): axial strain rates, 1/s [0.625 1.25 2.5 5 10 20]
+REPORT_RATES ?= 0.625 1.25 2.5 5 10 20
+##   REPORT_SAFETY="..."       sweep (c): time-step safety factors          [0.1 0.2 0.4 0.8]
+REPORT_SAFETY ?= 0.1 0.2 0.4 0.8
+##   REPORT_BASE="N rate s"    the base: spheres of sweeps (b), (c); rate and factor of (a), (c), (a), (b)
+REPORT_BASE ?= 2000 5 0.4
+##   REPORT_TESTS="uc tx200"   the tests                                    [uc tx200]
+REPORT_TESTS ?= uc tx200
+# The tests stop soon after the quantities compared: uc just past its peak, tx200 at 0.3 %
+# axial strain (its "peak" is then the largest q up to there: at 200 MPa the curve still
+# hardens further on).
+STOP_STRAIN_uc ?= 0.004
+POST_PEAK_FRACTION_uc ?= 0.8
+STOP_STRAIN_tx200 ?= 0.003
+POST_PEAK_FRACTION_tx200 ?= none
+PRESSURE_RATE ?= 1e12
+HISTORY_INTERVAL ?= 20
+CUBE_EDGE ?= 0.016
+TESTS := $(REPORT_TESTS)
+include $(dir $(REPORT_MK))concrete.mk
+.DEFAULT_GOAL := report
+
+base_spheres := $(word 1,$(REPORT_BASE))
+base_rate    := $(word 2,$(REPORT_BASE))
+base_safety  := $(word 3,$(REPORT_BASE))
+R := $(REPORT_OUT)
+
+# --- one specimen per sphere count, tagged from the concrete pipeline's segmentation ------------
+$(R)/specimens/params: FORCE
+	$(call write_params,--cube $(CUBE_EDGE) --radius-ratio $(RADIUS_RATIO) --seed $(PACKING_SEED) \
+	  $(TAG_ARGS))
+$(R)/specimens/n%/mesh.h5: $(R)/specimens/params $(BIN)/mesh-cube
+	@mkdir -p $(@D)
+	$(BIN)/mesh-cube -o $@ --cube $(CUBE_EDGE) --radius-ratio $(RADIUS_RATIO) --spheres $* -q
+$(R)/specimens/n%/packing.h5: $(R)/specimens/n%/mesh.h5 $(BIN)/pack-spheres
+	$(BIN)/pack-spheres -m $< -o $@ --radius-ratio $(RADIUS_RATIO) --spheres $* \
+	  --seed $(PACKING_SEED) --report $(@D)/packing.json -q
+$(R)/specimens/n%/specimen.h5: $(R)/specimens/n%/packing.h5 $(LABELS_FILE) $(BIN)/tag-phases
+	$(BIN)/tag-phases -p $< -l $(LABELS_FILE) -o $@ $(TAG_ARGS) --report $(@D)/tags.json -q
+
+# --- the runs: <test>/n<spheres>_r<rate>_s<safety> ---------------------------------------------
+run_id = n$(1)_r$(2)_s$(3)
+RUN_IDS := $(sort \
+  $(foreach n,$(REPORT_SPHERES),$(call run_id,$(n),$(base_rate),$(base_safety))) \
+  $(foreach r,$(REPORT_RATES),$(call run_id,$(base_spheres),$(r),$(base_safety))) \
+  $(foreach s,$(REPORT_SAFETY),$(call run_id,$(base_spheres),$(base_rate),$(s))))
+run_field = $(patsubst $(1)%,%,$(filter $(1)%,$(subst _, ,$(2))))
+
+# $(call run_rules,TEST,RUN_ID): its scene (the test's scene with the run's rate and safety
+# factor), dem-run, and its row of runs.csv.
+define run_rules
+$(R)/runs/$(1)/$(2)/scene.toml: STRAIN_RATE_$(1) := $(call run_field,r,$(2))
+$(R)/runs/$(1)/$(2)/scene.toml: TIME_STEP_SAFETY_$(1) := $(call run_field,s,$(2))
+$(R)/runs/$(1)/$(2)/scene.toml: FORCE $(MATERIAL_FRAGMENTS)
+	$$(call write_scene,$(1))
+$(R)/runs/$(1)/$(2)/result.h5 $(R)/runs/$(1)/$(2)/report.json &: $(R)/runs/$(1)/$(2)/scene.toml \
+    $(R)/specimens/n$(call run_field,n,$(2))/specimen.h5 $(DEM_RUN)
+	$(DEM_RUN) $$< -o $$(@D)/result.h5 --packing $(R)/specimens/n$(call run_field,n,$(2))/specimen.h5 \
+	  --threads $(DEM_THREADS) --report $$(@D)/report.json -q
+$(R)/runs/$(1)/$(2)/row.csv: $(R)/runs/$(1)/$(2)/result.h5 $(R)/runs/$(1)/$(2)/report.json \
+    $(EXTRACT_CURVES) $(PIPELINES)/report/row.awk
+	$(EXTRACT_CURVES) $$< --summary $$(@D)/summary.csv --plot $$(@D)/curves -q
+	awk -F, -v test=$(1) -v spheres=$(call run_field,n,$(2)) -v rate=$(call run_field,r,$(2)) \
+	  -v safety=$(call run_field,s,$(2)) -f $(PIPELINES)/report/row.awk \
+	  $$(@D)/report.json $$(@D)/summary.csv > $$@
+endef
+$(foreach t,$(REPORT_TESTS),$(foreach id,$(RUN_IDS),$(eval $(call run_rules,$(t),$(id)))))
+ROWS := $(foreach t,$(REPORT_TESTS),$(foreach id,$(RUN_IDS),$(R)/runs/$(t)/$(id)/row.csv))
+
+# --- the report ---------------------------------------------------------------------------------
+REPORT_SETTINGS = -v base_spheres=$(base_spheres) -v base_rate=$(base_rate) \
+                  -v base_safety=$(base_safety)
+$(R)/runs.csv: $(ROWS)
+	{ echo "test,spheres,strain_rate_per_s,time_step_safety,wall_time_s,steps,young_modulus_GPa,poisson_ratio,q_peak_MPa,limit_kind"; \
+	  cat $^; } > $@
+$(R)/errors.csv: $(R)/runs.csv $(PIPELINES)/report/errors.awk
+	awk -F, $(REPORT_SETTINGS) -f $(PIPELINES)/report/errors.awk $< > $@
+$(R)/error-vs-time.png $(R)/error-vs-time.svg &: $(R)/errors.csv $(PIPELINES)/report/error-vs-time.gnu
+	gnuplot -e "errors='$<'; png_out='$(R)/error-vs-time.png'; svg_out='$(R)/error-vs-time.svg'" \
+	  $(PIPELINES)/report/error-vs-time.gnu
+$(R)/report.md: $(R)/errors.csv $(R)/runs.csv $(PIPELINES)/report/recommend.awk \
+    $(R)/error-vs-time.png
+	awk -F, $(REPORT_SETTINGS) -v cube_mm=$(shell awk 'BEGIN { print $(CUBE_EDGE) * 1000 }') \
+	  -f $(PIPELINES)/report/recommend.awk $(R)/errors.csv > $@.tmp
+	mv $@.tmp $@
+
+.PHONY: report
+##   report      runs every sweep, writes runs.csv, errors.csv, error-vs-time.png, report.md
+report: $(R)/report.md
+	@echo "report: $(abspath $(R))/report.md (figure: error-vs-time.png, tables: runs.csv, errors.csv)"
