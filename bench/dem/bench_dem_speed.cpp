@@ -2,7 +2,9 @@
 // seconds) on a 10,000-sphere packing with about 12 links per sphere, on one and two threads;
 // what leaving out unneeded machinery saves (purely elastic scene against the full one); peak
 // memory per sphere; and the cost per step from 10k to 200k spheres.
-//   bench_dem_speed [--steps N] [--max-spheres N]
+//   bench_dem_speed [--steps N] [--max-spheres N] [--packing FILE.h5]
+// --packing replaces the 10,000-sphere jittered lattice of the first two tables (e.g. by a
+// pack-spheres specimen); the scaling table always uses jittered lattices.
 #include "dem/simulation.hpp"
 #include "test_materials.hpp"
 #include "test_packings.hpp"
@@ -98,19 +100,23 @@ packing::Packing packing_of(std::size_t spheres) {
 int main(int argc, char** argv) {
     int steps = 300;
     std::size_t max_spheres = 200000;
+    std::string packing_file;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--steps"))
             steps = std::atoi(argv[i + 1]);
         else if (!std::strcmp(argv[i], "--max-spheres"))
             max_spheres = static_cast<std::size_t>(std::atoll(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--packing"))
+            packing_file = argv[i + 1];
     }
-    const auto pk = packing_of(10000);
+    const auto pk = packing_file.empty() ? packing_of(10000) : packing::read_packing(packing_file);
     const auto full = scene_for(test::illustrative_mortar());
     {
         auto sim = prepare(full, pk);
-        std::printf("packing: %zu spheres, %zu cohesive links (%.2f per sphere, factor %.4f)\n\n",
-                    pk.size(), sim.links.pairs.size(), sim.links.links_per_sphere,
-                    sim.links.cohesive_radius_factor);
+        std::printf(
+            "packing: %s, %zu spheres, %zu cohesive links (%.2f per sphere, factor %.4f)\n\n",
+            packing_file.empty() ? "jittered FCC lattice" : packing_file.c_str(), pk.size(),
+            sim.links.pairs.size(), sim.links.links_per_sphere, sim.links.cohesive_radius_factor);
     }
 
     std::printf("== interaction updates per second, full model (links, contacts, shear, "
