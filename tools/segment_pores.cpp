@@ -52,8 +52,8 @@ int main(int argc, char** argv) {
         ->expected(1, 3);
 
     return tool.run(argc, argv, [&](cli::Run& run) {
-        if (threshold && (*threshold < -1 || *threshold > 65535))
-            throw InputError("--threshold must lie in [-1, 65535]");
+        if (threshold && (*threshold < 0 || *threshold > 65535))
+            throw InputError("--threshold must lie in [0, 65535]");
         if (air_threshold && (*air_threshold < 0 || *air_threshold > 65535))
             throw InputError("--air-threshold must lie in [0, 65535]");
         if (!(o.porosity >= 0 && o.porosity < 1))

@@ -4,14 +4,17 @@
 // histogram; the threshold is the valley between the peaks; pores are removed and only the
 // large aggregates are kept.
 //
-// A window straddling an aggregate's boundary mixes in mortar and reads high, so thresholding
-// the filtered volume gives the aggregates eroded by about the window's half-width (Dice ~0.6
-// on make-phantom scans). The boundary is therefore restored: the "cores" are the window
-// centres whose window is homogeneous (std at most t_core, a little above the aggregate peak),
-// and the aggregates are the material voxels within a distance sqrt(2) * r of a core, r being
-// the window's half-width: the mean depth at which such a window leaves an aggregate. The
-// constants of t_core were calibrated on phantoms of three noise levels and checked on
-// held-out seeds (docs/segmentation.md).
+// A window straddling an aggregate's boundary mixes in mortar and reads high, so the filtered
+// volume thresholded at the valley is the aggregates eroded by about the window's half-width
+// (Dice ~0.6 and an aggregate fraction 20 % too low on make-phantom scans: the `window`
+// boundary rule). The default `restore` rule puts the boundary back: its "cores" are the window
+// centres whose window is homogeneous (std at most t_core, between the aggregate peak and the
+// std of a window with one face layer of aggregate-bright mortar), and the aggregates are the
+// material voxels within sqrt(2) r of a core, r being the window's half-width: about the mean
+// depth at which a homogeneous cubic window leaves a convex aggregate (r face-on, sqrt(3) r
+// corner-on). t_core's two constants were calibrated on four 256^3 phantoms (noise std 600, 900
+// and 1200) and checked on seeds never used for it; `make segmentation-report` measures the
+// result for several windows, both rules and twice the noise.
 #include "segment/histogram.hpp"
 #include "segment/local_std.hpp"
 #include "volume/volume.hpp"

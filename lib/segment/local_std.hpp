@@ -3,10 +3,12 @@
 // deviation of the gray levels in a box window centred on each voxel.
 //
 // Computed in O(1) per voxel whatever the window: the window sums of I and I^2 come from
-// separable running sums in exact 64-bit integer arithmetic (pipeline.md §4), so a 16-bit scan
-// loses nothing to cancellation; only the final sqrt is rounded. The volume is streamed slice by
-// slice along z (each slice's 2-D box sums are computed when it enters the window and again when
-// it leaves), so the working memory is a few slices per thread, not extra volumes.
+// separable running sums (pipeline.md §4), first along z over the raw values, then along y,
+// then along x, streamed slice by slice so the working memory is one slice of sums per thread.
+// Every sum is an integer and is computed exactly: in doubles (exact below 2^53, and they
+// vectorize) for windows of up to 11^3 voxels, in int64 with a 128-bit numerator beyond. A
+// 16-bit scan therefore loses nothing to cancellation, unlike float or summed-area-table
+// formulations; only the final sqrt is rounded.
 #include "volume/volume.hpp"
 
 namespace tomodem::segment {

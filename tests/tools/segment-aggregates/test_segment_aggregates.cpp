@@ -104,7 +104,14 @@ TEST(SegmentAggregatesTool, OutputsReportAndFigures) {
         EXPECT_EQ(g.type, g.name == "phases" ? "int32" : "bool") << g.name;
         EXPECT_TRUE(g.name == "phases" || g.name == "aggregates") << g.name;
         EXPECT_TRUE(g.metadata.strings.count("provenance"));
-        EXPECT_TRUE(g.metadata.numbers.count("threshold_std"));
+        for (const char* key : {"threshold_std", "window_voxels", "min_aggregate_diameter_m"})
+            EXPECT_TRUE(g.metadata.numbers.count(key)) << key;
+        EXPECT_EQ(g.metadata.strings.at("boundary"), "restore");
+        if (g.name == "phases") {
+            EXPECT_TRUE(g.metadata.strings.count("codes"));
+            for (const char* key : {"mortar_fraction", "aggregate_fraction", "pore_fraction"})
+                EXPECT_TRUE(g.metadata.numbers.count(key)) << key;
+        }
     }
     const auto phases = volume::read_vdb_labels(dir / "phases.vdb", "phases");
     const auto aggregates = volume::read_vdb_mask(dir / "phases.vdb", "aggregates");

@@ -64,7 +64,11 @@ TEST(SegmentPoresTool, SampleScanMatchesThePorosityAndTheTruth) {
         EXPECT_TRUE(g.name == "pores" || g.name == "specimen") << g.name;
         EXPECT_EQ(g.type, "bool");
         EXPECT_TRUE(g.metadata.strings.count("provenance"));
-        EXPECT_TRUE(g.metadata.numbers.count("threshold_gray"));
+        // The names docs/formats.md lists for the segmentation grids.
+        for (const char* key :
+             {"threshold_gray", "porosity", "porosity_target", "air_threshold_gray"})
+            EXPECT_TRUE(g.metadata.numbers.count(key)) << key;
+        EXPECT_EQ(g.metadata.strings.at("background_mode"), "slice");
         EXPECT_NEAR(g.metadata.numbers.at("porosity"), 0.035, 1e-4);
     }
     const auto truth = volume::read_vdb_labels(sample_truth, "phases");
@@ -213,4 +217,19 @@ TEST(SegmentPoresTool, BadArgumentsAndPaths) {
                   .exit_code,
               2);
     EXPECT_EQ(test::run_tool("segment-pores", {sample_scan.string()}).exit_code, 2);
+}
+
+TEST(SegmentPoresTool, VdbGrayInput) {
+    const auto dir = test::scratch_dir();
+    const auto scan = volume::read_scan(sample_scan);
+    volume::VdbWriter w("{}");
+    w.add_gray("gray", scan.gray);
+    w.write(dir / "scan.vdb");
+    const auto r = test::run_tool("segment-pores",
+                                  {(dir / "scan.vdb").string(), "-o", (dir / "p.vdb").string(),
+                                   "-q", "--report", (dir / "r.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto rep = test::read_json(dir / "r.json");
+    EXPECT_NEAR(rep.at("porosity").get<double>(), 0.035, 1e-4);
+    EXPECT_EQ(rep.at("voxel_size_m"), (nlohmann::json{2.5e-4, 2.5e-4, 2.5e-4}));
 }
