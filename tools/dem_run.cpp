@@ -20,7 +20,12 @@ namespace {
 
 volatile std::sig_atomic_t received_signal = 0;
 
+// The first signal stops the run at the end of its step; a second one kills it at once.
 extern "C" void on_signal(int s) {
+    if (received_signal != 0) {
+        std::signal(s, SIG_DFL);
+        std::raise(s);
+    }
     received_signal = s;
 }
 
