@@ -65,6 +65,11 @@ int main(int argc, char** argv) {
         } else {
             o.radius = packer::radius_range_from_ratio(quality.edge_mean_m, ratio, mean_factor);
         }
+        if (o.radius.max_m < 1.2 * o.radius.min_m)
+            run.warn(fmt::format("the radius range {:.4g}-{:.4g} m is nearly monodisperse: spheres "
+                                 "touching four others rarely fit it, expect a solid fraction "
+                                 "far below 0.6 (use a radius ratio of 3 or more)",
+                                 o.radius.min_m, o.radius.max_m));
         if (spheres != 0 && !(spheres >= 1))
             throw InputError("--spheres must be at least 1");
         cli::AtomicOutput out(output);

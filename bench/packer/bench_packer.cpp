@@ -166,7 +166,8 @@ int main(int argc, char** argv) {
         }
     }
 
-    std::printf("\n3. Against the radius ratio (same 10k-sphere mesh, mean radius = edge / 8)\n");
+    std::printf("\n3. Against the radius ratio (same 10k-sphere mesh, mean radius = edge / 8, 1 "
+                "thread)\n");
     std::printf("%6s %9s %10s %10s %12s %10s %10s %8s\n", "ratio", "spheres", "solid_box",
                 "solid_core", "coordination", "fabric_dev", "cubic_idx", "time_s");
     {
@@ -175,6 +176,7 @@ int main(int argc, char** argv) {
         for (double ratio : {1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0}) {
             packer::PackerOptions o;
             o.radius = packer::radius_range_from_ratio(edge, ratio);
+            o.threads = 1;
             const auto t0 = std::chrono::steady_clock::now();
             const auto r = packer::pack_jerier(m, o);
             const double s = seconds_since(t0);

@@ -83,6 +83,18 @@ TEST(PackSpheresTool, RadiusRangeOptions) {
     }
 }
 
+TEST(PackSpheresTool, AMonodisperseRangeWorksWithAWarning) {
+    const auto dir = test::scratch_dir();
+    const auto r = test::run_tool("pack-spheres", {"-q", "-m", small_mesh().string(), "-o",
+                                                   (dir / "p.h5").string(), "--radius-ratio", "1"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("nearly monodisperse"), std::string::npos) << r.err;
+    const auto p = packing::read_packing(dir / "p.h5");
+    EXPECT_GT(p.size(), 100u);
+    EXPECT_NEAR(*std::max_element(p.radius.begin(), p.radius.end()),
+                *std::min_element(p.radius.begin(), p.radius.end()), 1e-12);
+}
+
 TEST(PackSpheresTool, BadInput) {
     const auto dir = test::scratch_dir();
     const auto out = dir / "p.h5";
