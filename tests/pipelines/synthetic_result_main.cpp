@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--noise-mpa", noise_mpa, "Stress noise, MPa")->capture_default_str();
     app.add_option("--samples", s.loading_samples)->capture_default_str();
+    double young_gpa = s.young_modulus_pa / 1e9;
+    app.add_option("--young-gpa", young_gpa, "Young's modulus, GPa")->capture_default_str();
     return tool.run(argc, argv, [&](cli::Run&) {
         s.loading = curves::parse_loading(loading);
         s.confining_pressure_pa =
@@ -30,6 +32,7 @@ int main(int argc, char** argv) {
                   : shape == "plateau" ? test::CurveShape::plateau
                                        : test::CurveShape::hardening;
         s.stress_noise_pa = noise_mpa * 1e6;
+        s.young_modulus_pa = young_gpa * 1e9;
         test::write_synthetic_result(output, s);
     });
 }

@@ -366,3 +366,43 @@ TEST(ConcretePipeline, SegmentsTheScanWhenNoLabelsAreGiven) {
         EXPECT_EQ(calls_of(log, tool), 1u) << tool << "\n" << log;
     EXPECT_EQ(calls_of(log, "pack-spheres"), 0u) << log;
 }
+
+TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    if (!bin.complete)
+        GTEST_SKIP() << "the segmentation or specimen tools are not in this build";
+    const auto out = dir / "report";
+    const auto r = sh("FAKE_MODEL=report PIPELINE_LOG=" + bin.log.string() +
+                      " SYNTHETIC_RESULT=" + synthetic + " make --no-print-directory -f " +
+                      (test::source_dir() / "pipelines" / "report.mk").string() +
+                      " BIN=" + bin.dir.string() + " REPORT_OUT=" + out.string() +
+                      " REPORT_TESTS=uc REPORT_SPHERES='1000 2000 4000' REPORT_RATES='1 2 4'"
+                      " REPORT_SAFETY='0.2 0.4 0.8' REPORT_BASE='1000 2 0.4' -j2");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const std::string log = bin.take();
+    EXPECT_EQ(calls_of(log, "dem-run"), 7u) << log; // 3 + 3 + 3 settings, the base shared
+    // The model: q = 30 MPa (1 + 0.02 rate)(1 + 50/N)(1 + 0.01 s), cost N/1000/(rate s).
+    const std::string errors = slurp(out / "errors.csv");
+    const auto error_of = [&](const std::string& prefix) {
+        const auto p = errors.find("\n" + prefix + ",");
+        EXPECT_NE(p, std::string::npos) << prefix << "\n" << errors;
+        std::vector<std::string> f;
+        std::stringstream ss(errors.substr(p + 1, errors.find('\n', p + 1) - p - 1));
+        for (std::string x; std::getline(ss, x, ',');)
+            f.push_back(x);
+        return std::stod(f.at(9)); // error_q_peak
+    };
+    EXPECT_NEAR(error_of("strain_rate,4,uc"), 1.08 / 1.02 - 1, 2e-4);
+    EXPECT_NEAR(error_of("spheres,1000,uc"), 1.05 / 1.0125 - 1, 2e-4);
+    EXPECT_NEAR(error_of("time_step_safety,0.8,uc"), 1.008 / 1.002 - 1, 2e-4);
+    EXPECT_NEAR(error_of("strain_rate,1,uc"), 0, 1e-9); // the reference
+    // Errors add: (2000, 2, 0.8) gives 1.2 + 2.0 + 0.6 = 3.8 % at cost 1.25 s, the cheapest
+    // within 5 %; nothing that avoids the references reaches 2 %.
+    const std::string md = slurp(out / "report.md");
+    EXPECT_NE(md.find("| 5 % | uc | 2000 | 2 | 0.8 | 1 |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| 2 % | uc | not reached"), std::string::npos) << md;
+    EXPECT_NE(md.find("make segmentation-report"), std::string::npos);
+    EXPECT_TRUE(fs::exists(out / "error-vs-time.png"));
+    EXPECT_TRUE(fs::exists(out / "error-vs-time.svg"));
+}
