@@ -42,9 +42,9 @@ std::size_t count_holes(const std::vector<std::uint8_t>& phase, const tag::Lague
 int main(int argc, char** argv) {
     cli::Tool tool("tag-phases",
                    "Place the packing's box in the segmented scan (metres, scan frame), give each "
-                   "sphere the phase at its centre (or the majority of its voxels), remove the "
-                   "spheres in pores and number the aggregates; report phase fractions of the "
-                   "segmented cube and of the assembly (Laguerre-cell weighted).");
+                   "sphere a phase (--rule), remove the spheres in pores and number the "
+                   "aggregates; report the phase fractions of the segmented cube and of the "
+                   "assembly (Laguerre-cell weighted), and the pores kept as holes.");
     std::string packing_path, labels_path, grid = "phases", output, vtu, rule = "centre";
     std::vector<double> centre;
     int threads = 0;
