@@ -273,6 +273,8 @@ std::size_t balance_phases(const Labels& l, const packing::Box& box, const Voxel
 } // namespace
 
 TagResult tag_packing(const packing::Packing& p, const Labels& l, const TagOptions& o) {
+    if (p.size() == 0)
+        throw InputError("the packing holds no sphere");
     const Vec3 extent = {static_cast<double>(l.dims.nx) * l.voxel_size_m[0],
                          static_cast<double>(l.dims.ny) * l.voxel_size_m[1],
                          static_cast<double>(l.dims.nz) * l.voxel_size_m[2]};

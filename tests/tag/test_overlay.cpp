@@ -136,6 +136,12 @@ TEST(Overlay, APackingInTheWrongUnitsIsAnError) {
     EXPECT_NE(error_of(in_km, l, {}).find("less than two voxels"), std::string::npos);
 }
 
+TEST(Overlay, AnEmptyPackingIsAnError) {
+    packing::Packing p;
+    p.box = {{0, 0, 0}, {0.016, 0.016, 0.016}};
+    EXPECT_NE(error_of(p, labels(), {}).find("no sphere"), std::string::npos);
+}
+
 TEST(Overlay, LabelsAreChecked) {
     tag::Labels empty({8, 8, 8}, {vs, vs, vs}, Phase::background);
     EXPECT_THROW(tag::validate_labels(empty, "empty.vdb"), InputError);
