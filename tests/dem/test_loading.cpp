@@ -2,6 +2,7 @@
 // kinetic within 1 %) in an elastic test and in tests that break links, quasi-static behaviour
 // (halving the strain rate moves the peak by < 2 %, wall and internal stresses agree within
 // 2 %), determinism, and what each scene must hold (hydrostatic target, triaxial confinement).
+#include "core/error.hpp"
 #include "dem/simulation.hpp"
 #include "test_materials.hpp"
 #include "test_packings.hpp"
@@ -259,4 +260,10 @@ TEST(LeaveOut, ContactDetectionStartsWhenALinkBreaks) {
     EXPECT_TRUE(dormant_before_breakage);
     EXPECT_TRUE(sim.engine->contact_detection_active());
     EXPECT_GT(contacts, 0); // broken links closing again, and new pairs touching
+}
+
+TEST(Scenes, AClampedLayerThatHoldsNoSphereIsBadInput) {
+    auto s = make_scene(LoadingType::uniaxial_tension, mortar(true), specimen(), 1e-3, 1000);
+    s.loading.clamped_layer_thickness = 1e-6; // thinner than any sphere's distance to the face
+    EXPECT_THROW(prepare(s, specimen()), InputError);
 }

@@ -1,5 +1,7 @@
 #include "dem/loading/loading_test.hpp"
 
+#include "core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -70,6 +72,11 @@ LoadingTest::LoadingTest(engine::Engine& engine, const LoadingSpec& spec, double
                 n_high += 1;
             }
         }
+        if (n_low == 0 || n_high == 0)
+            throw InputError(fmt::format(
+                "loading.clamped_layer_thickness = {:.4g} m clamps no sphere near one of the "
+                "loaded faces (mean sphere radius {:.4g} m)",
+                h, mean_radius));
         platen_gauge0_ = sum_high / n_high - sum_low / n_low;
     }
     phase_ = all_walls ? 0 : 1;
