@@ -32,8 +32,8 @@ struct StepMeasures {
     double time = 0;      // s
     double time_step = 0; // s
     double kinetic = 0;   // J, mean of the half-step values around this step
-    double unbalanced_force_ratio =
-        0; // mean |net force| on free spheres / mean |interaction force|
+    // Mean |net force| on free spheres over the mean |interaction force|.
+    double unbalanced_force_ratio = 0;
     InteractionEnergies interactions;
     InteractionCounts counts;
     double wall_elastic = 0;  // J, in the wall contacts
@@ -76,17 +76,15 @@ public:
     double time_step() const { return dt_; }
     double critical_time_step() const { return dt_critical_; }
     std::int64_t steps() const { return steps_; }
-    double boundary_work() const { return boundary_work_; }
     bool contact_detection_active() const { return detection_active_; }
 
     /// Σ k_n D² / 3 over the interactions, with their current tangent normal stiffness, N·m:
     /// divided by the specimen volume, the kinematic (Voigt) estimate of its normal modulus.
     double voigt_stiffness_moment() const;
 
-    /// Recomputes the critical time step and the step used (called by the engine itself).
-    void update_time_step();
-
 private:
+    /// Recomputes the critical time step and the step used; throws if a fixed step exceeds it.
+    void update_time_step();
     void rebuild_gather();
     void rebuild_neighbours();
     void wall_pass();

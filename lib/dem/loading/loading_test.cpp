@@ -24,10 +24,8 @@ const char* loading_name(LoadingType t) {
     return "?";
 }
 
-namespace {} // namespace
-
 LoadingTest::LoadingTest(engine::Engine& engine, const LoadingSpec& spec, double mean_radius)
-    : engine_(engine), spec_(spec), mean_radius_(mean_radius) {
+    : engine_(engine), spec_(spec) {
     auto& p = engine_.particles();
     const std::size_t n = p.size();
     Vec3 lo = Vec3::Constant(INFINITY), hi = -lo;

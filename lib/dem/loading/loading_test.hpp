@@ -84,8 +84,8 @@ struct RunSummary {
 
 class LoadingTest {
 public:
-    /// Sets walls or clamps on the engine's spheres; `mean_radius` sizes the default layer and
-    /// wall step.
+    /// Sets walls or clamps on the engine's spheres; `mean_radius` sizes the default clamped
+    /// layer.
     LoadingTest(engine::Engine& engine, const LoadingSpec& spec, double mean_radius);
 
     RunSummary run(const OutputSpec& output, const RunCallbacks& callbacks);
@@ -113,7 +113,6 @@ private:
 
     engine::Engine& engine_;
     LoadingSpec spec_;
-    double mean_radius_;
     std::array<Face, 3> face_{};
     std::array<double, 3> length0_{};       // m
     std::array<double, 3> fitted_strain_{}; // latest fitted normal strains of free axes
