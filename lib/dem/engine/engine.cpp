@@ -162,7 +162,8 @@ void Engine::rebuild_neighbours() {
 void Engine::update_time_step() {
     if (gathered_version_ != model_->structure_version())
         rebuild_gather();
-    std::vector<double> kn, ks;
+    auto& kn = tangent_normal_;
+    auto& ks = tangent_shear_;
     model_->tangent_stiffness(p_, kn, ks);
     const auto& l = model_->list();
     const std::size_t n = p_.size();
@@ -221,8 +222,8 @@ void Engine::update_time_step() {
 }
 
 double Engine::voigt_stiffness_moment() const {
-    std::vector<double> kn, ks;
-    model_->tangent_stiffness(p_, kn, ks);
+    auto& kn = tangent_normal_;
+    model_->tangent_stiffness(p_, kn, tangent_shear_);
     const auto& l = model_->list();
     double sum = 0;
     for (std::size_t k = 0; k < l.size(); ++k)

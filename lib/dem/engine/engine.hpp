@@ -118,6 +118,8 @@ private:
     std::vector<double> clamp_force_; // axial net force on clamped spheres, N
     bool prepared_ = false;
     bool detection_active_ = false;
+    // Tangent stiffnesses per interaction, kept between time-step updates to avoid reallocating.
+    mutable std::vector<double> tangent_normal_, tangent_shear_;
     double dormant_gap_ = INFINITY; // smallest unlinked gap at the start, m
     double dormant_travel_ = 0;     // bound on any sphere's travel since the start, m
     double max_displacement_ = 0;   // since the last build, m
