@@ -8,6 +8,7 @@
 #include "curves/limit_states.hpp"
 #include "curves/plot.hpp"
 
+#include <cctype>
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
@@ -26,27 +27,8 @@ struct Test {
     std::string label;
 };
 
-std::string default_label(const TestHistory& h) {
-    switch (h.loading) {
-    case Loading::uniaxial_compression:
-        return "uniaxial compression";
-    case Loading::uniaxial_tension:
-        return "uniaxial tension";
-    case Loading::hydrostatic:
-        return "hydrostatic";
-    case Loading::triaxial:
-        return fmt::format("σc = {:g} MPa", h.confining_pressure_pa / 1e6);
-    }
-    return "?";
-}
-
-std::string default_title(const std::vector<Test>& tests) {
-    std::set<Loading> kinds;
-    for (const auto& t : tests)
-        kinds.insert(t.history.loading);
-    if (kinds.size() > 1)
-        return "Compression tests";
-    switch (*kinds.begin()) {
+const char* loading_title(Loading loading) {
+    switch (loading) {
     case Loading::uniaxial_compression:
         return "Uniaxial compression";
     case Loading::uniaxial_tension:
@@ -57,6 +39,21 @@ std::string default_title(const std::vector<Test>& tests) {
         return "Triaxial compression";
     }
     return "";
+}
+
+std::string default_label(const TestHistory& h) {
+    if (h.loading == Loading::triaxial)
+        return fmt::format("σc = {:g} MPa", h.confining_pressure_pa / 1e6);
+    std::string label = loading_title(h.loading);
+    label[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(label[0])));
+    return label;
+}
+
+std::string default_title(const std::vector<Test>& tests) {
+    std::set<Loading> kinds;
+    for (const auto& t : tests)
+        kinds.insert(t.history.loading);
+    return kinds.size() > 1 ? "Compression tests" : loading_title(*kinds.begin());
 }
 
 /// A short name for the summary table: the result's folder if the file is result.h5 (one

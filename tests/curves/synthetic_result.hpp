@@ -51,6 +51,15 @@ struct SyntheticTest {
     double keep_fraction = 1.0;
 };
 
+/// A uniaxial compression test of a 30 MPa concrete.
+inline SyntheticTest uniaxial_compression() {
+    SyntheticTest s;
+    s.loading = curves::Loading::uniaxial_compression;
+    s.confining_pressure_pa = 0;
+    s.peak_q_pa = 30e6;
+    return s;
+}
+
 /// What the curve should give, strains from the start of the axial loading.
 struct SyntheticTruth {
     double peak_eps_a = 0, peak_q = 0;

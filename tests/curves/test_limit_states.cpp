@@ -38,18 +38,10 @@ bool mentions(const std::vector<std::string>& warnings, const std::string& text)
     return false;
 }
 
-SyntheticTest uniaxial() {
-    SyntheticTest s;
-    s.loading = Loading::uniaxial_compression;
-    s.confining_pressure_pa = 0;
-    s.peak_q_pa = 30e6;
-    return s;
-}
-
 } // namespace
 
 TEST(LimitStates, UniaxialCompressionGivesTheKnownSlopesPeakTransitionAndResidual) {
-    const auto a = analyse(uniaxial());
+    const auto a = analyse(test::uniaxial_compression());
     const auto& s = a.states;
     EXPECT_EQ(s.smoothing_window, 1u); // no noise, no smoothing
     ASSERT_TRUE(s.elastic);
@@ -164,7 +156,7 @@ TEST(LimitStates, AStillHardeningCurveReportsItsLastPointWithAWarning) {
 }
 
 TEST(LimitStates, AnInterruptedRunStopsBeforeThePeakWithWarnings) {
-    SyntheticTest spec = uniaxial();
+    SyntheticTest spec = test::uniaxial_compression();
     spec.status = "interrupted";
     spec.keep_fraction = 0.25; // stops before the peak (at a third of the history)
     const auto a = analyse(spec);
@@ -223,14 +215,14 @@ TEST(LimitStates, HydrostaticTestsGiveTheBulkModulusOverAnAbsoluteRange) {
 }
 
 TEST(LimitStates, TheInternalStressCanBeChosen) {
-    SyntheticTest spec = uniaxial();
+    SyntheticTest spec = test::uniaxial_compression();
     spec.internal_scale = 1.1;
     const auto a = analyse(spec, {}, StressSource::internal);
     EXPECT_NEAR(a.states.elastic->young_modulus_pa, 33e9, 1e-3 * 33e9);
 }
 
 TEST(LimitStates, TooFewSamplesInTheFitRangeLeaveOutTheElasticConstants) {
-    SyntheticTest spec = uniaxial();
+    SyntheticTest spec = test::uniaxial_compression();
     spec.loading_samples = 40;
     LimitStateOptions o;
     o.fit_range = parse_fit_range("0.10:0.11");

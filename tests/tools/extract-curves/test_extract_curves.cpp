@@ -34,10 +34,7 @@ fs::path result(const fs::path& dir, const std::string& name, const SyntheticTes
 }
 
 SyntheticTest uniaxial() {
-    SyntheticTest s;
-    s.loading = Loading::uniaxial_compression;
-    s.confining_pressure_pa = 0;
-    s.peak_q_pa = 30e6;
+    SyntheticTest s = test::uniaxial_compression();
     s.loading_samples = 400;
     return s;
 }
