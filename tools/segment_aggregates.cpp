@@ -6,6 +6,7 @@
 #include "segment/aggregates.hpp"
 #include "segment/figures.hpp"
 #include "segment/phases.hpp"
+#include "segment/scan_input.hpp"
 #include "volume/scan_io.hpp"
 #include "volume/vdb_io.hpp"
 
@@ -49,10 +50,7 @@ int main(int argc, char** argv) {
     std::optional<std::int64_t> slice;
     std::vector<double> voxel_size;
     auto& app = tool.app();
-    app.add_option("scan", input,
-                   "CT scan: directory of 8/16-bit TIFF/PNG slices, multipage TIFF, .mhd, or .vdb "
-                   "(FloatGrid 'gray')")
-        ->required();
+    app.add_option("scan", input, segment::scan_input_help)->required();
     app.add_option("--pores", pores_path, "Output of segment-pores (.vdb: 'pores', 'specimen')")
         ->required();
     app.add_option("-o,--output", output,
@@ -77,9 +75,7 @@ int main(int argc, char** argv) {
     app.add_option("--slice", slice, "Slice (z index) of --slice-png (default: the middle one)");
     app.add_option("--histogram-png", histogram_png,
                    "PNG of the filtered histogram with its peaks and thresholds");
-    app.add_option("--voxel-size", voxel_size,
-                   "Voxel size in m (1 value, or 3 for x y z), when the scan does not state it")
-        ->expected(1, 3);
+    app.add_option("--voxel-size", voxel_size, segment::voxel_size_help)->expected(1, 3);
 
     return tool.run(argc, argv, [&](cli::Run& run) {
         if (window < 3 || window % 2 == 0)
@@ -88,16 +84,7 @@ int main(int argc, char** argv) {
             throw InputError("--min-aggregate-size must be >= 0");
         if (threshold && !(*threshold >= 0))
             throw InputError("--threshold must be >= 0");
-        volume::ScanReadOptions read;
-        if (!voxel_size.empty()) {
-            for (double v : voxel_size)
-                if (!(v > 0))
-                    throw InputError("--voxel-size must be positive");
-            read.voxel_size_m =
-                voxel_size.size() == 1
-                    ? std::array<double, 3>{voxel_size[0], voxel_size[0], voxel_size[0]}
-                    : std::array<double, 3>{voxel_size[0], voxel_size[1], voxel_size.at(2)};
-        }
+        const volume::ScanReadOptions read = segment::scan_read_options(voxel_size);
         cli::AtomicOutput out(output);
         std::optional<cli::AtomicOutput> slice_out, histogram_out;
         if (!slice_png.empty())

@@ -4,6 +4,7 @@
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "segment/pores.hpp"
+#include "segment/scan_input.hpp"
 #include "volume/scan_io.hpp"
 #include "volume/vdb_io.hpp"
 
@@ -21,10 +22,7 @@ int main(int argc, char** argv) {
     std::string mode = "slice", background = "remove";
     std::vector<double> voxel_size;
     auto& app = tool.app();
-    app.add_option("scan", input,
-                   "CT scan: directory of 8/16-bit TIFF/PNG slices, multipage TIFF, .mhd, or .vdb "
-                   "(FloatGrid 'gray')")
-        ->required();
+    app.add_option("scan", input, segment::scan_input_help)->required();
     app.add_option("-o,--output", output, "Masks to write (.vdb: BoolGrids 'pores', 'specimen')")
         ->required();
     auto* porosity = app.add_option("--porosity", o.porosity,
@@ -47,9 +45,7 @@ int main(int argc, char** argv) {
     app.add_option("--min-pore-voxels", o.min_pore_voxels,
                    "Face-connected pores with fewer voxels are discarded")
         ->capture_default_str();
-    app.add_option("--voxel-size", voxel_size,
-                   "Voxel size in m (1 value, or 3 for x y z), when the scan does not state it")
-        ->expected(1, 3);
+    app.add_option("--voxel-size", voxel_size, segment::voxel_size_help)->expected(1, 3);
 
     return tool.run(argc, argv, [&](cli::Run& run) {
         if (threshold && (*threshold < 0 || *threshold > 65535))
@@ -65,16 +61,7 @@ int main(int argc, char** argv) {
         if (background == "keep" && air_threshold)
             throw InputError("--air-threshold has no effect with --background keep");
 
-        volume::ScanReadOptions read;
-        if (!voxel_size.empty()) {
-            for (double v : voxel_size)
-                if (!(v > 0))
-                    throw InputError("--voxel-size must be positive");
-            read.voxel_size_m =
-                voxel_size.size() == 1
-                    ? std::array<double, 3>{voxel_size[0], voxel_size[0], voxel_size[0]}
-                    : std::array<double, 3>{voxel_size[0], voxel_size[1], voxel_size.at(2)};
-        }
+        const volume::ScanReadOptions read = segment::scan_read_options(voxel_size);
         cli::AtomicOutput out(output);
         run.add_input(input);
 

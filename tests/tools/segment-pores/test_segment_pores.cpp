@@ -217,6 +217,14 @@ TEST(SegmentPoresTool, BadArgumentsAndPaths) {
                   .exit_code,
               2);
     EXPECT_EQ(test::run_tool("segment-pores", {sample_scan.string()}).exit_code, 2);
+    test::expect_one_line_error(
+        test::run_tool("segment-pores", {sample_scan.string(), "-o", (dir / "p.vdb").string(),
+                                         "--voxel-size", "1e-4", "2e-4"}),
+        "segment-pores", "1 value (cubic voxels) or 3");
+    test::expect_one_line_error(
+        test::run_tool("segment-pores", {sample_scan.string(), "-o", (dir / "p.vdb").string(),
+                                         "--voxel-size", "-1"}),
+        "segment-pores", "positive");
 }
 
 TEST(SegmentPoresTool, VdbGrayInput) {
