@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <gtest/gtest.h>
+#include <limits>
 
 using namespace tomodem;
 using namespace tomodem::curves;
@@ -166,4 +167,15 @@ TEST(ReadResult, RefusesATriaxialTestWithoutConfinement) {
     spec.loading_samples = 20;
     test::write_synthetic_result(dir / "r.h5", spec);
     EXPECT_NE(error_of(dir / "r.h5").find("positive confining_pressure"), std::string::npos);
+}
+
+TEST(ReadResult, RefusesNonFiniteValuesByRow) {
+    const auto dir = test::scratch_dir();
+    SyntheticTest spec;
+    spec.loading_samples = 20;
+    spec.stress_noise_pa = std::numeric_limits<double>::quiet_NaN();
+    test::write_synthetic_result(dir / "r.h5", spec);
+    EXPECT_NE(error_of(dir / "r.h5").find("/history/stress_walls row 0 is not finite"),
+              std::string::npos)
+        << error_of(dir / "r.h5");
 }

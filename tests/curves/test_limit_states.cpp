@@ -255,3 +255,14 @@ TEST(LimitStates, JsonHasUnitSuffixedKeysAndNullsForMissingStates) {
     EXPECT_NEAR(j["elastic"]["young_modulus_GPa"].get<double>(), 30, 0.03);
     EXPECT_DOUBLE_EQ(j["elastic"]["fit_range"]["from_fraction"].get<double>(), 0.1);
 }
+
+TEST(LimitStates, AHistoryWhoseStressNeverGrowsIsAClearError) {
+    SyntheticTest spec = test::uniaxial_compression();
+    spec.internal_scale = 0; // the internal stress stays zero
+    try {
+        analyse(spec, {}, StressSource::internal);
+        FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("never grows"), std::string::npos) << e.what();
+    }
+}
