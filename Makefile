@@ -49,7 +49,7 @@ segmentation-report: build
 ## report    : error of E, Poisson's ratio and peak stress against dem-run time over spheres,
 ##             strain rate and time-step factor (CSV, log-log plot, report.md in out/report/)
 report: build
-	@$(MAKE) --no-print-directory -f pipelines/report.mk BIN=$(abspath $(BUILD_DIR))/bin
+	@$(MAKE) --no-print-directory -j $(JOBS) -f pipelines/report.mk BIN=$(abspath $(BUILD_DIR))/bin
 
 ## format    : clang-format every C++ source in place
 format:

@@ -38,6 +38,8 @@ POST_PEAK_FRACTION_uc ?= 0.8
 STOP_STRAIN_tx200 ?= 0.003
 POST_PEAK_FRACTION_tx200 ?= none
 PRESSURE_RATE ?= 1e12
+# One thread per run, several runs at once (make -j): the cheaper way to fill the cores.
+DEM_THREADS ?= 1
 HISTORY_INTERVAL ?= 20
 CUBE_EDGE ?= 0.016
 TESTS := $(REPORT_TESTS)
@@ -105,6 +107,7 @@ $(R)/error-vs-time.png $(R)/error-vs-time.svg &: $(R)/errors.csv $(PIPELINES)/re
 $(R)/report.md: $(R)/errors.csv $(R)/runs.csv $(PIPELINES)/report/recommend.awk \
     $(R)/error-vs-time.png
 	awk -F, $(REPORT_SETTINGS) -v cube_mm=$(shell awk 'BEGIN { print $(CUBE_EDGE) * 1000 }') \
+	  -v threads=$(DEM_THREADS) \
 	  -f $(PIPELINES)/report/recommend.awk $(R)/errors.csv > $@.tmp
 	mv $@.tmp $@
 

@@ -6,6 +6,7 @@ function rel(x, ref) { return ref == 0 ? "nan" : sprintf("%.6g", abs(x / ref - 1
 NR == 1 { next }
 {
     n++; test[n] = $1; N[n] = $2 + 0; rate[n] = $3 + 0; safety[n] = $4 + 0; wall[n] = $5
+    steps[n] = $6
     E[n] = $7; nu[n] = $8; q[n] = $9
     sweeps[n] = ""
     if (rate[n] == base_rate && safety[n] == base_safety) sweeps[n] = sweeps[n] " spheres"
@@ -19,8 +20,8 @@ function better(i, j, sweep) { # run i more accurate than run j in this sweep
     return sweep == "spheres" ? N[i] > N[j] : value(i, sweep) < value(j, sweep)
 }
 END {
-    print "sweep,value,test,wall_time_s,young_modulus_GPa,poisson_ratio,q_peak_MPa," \
-          "error_young,error_poisson,error_q_peak,reference"
+    print "sweep,value,test,spheres,steps,wall_time_s,young_modulus_GPa,poisson_ratio," \
+          "q_peak_MPa,error_young,error_poisson,error_q_peak,reference"
     split("spheres strain_rate time_step_safety", order, " ")
     for (k = 1; k <= 3; k++) {
         sweep = order[k]
@@ -30,8 +31,8 @@ END {
             for (j = 1; j <= n; j++)
                 if (test[j] == test[i] && index(sweeps[j] " ", " " sweep " ") && better(j, ref, sweep))
                     ref = j
-            line[sweep, test[i], value(i, sweep)] = sprintf("%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s",
-                sweep, value(i, sweep), test[i], wall[i], E[i], nu[i], q[i],
+            line[sweep, test[i], value(i, sweep)] = sprintf("%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s",
+                sweep, value(i, sweep), test[i], N[i], steps[i], wall[i], E[i], nu[i], q[i],
                 rel(E[i], E[ref]), rel(nu[i], nu[ref]), rel(q[i], q[ref]), ref == i ? "yes" : "no")
             keys[sweep, test[i]] = keys[sweep, test[i]] " " value(i, sweep)
             tests[test[i]] = 1

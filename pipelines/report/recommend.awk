@@ -2,9 +2,11 @@
 # usage: awk -F, -v base_spheres=N -v base_rate=R -v base_safety=S -v cube_mm=L \
 #            -f recommend.awk errors.csv
 # Model (stated in the report): the error of a setting is the sum of the errors each factor
-# shows alone in its sweep (each measured against that sweep's reference), and its cost is the
-# wall time of its sphere count at the base rate and factor, times the measured cost ratios of
-# its rate and its factor on the base specimen.
+# shows alone in its sweep (each measured against that sweep's reference); its cost is its
+# sphere-steps (the spheres times the steps of its sphere count at the base rate and factor,
+# times the measured step ratios of its rate and its factor on the base specimen) over the
+# median throughput of all runs, sphere-steps per wall second: a shared machine's load moves
+# single wall times, not the steps.
 function pct(x) { return x == "nan" ? "–" : sprintf("%.2f", 100 * x) }
 function max3(a, b, c) { m = a > b ? a : b; return m > c ? m : c }
 NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
@@ -13,7 +15,8 @@ NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
     if (!(t in seen_test)) { seen_test[t] = 1; tests[++ntests] = t }
     key = s SUBSEP t SUBSEP v
     if (!(key in wall)) { levels[s, t] = levels[s, t] " " v }
-    wall[key] = $col["wall_time_s"]
+    wall[key] = $col["wall_time_s"]; steps[key] = $col["steps"]
+    throughput[++nthroughput] = $col["spheres"] * $col["steps"] / $col["wall_time_s"]
     E[key] = $col["young_modulus_GPa"]; nu[key] = $col["poisson_ratio"]; q[key] = $col["q_peak_MPa"]
     err[key, 1] = $col["error_young"]; err[key, 2] = $col["error_poisson"]; err[key, 3] = $col["error_q_peak"]
     ref[key] = $col["reference"]
@@ -21,7 +24,12 @@ NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
 }
 function test_title(t) { return t == "uc" ? "uniaxial compression" : t == "tx200" ? "triaxial compression at 200 MPa" : t }
 function sweep_title(s) { return s == "spheres" ? "(a) spheres" : s == "strain_rate" ? "(b) strain rate, 1/s" : "(c) time-step safety factor" }
+function median(a, n,    i, j, x) {
+    for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (a[j] < a[i]) { x = a[i]; a[i] = a[j]; a[j] = x }
+    return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
+}
 END {
+    rate_of_work = median(throughput, nthroughput)
     print "# Error against run time"
     print ""
     printf "Sample concrete (`sample_data/`, segmented by the concrete pipeline), a %g mm cube, " \
@@ -39,13 +47,13 @@ END {
         t = tests[it]
         print "## " test_title(t)
         print ""
-        print "| sweep | value | wall time (s) | E (GPa) | ν | q peak (MPa) | error E (%) | error ν (%) | error q (%) |"
-        print "|---|---|---|---|---|---|---|---|---|"
+        print "| sweep | value | steps | wall time (s) | E (GPa) | ν | q peak (MPa) | error E (%) | error ν (%) | error q (%) |"
+        print "|---|---|---|---|---|---|---|---|---|---|"
         for (r = 1; r <= nrows; r++) {
             split(rows[r], k, SUBSEP)
             if (k[2] != t) continue
-            printf "| %s | %s%s | %.1f | %.3g | %.3g | %.4g | %s | %s | %s |\n", sweep_title(k[1]), k[3],
-                   ref[rows[r]] == "yes" ? " (reference)" : "", wall[rows[r]], E[rows[r]],
+            printf "| %s | %s%s | %d | %.1f | %.3g | %.3g | %.4g | %s | %s | %s |\n", sweep_title(k[1]), k[3],
+                   ref[rows[r]] == "yes" ? " (reference)" : "", steps[rows[r]], wall[rows[r]], E[rows[r]],
                    nu[rows[r]], q[rows[r]], pct(err[rows[r], 1]), pct(err[rows[r], 2]),
                    pct(err[rows[r], 3])
         }
@@ -54,9 +62,11 @@ END {
 
     print "## Cheapest settings for a target error"
     print ""
-    print "Estimated from the sweeps (see below): the largest of the three errors (E, ν, q) " \
-          "within the target, at the least estimated wall time. A sweep's reference level is " \
-          "never proposed: its own error is not measured."
+    printf "Estimated from the sweeps (see below): the largest of the three errors (E, ν, q) " \
+           "within the target, at the least estimated cost. A sweep's reference level is never " \
+           "proposed: its own error is not measured. Cost: the setting's sphere-steps at the " \
+           "median throughput of these runs, %.3g sphere-steps per second (dem-run with %s " \
+           "thread(s) per run).\n", rate_of_work, threads == 0 ? "all" : threads
     print ""
     print "| target | test | spheres | strain rate (1/s) | safety factor | estimated wall time (s) | estimated error E / ν / q (%) |"
     print "|---|---|---|---|---|---|---|"
@@ -77,7 +87,8 @@ END {
                 ks = "time_step_safety" SUBSEP t SUBSEP Ss[c]
                 # A reference level's own error is not measured: never recommend it.
                 if (ref[kn] == "yes" || ref[kr] == "yes" || ref[ks] == "yes") continue
-                cost = wall[kn] * (wall[kr] / wall[rate_base]) * (wall[ks] / wall[safety_base])
+                cost = Ns[a] * steps[kn] * (steps[kr] / steps[rate_base]) * (steps[ks] / steps[safety_base])
+                cost /= rate_of_work
                 for (qk = 1; qk <= 3; qk++) e[qk] = err[kn, qk] + err[kr, qk] + err[ks, qk]
                 if (max3(e[1], e[2], e[3]) <= target && (best < 0 || cost < best)) {
                     best = cost; bn = Ns[a]; br = Rs[b]; bs = Ss[c]

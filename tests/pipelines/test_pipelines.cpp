@@ -382,7 +382,7 @@ TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
     ASSERT_EQ(r.exit_code, 0) << r.out;
     const std::string log = bin.take();
     EXPECT_EQ(calls_of(log, "dem-run"), 7u) << log; // 3 + 3 + 3 settings, the base shared
-    // The model: q = 30 MPa (1 + 0.02 rate)(1 + 50/N)(1 + 0.01 s), cost N/1000/(rate s).
+    // The model: q = 30 MPa (1 + 0.02 rate)(1 + 50/N)(1 + 0.01 s), 1000/(rate s) steps.
     const std::string errors = slurp(out / "errors.csv");
     const auto error_of = [&](const std::string& prefix) {
         const auto p = errors.find("\n" + prefix + ",");
@@ -391,14 +391,15 @@ TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
         std::stringstream ss(errors.substr(p + 1, errors.find('\n', p + 1) - p - 1));
         for (std::string x; std::getline(ss, x, ',');)
             f.push_back(x);
-        return std::stod(f.at(9)); // error_q_peak
+        return std::stod(f.at(11)); // error_q_peak
     };
     EXPECT_NEAR(error_of("strain_rate,4,uc"), 1.08 / 1.02 - 1, 2e-4);
     EXPECT_NEAR(error_of("spheres,1000,uc"), 1.05 / 1.0125 - 1, 2e-4);
     EXPECT_NEAR(error_of("time_step_safety,0.8,uc"), 1.008 / 1.002 - 1, 2e-4);
     EXPECT_NEAR(error_of("strain_rate,1,uc"), 0, 1e-9); // the reference
-    // Errors add: (2000, 2, 0.8) gives 1.2 + 2.0 + 0.6 = 3.8 % at cost 1.25 s, the cheapest
-    // within 5 %; nothing that avoids the references reaches 2 %.
+    // Errors add: (2000, 2, 0.8) gives 1.2 + 2.0 + 0.6 = 3.8 % at 2000 x 625 sphere-steps,
+    // 1.25 s at 1e6 per second, the cheapest within 5 %; nothing that avoids the references
+    // reaches 2 %.
     const std::string md = slurp(out / "report.md");
     EXPECT_NE(md.find("| 5 % | uc | 2000 | 2 | 0.8 | 1 |"), std::string::npos) << md;
     EXPECT_NE(md.find("| 2 % | uc | not reached"), std::string::npos) << md;
