@@ -36,7 +36,7 @@ demo: build
 ## bench     : build and run every benchmark in $(BUILD_DIR)/bench/ (figures on stdout)
 bench: build
 	@set -e; for b in $(BUILD_DIR)/bench/*; do \
-	  [ -x "$$b" ] || continue; echo "== $$(basename $$b)"; "$$b"; done
+	  [ -f "$$b" ] && [ -x "$$b" ] || continue; echo "== $$(basename $$b)"; "$$b"; done
 
 .PHONY: segmentation-report
 ## segmentation-report : segmentation accuracy against run time on 256^3 phantoms (CSV, plot,
