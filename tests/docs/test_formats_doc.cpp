@@ -120,30 +120,33 @@ TEST(FormatsDoc, PackingDatasetsAndAttributesArePresent) {
         EXPECT_TRUE(f.has_attribute("/", a)) << a << " is documented but not written";
 }
 
-TEST(FormatsDoc, VdbGridsOfTheToolsThatExistArePresent) {
-    const auto rows = table_after("## VDB volumes");
-    ASSERT_GE(rows.size(), 1u);
+TEST(FormatsDoc, VdbGridsOfEveryProducerArePresent) {
+    const auto dir = make_phantom_files();
+    const auto scan = (dir / "scan").string();
+    auto r = test::run_tool("segment-pores", {scan, "-o", (dir / "pores.vdb").string(), "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = test::run_tool("segment-aggregates", {scan, "--pores", (dir / "pores.vdb").string(), "-o",
+                                              (dir / "aggregates.vdb").string(), "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::map<std::string, fs::path> producers = {
-        {"make-phantom truth", make_phantom_files() / "truth.vdb"}};
-    std::size_t checked = 0;
+        {"make-phantom truth", dir / "truth.vdb"},
+        {"segment-pores output", dir / "pores.vdb"},
+        {"segment-aggregates output", dir / "aggregates.vdb"}};
+    const std::map<std::string, std::string> types = {
+        {"BoolGrid", "bool"}, {"Int32Grid", "int32"}, {"FloatGrid", "float"}};
+    const auto rows = table_after("## VDB volumes");
+    ASSERT_GE(rows.size(), 5u);
     for (const auto& row : rows) {
         const auto it = producers.find(row.at(0));
-        if (it == producers.end()) {
-            std::cout << "formats.md: VDB row '" << row.at(0) << " / " << row.at(1)
-                      << "' has no producer in this test yet\n";
-            continue;
-        }
+        ASSERT_NE(it, producers.end()) << "no producer for the row '" << row.at(0) << "'";
         const auto grids = volume::list_vdb_grids(it->second);
         const auto g =
             std::find_if(grids.begin(), grids.end(),
                          [&](const volume::VdbGridInfo& info) { return info.name == row.at(1); });
-        ASSERT_NE(g, grids.end()) << row.at(1);
-        const std::map<std::string, std::string> types = {
-            {"BoolGrid", "bool"}, {"Int32Grid", "int32"}, {"FloatGrid", "float"}};
-        EXPECT_EQ(g->type, types.at(row.at(2)));
+        ASSERT_NE(g, grids.end()) << row.at(0) << ": grid " << row.at(1) << " not written";
+        EXPECT_EQ(g->type, types.at(row.at(2))) << row.at(1);
         for (const char* meta : {"volume_dims", "voxel_size_unit", "provenance"})
-            EXPECT_TRUE(g->metadata.strings.count(meta) || g->metadata.numbers.count(meta)) << meta;
-        ++checked;
+            EXPECT_TRUE(g->metadata.strings.count(meta) || g->metadata.numbers.count(meta))
+                << row.at(1) << " lacks " << meta;
     }
-    EXPECT_GE(checked, 1u);
 }

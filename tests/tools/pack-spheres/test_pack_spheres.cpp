@@ -10,25 +10,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// A 1 cm cube meshed for about 3000 spheres, made once.
-const fs::path& small_mesh() {
-    static const fs::path path = [] {
-        const fs::path dir = fs::current_path() / "scratch" / "pack-spheres-mesh";
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-        test::run_ok("mesh-cube",
-                     {"-q", "-o", (dir / "m.h5").string(), "--cube", "0.01", "--spheres", "3000"});
-        return dir / "m.h5";
-    }();
-    return path;
+/// A 1 cm cube meshed for about 3000 spheres, in the test's own scratch directory (ctest runs
+/// tests as parallel processes, so a shared one would race).
+fs::path small_mesh(const fs::path& dir) {
+    test::run_ok("mesh-cube",
+                 {"-q", "-o", (dir / "m.h5").string(), "--cube", "0.01", "--spheres", "3000"});
+    return dir / "m.h5";
 }
 
 } // namespace
 
 TEST(PackSpheresTool, ReportsTheFiguresOfThePacking) {
     const auto dir = test::scratch_dir();
+    const auto mesh = small_mesh(dir).string();
     test::run_ok("pack-spheres",
-                 {"-q", "-m", small_mesh().string(), "-o", (dir / "p.h5").string(), "--report",
+                 {"-q", "-m", mesh, "-o", (dir / "p.h5").string(), "--report",
                   (dir / "r.json").string(), "--vtp", (dir / "p.vtp").string()});
     const auto p = packing::read_packing(dir / "p.h5");
     const auto j = test::read_json(dir / "r.json");
@@ -50,9 +46,10 @@ TEST(PackSpheresTool, ReportsTheFiguresOfThePacking) {
 
 TEST(PackSpheresTool, HitsTheRequestedCountWithinFivePercent) {
     const auto dir = test::scratch_dir();
+    const auto mesh = small_mesh(dir).string();
     for (const char* n : {"2000"}) {
         test::run_ok("pack-spheres",
-                     {"-q", "-m", small_mesh().string(), "-o", (dir / "p.h5").string(), "--spheres",
+                     {"-q", "-m", mesh, "-o", (dir / "p.h5").string(), "--spheres",
                       n, "--report", (dir / "r.json").string()});
         const auto count = static_cast<double>(packing::read_packing(dir / "p.h5").size());
         EXPECT_NEAR(count / std::stod(n), 1, 0.05) << n;
@@ -62,9 +59,10 @@ TEST(PackSpheresTool, HitsTheRequestedCountWithinFivePercent) {
 
 TEST(PackSpheresTool, SameSeedSamePackingWhateverTheThreads) {
     const auto dir = test::scratch_dir();
-    test::run_ok("pack-spheres", {"-q", "-m", small_mesh().string(), "-o", (dir / "a.h5").string(),
+    const auto mesh = small_mesh(dir).string();
+    test::run_ok("pack-spheres", {"-q", "-m", mesh, "-o", (dir / "a.h5").string(),
                                   "--threads", "1"});
-    test::run_ok("pack-spheres", {"-q", "-m", small_mesh().string(), "-o", (dir / "b.h5").string(),
+    test::run_ok("pack-spheres", {"-q", "-m", mesh, "-o", (dir / "b.h5").string(),
                                   "--threads", "2"});
     const auto a = packing::read_packing(dir / "a.h5");
     const auto b = packing::read_packing(dir / "b.h5");
@@ -74,7 +72,8 @@ TEST(PackSpheresTool, SameSeedSamePackingWhateverTheThreads) {
 
 TEST(PackSpheresTool, RadiusRangeOptions) {
     const auto dir = test::scratch_dir();
-    test::run_ok("pack-spheres", {"-q", "-m", small_mesh().string(), "-o", (dir / "p.h5").string(),
+    const auto mesh = small_mesh(dir).string();
+    test::run_ok("pack-spheres", {"-q", "-m", mesh, "-o", (dir / "p.h5").string(),
                                   "--rmin", "2e-4", "--rmax", "5e-4"});
     const auto p = packing::read_packing(dir / "p.h5");
     for (double r : p.radius) {
@@ -85,7 +84,8 @@ TEST(PackSpheresTool, RadiusRangeOptions) {
 
 TEST(PackSpheresTool, AMonodisperseRangeWorksWithAWarning) {
     const auto dir = test::scratch_dir();
-    const auto r = test::run_tool("pack-spheres", {"-q", "-m", small_mesh().string(), "-o",
+    const auto mesh = small_mesh(dir).string();
+    const auto r = test::run_tool("pack-spheres", {"-q", "-m", mesh, "-o",
                                                    (dir / "p.h5").string(), "--radius-ratio", "1"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.err.find("nearly monodisperse"), std::string::npos) << r.err;
@@ -97,8 +97,8 @@ TEST(PackSpheresTool, AMonodisperseRangeWorksWithAWarning) {
 
 TEST(PackSpheresTool, BadInput) {
     const auto dir = test::scratch_dir();
+    const auto mesh = small_mesh(dir).string();
     const auto out = dir / "p.h5";
-    const auto mesh = small_mesh().string();
     test::expect_rejected("pack-spheres",
                           {"-m", mesh, "-o", out.string(), "--rmin", "5e-4", "--rmax", "2e-4"}, out,
                           "larger than --rmax");

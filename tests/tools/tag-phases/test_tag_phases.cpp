@@ -14,19 +14,14 @@ namespace {
 
 const fs::path truth = test::source_dir() / "sample_data" / "truth.vdb";
 
-/// A 20 mm cube packed with about 9449 spheres (the paper's specimen), made once.
-const fs::path& specimen_packing() {
-    static const fs::path path = [] {
-        const fs::path dir = fs::current_path() / "scratch" / "tag-phases-packing";
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-        test::run_ok("mesh-cube",
-                     {"-q", "-o", (dir / "m.h5").string(), "--cube", "0.02", "--spheres", "9449"});
-        test::run_ok("pack-spheres", {"-q", "-m", (dir / "m.h5").string(), "-o",
-                                      (dir / "p.h5").string(), "--spheres", "9449"});
-        return dir / "p.h5";
-    }();
-    return path;
+/// A 20 mm cube packed with about 9449 spheres (the paper's specimen), made in the test's own
+/// scratch directory: ctest runs tests in parallel processes, so a shared one would race.
+fs::path specimen_packing(const fs::path& dir) {
+    test::run_ok("mesh-cube",
+                 {"-q", "-o", (dir / "m.h5").string(), "--cube", "0.02", "--spheres", "9449"});
+    test::run_ok("pack-spheres", {"-q", "-m", (dir / "m.h5").string(), "-o",
+                                  (dir / "p.h5").string(), "--spheres", "9449"});
+    return dir / "p.h5";
 }
 
 /// A packing of one sphere in a box of the given size (m), box at the origin.
@@ -42,18 +37,19 @@ fs::path one_sphere_packing(const fs::path& dir, double size, const std::string&
 
 TEST(TagPhasesTool, ThePapersSpecimenKeepsThePhaseFractionsOfTheSegmentedCube) {
     const auto dir = test::scratch_dir();
-    const auto in = packing::read_packing(specimen_packing());
+    const auto specimen = specimen_packing(dir);
+    const auto in = packing::read_packing(specimen);
     EXPECT_NEAR(static_cast<double>(in.size()) / 9449, 1, 0.05);
     // The paper's rule (phase at the centre) comes within about 0.6 % (the paper: 0.6 %); the
     // balanced rule brings every phase within the 0.5 % target.
-    test::run_ok("tag-phases", {"-q", "-p", specimen_packing().string(), "-l", truth.string(), "-o",
+    test::run_ok("tag-phases", {"-q", "-p", specimen.string(), "-l", truth.string(), "-o",
                                 (dir / "c.h5").string(), "--report", (dir / "c.json").string()});
     const auto centre = test::read_json(dir / "c.json");
     for (const char* phase : {"mortar", "aggregate", "pore"})
         EXPECT_LT(std::abs(centre["table1"][phase]["difference"].get<double>()), 0.01)
             << phase << ": " << centre["table1"][phase].dump();
     test::run_ok("tag-phases",
-                 {"-q", "-p", specimen_packing().string(), "-l", truth.string(), "-o",
+                 {"-q", "-p", specimen.string(), "-l", truth.string(), "-o",
                   (dir / "s.h5").string(), "--rule", "balanced", "--vtu",
                   (dir / "cells.vtu").string(), "--report", (dir / "r.json").string()});
     const auto j = test::read_json(dir / "r.json");
@@ -99,7 +95,8 @@ TEST(TagPhasesTool, ThePapersSpecimenKeepsThePhaseFractionsOfTheSegmentedCube) {
 
 TEST(TagPhasesTool, VolumeRuleAndExplicitPlacement) {
     const auto dir = test::scratch_dir();
-    test::run_ok("tag-phases", {"-q", "-p", specimen_packing().string(), "-l", truth.string(), "-o",
+    const auto specimen = specimen_packing(dir);
+    test::run_ok("tag-phases", {"-q", "-p", specimen.string(), "-l", truth.string(), "-o",
                                 (dir / "s.h5").string(), "--rule", "volume", "--centre", "0.016",
                                 "0.016", "0.017", "--report", (dir / "r.json").string()});
     const auto j = test::read_json(dir / "r.json");
