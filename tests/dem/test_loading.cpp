@@ -114,14 +114,21 @@ TEST(EnergyBalance, HoldsInTensionWithClampedPlatens) {
 
 TEST(QuasiStatic, HalvingTheStrainRateMovesThePeakByLessThanTwoPercent) {
     omp_set_num_threads(1);
-    // The peak comes after about 500 wave transits across the specimen.
-    auto s = make_scene(LoadingType::uniaxial_compression, mortar(true), specimen(), 0.004, 32000);
-    s.loading.stop_post_peak_fraction = 0.5;
+    // Under a small confinement, since the unconfined peak of so small a specimen is chaotic: a
+    // round-off change of the kinematics moves it by up to 7 % at any rate, while this one moves
+    // by 0.01 %, and halving the rate moves it by 0.2 %. The peak comes after several hundred wave
+    // transits across the specimen.
+    auto s = make_scene(LoadingType::triaxial, mortar(true), specimen(), 0.012, 96000);
+    s.loading.confining_pressure = 3e6;
+    s.loading.pressure_rate = 3e6 / 5e-4;
+    s.loading.stop_post_peak_fraction = 0.9;
     s.loading.post_peak_min_strain = 2e-4;
     const auto fast = run(s, specimen());
     s.loading.axial_strain_rate /= 2;
     const auto slow = run(s, specimen());
-    ASSERT_GT(fast.summary.peak_stress, 1e6);
+    EXPECT_EQ(fast.summary.stop_reason, "post_peak_stress_fraction");
+    EXPECT_EQ(slow.summary.stop_reason, "post_peak_stress_fraction");
+    ASSERT_GT(fast.summary.peak_stress, 20e6);
     EXPECT_NEAR(fast.summary.peak_stress, slow.summary.peak_stress,
                 0.02 * slow.summary.peak_stress);
 }
