@@ -17,15 +17,23 @@ namespace tomodem::dem::engine {
 #define TOMODEM_HOT [[gnu::always_inline]] inline
 
 struct PairGeometry {
-    Vec3 branch;     // x_b − x_a, m
-    Vec3 normal;     // unit, from a to b
-    double distance; // D, m
+    Vec3 branch;             // x_b − x_a, m
+    Vec3 normal;             // unit, from a to b
+    double distance;         // D, m
+    double inverse_distance; // 1/D, 1/m
 };
 
 TOMODEM_HOT PairGeometry pair_geometry(const Vec3& xa, const Vec3& xb) {
     const Vec3 d = xb - xa;
-    const double inv = 1.0 / std::sqrt(d.squaredNorm());
-    return {d, d * inv, d.squaredNorm() * inv};
+    const double d2 = d.squaredNorm();
+    const double inv = 1.0 / std::sqrt(d2);
+    return {d, d * inv, d2 * inv, inv};
+}
+
+/// 1/√(1 + x): the series below |x| = 1e-6 (exact to rounding), the division otherwise. Per-step
+/// changes of a pair's geometry are far smaller, so the square root is rarely taken.
+TOMODEM_HOT double inverse_sqrt_one_plus(double x) {
+    return std::abs(x) < 1e-6 ? 1 - x * (0.5 - 0.375 * x) : 1.0 / std::sqrt(1 + x);
 }
 
 struct ShearKinematics {
@@ -41,10 +49,12 @@ TOMODEM_HOT ShearKinematics shear_kinematics(const PairGeometry& g, double ra,
                                              const Vec3* wa, const Vec3* wb, double dt) {
     const Vec3 dv = vb - va;
     const Vec3 dp = g.branch - dv * dt;
-    const Vec3 previous = dp * (1.0 / std::sqrt(dp.squaredNorm()));
+    // |dp|² = D² (1 + x).
+    const double x = dp.squaredNorm() * g.inverse_distance * g.inverse_distance - 1;
+    const Vec3 previous = dp * (g.inverse_distance * inverse_sqrt_one_plus(x));
     const double c = previous.dot(g.normal);
-    // |previous + normal|² = 2 + 2c.
-    const Vec3 mid = (previous + g.normal) * (1.0 / std::sqrt(2.0 + 2.0 * c));
+    // |previous + normal|² = 2 + 2c = 4 (1 − (1 − c)/2).
+    const Vec3 mid = (previous + g.normal) * (0.5 * inverse_sqrt_one_plus(-0.5 * (1 - c)));
     Vec3 v = dv;
     if (wa) {
         const double arm_a = g.distance * ra * inv_radius_sum, arm_b = g.distance - arm_a;
