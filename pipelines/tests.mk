@@ -36,8 +36,13 @@ DAMPING ?= 0.3
 HISTORY_INTERVAL ?= 100
 ##   SNAPSHOT_STRAINS="a b"     ParaView snapshots at these axial strains    [none]
 SNAPSHOT_STRAINS ?=
-##   DEM_THREADS=<n>            threads per dem-run (0: all; with -jN use 1)  [0]
-DEM_THREADS ?= 0
+##   DEM_THREADS=<n>|auto       threads per dem-run (0: all; auto: 1 under make -jN, else all)
+##                              (results do not depend on it)                [auto]
+DEM_THREADS ?= auto
+# Under make -jN several runs share the cores: OpenMP's spinning threads then slow each run
+# about fivefold (measured), so `auto` gives each run one thread.
+dem_threads = $$(case '$(DEM_THREADS)' in auto) case "$$MAKEFLAGS" in *-j*) echo 1;; *) echo 0;; esac;; \
+  *) echo '$(DEM_THREADS)';; esac)
 
 # A parameter of test t: VAR_t if set, else VAR.
 param = $(if $(filter-out undefined,$(origin $(1)_$(2))),$($(1)_$(2)),$($(1)))
@@ -87,7 +92,7 @@ $(TESTS_DIR)/%/scene.toml: FORCE $(MATERIAL_FRAGMENTS)
 
 $(TESTS_DIR)/%/result.h5 $(TESTS_DIR)/%/report.json: $(TESTS_DIR)/%/scene.toml $(SPECIMEN) \
     $(DEM_RUN)
-	$(DEM_RUN) $< -o $(@D)/result.h5 --packing $(SPECIMEN) --threads $(DEM_THREADS) \
+	$(DEM_RUN) $< -o $(@D)/result.h5 --packing $(SPECIMEN) --threads $(dem_threads) \
 	  --report $(@D)/report.json $(DEM_RUN_FLAGS)
 DEM_RUN_FLAGS ?= -q
 

@@ -213,6 +213,8 @@ TEST(ConcretePipeline, RunsEveryStageOnceInDependencyOrderThenHasNothingLeftToDo
     EXPECT_EQ(calls_of(log, "pack-spheres"), 1u);
     EXPECT_EQ(calls_of(log, "tag-phases"), 1u);
     EXPECT_EQ(calls_of(log, "dem-run"), 8u); // uc ut hydro tx50 tx100 tx200 tx400 tx650
+    // Under make -j2 each run gets one thread (DEM_THREADS=auto).
+    EXPECT_EQ(count(log, "--threads 1\n"), 8u) << log;
     // 8 tests + 4 figures (one per test type) + the summary.
     EXPECT_EQ(calls_of(log, "extract-curves"), 13u);
     EXPECT_LT(log.find("mesh-cube"), log.find("pack-spheres"));
@@ -248,7 +250,7 @@ TEST(ConcretePipeline, AChangedParameterRerunsExactlyTheStagesDownstreamOfIt) {
     ASSERT_EQ(r.exit_code, 0) << r.out;
     std::string log = bin.take();
     EXPECT_EQ(calls_of(log, "dem-run"), 1u) << log;
-    EXPECT_NE(log.find("06-tests/tx200/scene.toml"), std::string::npos) << log;
+    EXPECT_NE(log.find("06-tests/tx200/scene.toml --threads 0\n"), std::string::npos) << log;
     EXPECT_EQ(calls_of(log, "extract-curves"), 3u) << log;
     EXPECT_EQ(calls_of(log, "tag-phases"), 0u) << log;
 
