@@ -4,18 +4,20 @@
 #   make -f pipelines/demo.mk BIN=<abs build>/bin
 # Every concrete.mk parameter can still be overridden on the command line.
 #
-# Demo size: 1000 spheres in a 16 mm cube, fast loading (strain rates of 10-50 /s, a 0.3 ms
-# hydrostatic ramp to 650 MPa) and short triaxial tests. Such rates are only a few wave transits
-# to the uniaxial peak, so the demo's strengths are not converged values: `make report` shows
-# how the error falls with slower loading, more spheres and a smaller time step.
+# Demo size: 1000 spheres in a 16 mm cube, fast loading (strain rates of 2 /s for the uniaxial
+# tests and 10 /s for the triaxial ones, a 1.6 ms hydrostatic ramp to 650 MPa) and short
+# triaxial tests: about 1.5 minutes of dem-run on two cores. The lateral walls then hold the
+# confinement within 1 %, but the uniaxial peak comes after only about 140 wave transits (some
+# 5 % high, docs/scene.md), so the demo's strengths are not converged values: `make report`
+# shows how the error falls with slower loading, more spheres and a smaller time step.
 
 OUT          ?= out/demo
 SPHERES      ?= 1000
 CUBE_EDGE    ?= 0.016
-STRAIN_RATE  ?= 50
-STRAIN_RATE_uc ?= 10
-STRAIN_RATE_ut ?= 10
-PRESSURE_RATE ?= 2e12
+STRAIN_RATE  ?= 10
+STRAIN_RATE_uc ?= 2
+STRAIN_RATE_ut ?= 2
+PRESSURE_RATE ?= 4e11
 STOP_STRAIN_uc ?= 0.004
 STOP_STRAIN_ut ?= 0.001
 $(foreach n,50 100 200 400 650,$(eval STOP_STRAIN_tx$(n) ?= $(shell awk 'BEGIN { print 0.005 + $(n) / 4e4 }')))

@@ -3,6 +3,7 @@
 #include "test_support.hpp"
 #include "volume/vdb_io.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -14,36 +15,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The rows of the first Markdown table after the first line containing `marker` (a heading or
-/// a paragraph), each split into cells with surrounding blanks and backticks removed.
+/// formats_doc_table's rows with the backticks removed.
 std::vector<std::vector<std::string>> table_after(const std::string& marker) {
-    std::ifstream in(test::source_dir() / "docs" / "formats.md");
-    std::string line;
-    bool found = false, in_table = false;
-    std::vector<std::vector<std::string>> rows;
-    while (std::getline(in, line)) {
-        if (!found) {
-            found = line.find(marker) != std::string::npos;
-            continue;
-        }
-        if (line.rfind("|", 0) != 0) {
-            if (in_table)
-                break;
-            continue;
-        }
-        if (line.find("---") != std::string::npos) {
-            in_table = true;
-            continue;
-        }
-        if (!in_table)
-            continue; // the header row
-        std::vector<std::string> cells;
-        std::stringstream ss(line.substr(1));
-        std::string cell;
-        while (std::getline(ss, cell, '|'))
-            cells.push_back(std::regex_replace(cell, std::regex("^\\s+|\\s+$|`"), ""));
-        rows.push_back(cells);
-    }
+    auto rows = test::formats_doc_table(marker);
+    for (auto& row : rows)
+        for (auto& cell : row)
+            cell.erase(std::remove(cell.begin(), cell.end(), '`'), cell.end());
     return rows;
 }
 

@@ -23,6 +23,41 @@ fs::path scratch_dir() {
     return dir;
 }
 
+std::vector<std::vector<std::string>> formats_doc_table(const std::string& marker) {
+    std::ifstream in(source_dir() / "docs" / "formats.md");
+    std::string line;
+    bool found = false, in_table = false;
+    std::vector<std::vector<std::string>> rows;
+    while (std::getline(in, line)) {
+        if (!found) {
+            found = line.find(marker) != std::string::npos;
+            continue;
+        }
+        if (line.rfind("|", 0) != 0) {
+            if (in_table)
+                break;
+            continue;
+        }
+        if (line.find("---") != std::string::npos) {
+            in_table = true;
+            continue;
+        }
+        if (!in_table)
+            continue; // the header row
+        std::vector<std::string> cells;
+        std::stringstream ss(line.substr(1));
+        std::string cell;
+        while (std::getline(ss, cell, '|')) {
+            const auto first = cell.find_first_not_of(" \t");
+            cells.push_back(first == std::string::npos
+                                ? std::string()
+                                : cell.substr(first, cell.find_last_not_of(" \t") - first + 1));
+        }
+        rows.push_back(cells);
+    }
+    return rows;
+}
+
 namespace {
 
 std::string quote(const std::string& s) {

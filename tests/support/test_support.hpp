@@ -20,6 +20,11 @@ CommandResult run_tool(const std::string& tool, const std::vector<std::string>& 
 /// Files in `dir` whose names mark them as unfinished temporaries (".name.tmp-PID.ext").
 std::vector<std::string> leftover_temporaries(const std::filesystem::path& dir);
 
+/// The body rows of the first Markdown table after the first line of docs/formats.md that
+/// contains `marker` (a heading or a paragraph), split into cells with surrounding blanks
+/// removed (backticks kept).
+std::vector<std::vector<std::string>> formats_doc_table(const std::string& marker);
+
 /// The source tree, for shipped inputs such as sample_data/.
 inline std::filesystem::path source_dir() {
     return TOMODEM_SOURCE_DIR;

@@ -64,32 +64,12 @@ std::string slurp(const fs::path& p) {
 
 /// Names in the `name` column of the first table after `marker` in docs/formats.md.
 std::vector<std::string> documented_names(const std::string& marker) {
-    std::ifstream in(test::source_dir() / "docs" / "formats.md");
-    std::string line;
-    bool found = false, in_table = false;
     std::vector<std::string> names;
-    while (std::getline(in, line)) {
-        if (!found) {
-            found = line.find(marker) != std::string::npos;
-            continue;
-        }
-        if (line.rfind("|", 0) != 0) {
-            if (in_table)
-                break;
-            continue;
-        }
-        if (line.find("---") != std::string::npos) {
-            in_table = true;
-            continue;
-        }
-        if (!in_table)
-            continue;
-        const auto cell = line.substr(1, line.find('|', 1) - 1);
-        const std::regex tick("`([^`]+)`");
-        for (auto it = std::sregex_iterator(cell.begin(), cell.end(), tick);
+    const std::regex tick("`([^`]+)`");
+    for (const auto& row : test::formats_doc_table(marker))
+        for (auto it = std::sregex_iterator(row.at(0).begin(), row.at(0).end(), tick);
              it != std::sregex_iterator(); ++it)
             names.push_back((*it)[1]);
-    }
     return names;
 }
 
