@@ -23,9 +23,8 @@ fs::path small_mesh(const fs::path& dir) {
 TEST(PackSpheresTool, ReportsTheFiguresOfThePacking) {
     const auto dir = test::scratch_dir();
     const auto mesh = small_mesh(dir).string();
-    test::run_ok("pack-spheres",
-                 {"-q", "-m", mesh, "-o", (dir / "p.h5").string(), "--report",
-                  (dir / "r.json").string(), "--vtp", (dir / "p.vtp").string()});
+    test::run_ok("pack-spheres", {"-q", "-m", mesh, "-o", (dir / "p.h5").string(), "--report",
+                                  (dir / "r.json").string(), "--vtp", (dir / "p.vtp").string()});
     const auto p = packing::read_packing(dir / "p.h5");
     const auto j = test::read_json(dir / "r.json");
     EXPECT_EQ(j["spheres"].get<std::size_t>(), p.size());
@@ -48,9 +47,8 @@ TEST(PackSpheresTool, HitsTheRequestedCountWithinFivePercent) {
     const auto dir = test::scratch_dir();
     const auto mesh = small_mesh(dir).string();
     for (const char* n : {"2000"}) {
-        test::run_ok("pack-spheres",
-                     {"-q", "-m", mesh, "-o", (dir / "p.h5").string(), "--spheres",
-                      n, "--report", (dir / "r.json").string()});
+        test::run_ok("pack-spheres", {"-q", "-m", mesh, "-o", (dir / "p.h5").string(), "--spheres",
+                                      n, "--report", (dir / "r.json").string()});
         const auto count = static_cast<double>(packing::read_packing(dir / "p.h5").size());
         EXPECT_NEAR(count / std::stod(n), 1, 0.05) << n;
         EXPECT_NEAR(test::read_json(dir / "r.json")["radius_ratio"].get<double>(), 4, 1e-9);
@@ -60,10 +58,10 @@ TEST(PackSpheresTool, HitsTheRequestedCountWithinFivePercent) {
 TEST(PackSpheresTool, SameSeedSamePackingWhateverTheThreads) {
     const auto dir = test::scratch_dir();
     const auto mesh = small_mesh(dir).string();
-    test::run_ok("pack-spheres", {"-q", "-m", mesh, "-o", (dir / "a.h5").string(),
-                                  "--threads", "1"});
-    test::run_ok("pack-spheres", {"-q", "-m", mesh, "-o", (dir / "b.h5").string(),
-                                  "--threads", "2"});
+    test::run_ok("pack-spheres",
+                 {"-q", "-m", mesh, "-o", (dir / "a.h5").string(), "--threads", "1"});
+    test::run_ok("pack-spheres",
+                 {"-q", "-m", mesh, "-o", (dir / "b.h5").string(), "--threads", "2"});
     const auto a = packing::read_packing(dir / "a.h5");
     const auto b = packing::read_packing(dir / "b.h5");
     EXPECT_EQ(a.position, b.position);
@@ -73,8 +71,8 @@ TEST(PackSpheresTool, SameSeedSamePackingWhateverTheThreads) {
 TEST(PackSpheresTool, RadiusRangeOptions) {
     const auto dir = test::scratch_dir();
     const auto mesh = small_mesh(dir).string();
-    test::run_ok("pack-spheres", {"-q", "-m", mesh, "-o", (dir / "p.h5").string(),
-                                  "--rmin", "2e-4", "--rmax", "5e-4"});
+    test::run_ok("pack-spheres", {"-q", "-m", mesh, "-o", (dir / "p.h5").string(), "--rmin", "2e-4",
+                                  "--rmax", "5e-4"});
     const auto p = packing::read_packing(dir / "p.h5");
     for (double r : p.radius) {
         EXPECT_GE(r, 2e-4 * (1 - 1e-9));
@@ -85,8 +83,8 @@ TEST(PackSpheresTool, RadiusRangeOptions) {
 TEST(PackSpheresTool, AMonodisperseRangeWorksWithAWarning) {
     const auto dir = test::scratch_dir();
     const auto mesh = small_mesh(dir).string();
-    const auto r = test::run_tool("pack-spheres", {"-q", "-m", mesh, "-o",
-                                                   (dir / "p.h5").string(), "--radius-ratio", "1"});
+    const auto r = test::run_tool(
+        "pack-spheres", {"-q", "-m", mesh, "-o", (dir / "p.h5").string(), "--radius-ratio", "1"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.err.find("nearly monodisperse"), std::string::npos) << r.err;
     const auto p = packing::read_packing(dir / "p.h5");
