@@ -40,7 +40,8 @@ MIN_AGGREGATE_SIZE ?=
 include $(PIPELINES)/packing.mk
 
 ## Phases of the spheres (05-specimen):
-##   TAG_RULE=centre|volume  phase of a sphere: at its centre (the paper) or by majority [centre]
+##   TAG_RULE=centre|volume|balanced  phase of a sphere: at its centre (the paper), by majority,
+##                      or centre then balanced to the cube's fractions (tag-phases --help) [centre]
 TAG_RULE ?= centre
 ##   CUBE_CENTRE="x y z" where the cube sits in the scan, m      [the specimen's centroid]
 CUBE_CENTRE ?=
