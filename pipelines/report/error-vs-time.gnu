@@ -24,18 +24,18 @@ do for [term = 1:2] {
     set terminal svg size 1500,900 dynamic enhanced font "Sans,10"
     set output svg_out
   }
-  set multiplot layout 2,3 title "Error against run time (relative to each sweep's reference run)" font ",13"
+  set multiplot layout 2,3 title "Error against run time, against each sweep's reference run (relative for E and q, absolute for ν)" font ",13"
   set logscale xy
   set grid
   set format y "%.0e"
   set yrange [5e-5:1]
   set xlabel "dem-run wall time (s)"
-  set ylabel "relative error"
   set key bottom left font ",9"
   do for [it = 1:2] {
     t = word(tests, it)
     do for [k = 1:3] {
       set title test_title(t) . ": " . quantity_title(k)
+      set ylabel (k == 2 ? "absolute error |ν − ν_{ref}|" : "relative error")
       plot for [is = 1:3] errors using "wall_time_s":(pick(word(sweeps, is), t, k)) \
              with linespoints lw 2 pt (is + 5) title sweep_title(word(sweeps, is)), \
            0.01 with lines dt 2 lc rgb "#888888" notitle, \

@@ -19,7 +19,7 @@ NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
     throughput[++nthroughput] = $col["spheres"] * $col["steps"] / $col["wall_time_s"]
     E[key] = $col["young_modulus_GPa"]; nu[key] = $col["poisson_ratio"]; q[key] = $col["q_peak_MPa"]
     err[key, 1] = $col["error_young"]; err[key, 2] = $col["error_poisson"]; err[key, 3] = $col["error_q_peak"]
-    ref[key] = $col["reference"]
+    ref[key] = $col["reference"]; packings[key] = $col["packings"]
     rows[++nrows] = key
 }
 function test_title(t) { return t == "uc" ? "uniaxial compression" : t == "tx200" ? "triaxial compression at 200 MPa" : t }
@@ -47,13 +47,14 @@ END {
         t = tests[it]
         print "## " test_title(t)
         print ""
-        print "| sweep | value | steps | wall time (s) | E (GPa) | ν | q peak (MPa) | error E (%) | error ν (%) | error q (%) |"
-        print "|---|---|---|---|---|---|---|---|---|---|"
+        print "| sweep | value | packings | steps | wall time (s) | E (GPa) | ν | q peak (MPa) | error E (%) | error ν (abs. ×100) | error q (%) |"
+        print "|---|---|---|---|---|---|---|---|---|---|---|"
         for (r = 1; r <= nrows; r++) {
             split(rows[r], k, SUBSEP)
             if (k[2] != t) continue
-            printf "| %s | %s%s | %d | %.1f | %.3g | %.3g | %.4g | %s | %s | %s |\n", sweep_title(k[1]), k[3],
-                   ref[rows[r]] == "yes" ? " (reference)" : "", steps[rows[r]], wall[rows[r]], E[rows[r]],
+            printf "| %s | %s%s | %d | %d | %.1f | %.3g | %.3g | %.4g | %s | %s | %s |\n", sweep_title(k[1]), k[3],
+                   ref[rows[r]] == "yes" ? " (reference)" : "", packings[rows[r]], steps[rows[r]],
+                   wall[rows[r]], E[rows[r]],
                    nu[rows[r]], q[rows[r]], pct(err[rows[r], 1]), pct(err[rows[r], 2]),
                    pct(err[rows[r], 3])
         }
@@ -68,7 +69,7 @@ END {
            "median throughput of these runs, %.3g sphere-steps per second (dem-run with %s " \
            "thread(s) per run).\n", rate_of_work, threads == 0 ? "all" : threads
     print ""
-    print "| target | test | spheres | strain rate (1/s) | safety factor | estimated wall time (s) | estimated error E / ν / q (%) |"
+    print "| target | test | spheres | strain rate (1/s) | safety factor | estimated wall time (s) | estimated error E (%) / ν (abs. ×100) / q (%) |"
     print "|---|---|---|---|---|---|---|"
     split("0.01 0.02 0.05", targets, " ")
     for (ig = 1; ig <= 3; ig++) {
@@ -105,6 +106,9 @@ END {
     print ""
     print "## How to read it"
     print ""
+    print "- The error of ν is absolute (|ν − ν_ref|, shown ×100 and held to the same 1, 2 and 5 " \
+          "targets: 5 % means within 0.05 of the reference): at 200 MPa ν is close to zero, " \
+          "where a relative error says nothing. E and q errors are relative."
     print "- Errors are relative to each sweep's reference, not to a converged value: the " \
           "references carry their own error (the base specimen's size, the slowest rate's " \
           "dynamics, the smallest factor's time step). The trend of each sweep shows how far " \
@@ -112,9 +116,10 @@ END {
     print "- The estimate for a combined setting adds the errors each factor shows alone and " \
           "multiplies the cost ratios; it ignores interactions between the factors. Check the " \
           "setting chosen by running it against a finer one."
-    print "- Sweep (a) uses a different packing for each sphere count: its differences include " \
-          "the specimen-to-specimen scatter of a small concrete cube, which more spheres do not " \
-          "remove (only a larger cube or several specimens would)."
+    print "- Sweep (a) uses a different packing for each sphere count, and several packings " \
+          "(seeds) below the reference: E, ν and q are their means, the errors the root mean " \
+          "square of each packing's error, which is what one run on a random packing should " \
+          "expect. The reference is one packing: its own scatter is in every error of (a)."
     print "- Wall times depend on the machine and its load; the cost ratios between settings " \
           "are more portable than the seconds."
     print ""

@@ -4,6 +4,7 @@
 #include "test_support.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -383,8 +384,10 @@ TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
                       " REPORT_SAFETY='0.2 0.4 0.8' REPORT_BASE='1000 2 0.4' -j2");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     const std::string log = bin.take();
-    EXPECT_EQ(calls_of(log, "dem-run"), 7u) << log; // 3 + 3 + 3 settings, the base shared
-    // The model: q = 30 MPa (1 + 0.02 rate)(1 + 50/N)(1 + 0.01 s), 1000/(rate s) steps.
+    // 3 + 3 + 3 settings, the base shared, and two more packings of 1000 and 2000 spheres.
+    EXPECT_EQ(calls_of(log, "dem-run"), 11u) << log;
+    // The model: q = 30 MPa (1 + 0.02 rate)(1 + 50/N)(1 + 0.01 s)(1 + 0.002 (seed - 1)),
+    // 1000/(rate s) steps.
     const std::string errors = slurp(out / "errors.csv");
     const auto error_of = [&](const std::string& prefix) {
         const auto p = errors.find("\n" + prefix + ",");
@@ -396,10 +399,14 @@ TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
         return std::stod(f.at(11)); // error_q_peak
     };
     EXPECT_NEAR(error_of("strain_rate,4,uc"), 1.08 / 1.02 - 1, 2e-4);
-    EXPECT_NEAR(error_of("spheres,1000,uc"), 1.05 / 1.0125 - 1, 2e-4);
+    // Three packings below the reference: the RMS of their errors.
+    double mean_square = 0;
+    for (int seed = 1; seed <= 3; ++seed)
+        mean_square += std::pow(1.05 * (1 + 0.002 * (seed - 1)) / 1.0125 - 1, 2) / 3;
+    EXPECT_NEAR(error_of("spheres,1000,uc"), std::sqrt(mean_square), 2e-4);
     EXPECT_NEAR(error_of("time_step_safety,0.8,uc"), 1.008 / 1.002 - 1, 2e-4);
     EXPECT_NEAR(error_of("strain_rate,1,uc"), 0, 1e-9); // the reference
-    // Errors add: (2000, 2, 0.8) gives 1.2 + 2.0 + 0.6 = 3.8 % at 2000 x 625 sphere-steps,
+    // Errors add: (2000, 2, 0.8) gives 1.4 + 2.0 + 0.6 = 4.0 % at 2000 x 625 sphere-steps,
     // 1.25 s at 1e6 per second, the cheapest within 5 %; nothing that avoids the references
     // reaches 2 %.
     const std::string md = slurp(out / "report.md");
