@@ -26,9 +26,9 @@ REPORT_SPHERES ?= 2000 5000 10000 20000
 REPORT_RATES ?= 0.625 1.25 2.5 5 10 20
 ##   REPORT_SAFETY="..."       sweep (c): time-step safety factors          [0.1 0.2 0.4 0.8]
 REPORT_SAFETY ?= 0.1 0.2 0.4 0.8
-##   REPORT_SEEDS="..."        sweep (a): packing seeds besides PACKING_SEED for every sphere
-##                             count below the reference (the error is the RMS over them)  [2 3]
-REPORT_SEEDS ?= 2 3
+##   REPORT_TURNS="..."        sweep (a): below the reference, also load each packing along
+##                             its x (2) and y (3) axes: the error is the RMS over them  [2 3]
+REPORT_TURNS ?= 2 3
 ##   REPORT_BASE="N rate s"    the base: spheres of sweeps (b), (c); rate and factor of (a), (c), (a), (b)
 REPORT_BASE ?= 2000 5 0.4
 ##   REPORT_TESTS="uc tx200"   the tests                                    [uc tx200]
@@ -54,37 +54,48 @@ base_rate    := $(word 2,$(REPORT_BASE))
 base_safety  := $(word 3,$(REPORT_BASE))
 R := $(REPORT_OUT)
 
-# --- specimens: n<N>/ with PACKING_SEED, n<N>/p<seed>/ with the other seeds, one mesh per N ----
+# --- specimens: n<N>/, and n<N>/o<k>/ the same packing turned so that its x (k = 2) or y (k = 3)
+# axis becomes z, the loaded one. pack-spheres is deterministic (its seed only draws the radii
+# of long-edge spheres, and CGAL meshes a box the same way whatever its seed), so turning is
+# how one sphere count gets several specimens: another loaded direction through the packing
+# and other spheres on each phase. -----------------------------------------------------------
 $(R)/specimens/params: FORCE
 	$(call write_params,--cube $(CUBE_EDGE) --radius-ratio $(RADIUS_RATIO) --seed $(PACKING_SEED) \
 	  $(TAG_ARGS))
 $(R)/specimens/n%/mesh.h5: $(R)/specimens/params $(BIN)/mesh-cube
 	@mkdir -p $(@D)
 	$(BIN)/mesh-cube -o $@ --cube $(CUBE_EDGE) --radius-ratio $(RADIUS_RATIO) --spheres $* -q
-# $(call specimen_rules,SUBDIR,SEED): packing and tags of n<N>/SUBDIR with SEED.
-define specimen_rules
-$(R)/specimens/n%/$(1)packing.h5: $(R)/specimens/n%/mesh.h5 $(BIN)/pack-spheres
+$(R)/specimens/n%/packing.h5: $(R)/specimens/n%/mesh.h5 $(BIN)/pack-spheres
+	$(BIN)/pack-spheres -m $< -o $@ --radius-ratio $(RADIUS_RATIO) --spheres $* \
+	  --seed $(PACKING_SEED) --report $(@D)/packing.json -q
+turn_columns_2 := $$$$2,$$$$3,$$$$1
+turn_columns_3 := $$$$3,$$$$1,$$$$2
+# $(call turned_rules,K): n<N>/o<K>/packing.h5, through import-packing's CSV.
+define turned_rules
+$(R)/specimens/n%/o$(1)/packing.h5: $(R)/specimens/n%/packing.h5 $(BIN)/import-packing
 	@mkdir -p $$(@D)
-	$(BIN)/pack-spheres -m $$< -o $$@ --radius-ratio $(RADIUS_RATIO) --spheres $$* \
-	  --seed $(2) --report $$(@D)/packing.json -q
-$(R)/specimens/n%/$(1)specimen.h5: $(R)/specimens/n%/$(1)packing.h5 $(LABELS_FILE) $(BIN)/tag-phases
-	$(BIN)/tag-phases -p $$< -l $(LABELS_FILE) -o $$@ $(TAG_ARGS) --report $$(@D)/tags.json -q
+	$(BIN)/import-packing $$< $$(@D)/unturned.csv -q
+	awk -F, -v OFS=, '/^#|^x_m/ { next } { print $(turn_columns_$(1)),$$$$4 }' $$(@D)/unturned.csv \
+	  > $$(@D)/turned.csv
+	$(BIN)/import-packing $$(@D)/turned.csv $$@ --box 0 0 0 $(CUBE_EDGE) $(CUBE_EDGE) $(CUBE_EDGE) -q
+	rm $$(@D)/unturned.csv $$(@D)/turned.csv
 endef
-$(eval $(call specimen_rules,,$(PACKING_SEED)))
-$(foreach p,$(REPORT_SEEDS),$(eval $(call specimen_rules,p$(p)/,$(p))))
+$(foreach k,$(REPORT_TURNS),$(eval $(call turned_rules,$(k))))
+$(R)/specimens/%/specimen.h5: $(R)/specimens/%/packing.h5 $(LABELS_FILE) $(BIN)/tag-phases
+	$(BIN)/tag-phases -p $< -l $(LABELS_FILE) -o $@ $(TAG_ARGS) --report $(@D)/tags.json -q
 
-# --- the runs: <test>/n<spheres>_r<rate>_s<safety>[_p<seed>] ---------------------------------
+# --- the runs: <test>/n<spheres>_r<rate>_s<safety>[_o<turn>] ---------------------------------
 run_id = n$(1)_r$(2)_s$(3)
 reference_spheres := $(lastword $(sort $(foreach n,$(REPORT_SPHERES),$(shell printf '%012d' $(n)))))
 RUN_IDS := $(sort \
   $(foreach n,$(REPORT_SPHERES),$(call run_id,$(n),$(base_rate),$(base_safety))) \
   $(foreach n,$(REPORT_SPHERES),$(if $(filter-out $(reference_spheres),$(shell printf '%012d' $(n))),\
-    $(foreach p,$(REPORT_SEEDS),$(call run_id,$(n),$(base_rate),$(base_safety))_p$(p)))) \
+    $(foreach k,$(REPORT_TURNS),$(call run_id,$(n),$(base_rate),$(base_safety))_o$(k)))) \
   $(foreach r,$(REPORT_RATES),$(call run_id,$(base_spheres),$(r),$(base_safety))) \
   $(foreach s,$(REPORT_SAFETY),$(call run_id,$(base_spheres),$(base_rate),$(s))))
 run_field = $(patsubst $(1)%,%,$(filter $(1)%,$(subst _, ,$(2))))
-run_seed = $(or $(call run_field,p,$(1)),$(PACKING_SEED))
-run_specimen = $(R)/specimens/n$(call run_field,n,$(1))/$(if $(call run_field,p,$(1)),p$(call run_field,p,$(1))/)specimen.h5
+run_turn = $(or $(call run_field,o,$(1)),1)
+run_specimen = $(R)/specimens/n$(call run_field,n,$(1))/$(if $(call run_field,o,$(1)),o$(call run_field,o,$(1))/)specimen.h5
 
 # $(call run_rules,TEST,RUN_ID): its scene (the test's scene with the run's rate and safety
 # factor), dem-run, and its row of runs.csv.
@@ -101,7 +112,7 @@ $(R)/runs/$(1)/$(2)/row.csv: $(R)/runs/$(1)/$(2)/result.h5 $(R)/runs/$(1)/$(2)/r
     $(EXTRACT_CURVES) $(PIPELINES)/report/row.awk
 	$(EXTRACT_CURVES) $$< --summary $$(@D)/summary.csv --plot $$(@D)/curves -q
 	awk -F, -v test=$(1) -v spheres=$(call run_field,n,$(2)) -v rate=$(call run_field,r,$(2)) \
-	  -v safety=$(call run_field,s,$(2)) -v seed=$(call run_seed,$(2)) -f $(PIPELINES)/report/row.awk \
+	  -v safety=$(call run_field,s,$(2)) -v turn=$(call run_turn,$(2)) -f $(PIPELINES)/report/row.awk \
 	  $$(@D)/report.json $$(@D)/summary.csv > $$@
 endef
 $(foreach t,$(REPORT_TESTS),$(foreach id,$(RUN_IDS),$(eval $(call run_rules,$(t),$(id)))))
@@ -109,9 +120,9 @@ ROWS := $(foreach t,$(REPORT_TESTS),$(foreach id,$(RUN_IDS),$(R)/runs/$(t)/$(id)
 
 # --- the report ---------------------------------------------------------------------------------
 REPORT_SETTINGS = -v base_spheres=$(base_spheres) -v base_rate=$(base_rate) \
-                  -v base_safety=$(base_safety) -v base_seed=$(PACKING_SEED)
+                  -v base_safety=$(base_safety)
 $(R)/runs.csv: $(ROWS)
-	{ echo "test,spheres,strain_rate_per_s,time_step_safety,wall_time_s,steps,young_modulus_GPa,poisson_ratio,q_peak_MPa,limit_kind,packing_seed"; \
+	{ echo "test,spheres,strain_rate_per_s,time_step_safety,wall_time_s,steps,young_modulus_GPa,poisson_ratio,q_peak_MPa,limit_kind,packing_turn"; \
 	  cat $^; } > $@
 $(R)/errors.csv: $(R)/runs.csv $(PIPELINES)/report/errors.awk
 	awk -F, $(REPORT_SETTINGS) -f $(PIPELINES)/report/errors.awk $< > $@

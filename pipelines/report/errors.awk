@@ -1,11 +1,10 @@
 # errors.csv from runs.csv: each setting of the one-factor sweeps, with its errors against that
 # sweep's reference (most spheres, slowest rate, smallest safety factor): relative for E and q,
 # absolute for Poisson's ratio, which is near zero at high confinement (a relative error of
-# ν = 0.01 against 0.005 says nothing about the curve). A sphere count run on several packings
-# gets the root mean square of their errors (what one run with a random packing should expect,
-# its packing-to-packing scatter included) and their mean values, steps and wall time.
-# usage: awk -F, -v base_spheres=N -v base_rate=R -v base_safety=S -v base_seed=P -f errors.awk \
-#            runs.csv
+# ν = 0.01 against 0.005 says nothing about the curve). A sphere count run on several specimens
+# (its packing turned, report.mk) gets the root mean square of their errors (what one run should
+# expect, its specimen-to-specimen scatter included) and their mean values, steps and wall time.
+# usage: awk -F, -v base_spheres=N -v base_rate=R -v base_safety=S -f errors.awk runs.csv
 function abs(x) { return x < 0 ? -x : x }
 function rel(x, ref) { return ref == 0 ? "nan" : abs(x / ref - 1) }
 NR == 1 { next }
@@ -13,7 +12,7 @@ NR == 1 { next }
     n++; test[n] = $1; N[n] = $2 + 0; rate[n] = $3 + 0; safety[n] = $4 + 0; wall[n] = $5
     steps[n] = $6
     E[n] = $7; nu[n] = $8; q[n] = $9
-    base_packing = $11 == base_seed
+    base_packing = $11 == 1
     sweeps[n] = ""
     if (rate[n] == base_rate && safety[n] == base_safety) sweeps[n] = sweeps[n] " spheres"
     if (base_packing && N[n] == base_spheres && safety[n] == base_safety) sweeps[n] = sweeps[n] " strain_rate"

@@ -47,7 +47,7 @@ END {
         t = tests[it]
         print "## " test_title(t)
         print ""
-        print "| sweep | value | packings | steps | wall time (s) | E (GPa) | ν | q peak (MPa) | error E (%) | error ν (abs. ×100) | error q (%) |"
+        print "| sweep | value | specimens | steps | wall time (s) | E (GPa) | ν | q peak (MPa) | error E (%) | error ν (abs. ×100) | error q (%) |"
         print "|---|---|---|---|---|---|---|---|---|---|---|"
         for (r = 1; r <= nrows; r++) {
             split(rows[r], k, SUBSEP)
@@ -116,10 +116,11 @@ END {
     print "- The estimate for a combined setting adds the errors each factor shows alone and " \
           "multiplies the cost ratios; it ignores interactions between the factors. Check the " \
           "setting chosen by running it against a finer one."
-    print "- Sweep (a) uses a different packing for each sphere count, and several packings " \
-          "(seeds) below the reference: E, ν and q are their means, the errors the root mean " \
-          "square of each packing's error, which is what one run on a random packing should " \
-          "expect. The reference is one packing: its own scatter is in every error of (a)."
+    print "- Sweep (a) uses a different packing for each sphere count, and below the " \
+          "reference three specimens per count: the packing loaded along z, x and y " \
+          "(`REPORT_TURNS`). E, ν and q are their means, the errors the root mean square of " \
+          "each specimen's error: what one run should expect, specimen scatter included. The " \
+          "reference is one specimen: its own scatter is in every error of (a)."
     print "- Wall times depend on the machine and its load; the cost ratios between settings " \
           "are more portable than the seconds."
     print ""

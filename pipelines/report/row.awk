@@ -1,6 +1,6 @@
 # One row of runs.csv from a run's dem-run report (JSON, one key per line) and its
-# extract-curves summary (CSV): test,spheres,rate,safety,wall_time_s,steps,E,nu,q,limit_kind,seed.
-# usage: awk -F, -v test=uc -v spheres=N -v rate=R -v safety=S -v seed=P -f row.awk report.json \
+# extract-curves summary (CSV): test,spheres,rate,safety,wall_time_s,steps,E,nu,q,limit_kind,turn.
+# usage: awk -F, -v test=uc -v spheres=N -v rate=R -v safety=S -v turn=K -f row.awk report.json \
 #            summary.csv
 function number_of(line) { sub(/^[^:]*: */, "", line); sub(/,? *$/, "", line); return line }
 FNR == 1 { file++ }
@@ -14,5 +14,5 @@ file == 1 {
 {
     printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", test, spheres, rate, safety, wall, steps,
            $col["young_modulus_GPa"], $col["poisson_ratio"], $col["q_limit_MPa"], $col["limit_kind"],
-           seed
+           turn
 }

@@ -7,7 +7,7 @@ set_target_properties(synthetic-result PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMA
 target_compile_options(synthetic-result PRIVATE ${TOMODEM_WARNINGS})
 target_link_libraries(synthetic-result PRIVATE tomodem_curves_test_support tomodem::cli)
 
-tomodem_test(test_pipelines SOURCES test_pipelines.cpp DEPS nlohmann_json::nlohmann_json
+tomodem_test(test_pipelines SOURCES test_pipelines.cpp DEPS tomodem::packing nlohmann_json::nlohmann_json
   LABELS pipelines)
 add_dependencies(test_pipelines synthetic-result extract-curves)
 target_compile_definitions(test_pipelines PRIVATE

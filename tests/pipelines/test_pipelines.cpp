@@ -1,6 +1,7 @@
 // The Make pipelines as a user runs them: what each target builds, what a change rebuilds, and
 // that a failure leaves no half-made output. The stages upstream of dem-run are stood in for
 // by synthetic-result, so these run in seconds.
+#include "packing/packing.hpp"
 #include "test_support.hpp"
 
 #include <array>
@@ -164,7 +165,7 @@ struct ConcreteBin {
         : dir(scratch / "bin"), log(scratch / "calls.log") {
         fs::create_directories(dir);
         for (const char* tool : {"segment-pores", "segment-aggregates", "mesh-cube", "pack-spheres",
-                                 "tag-phases", "extract-curves"}) {
+                                 "import-packing", "tag-phases", "extract-curves"}) {
             const fs::path real = fs::path(TOMODEM_BIN_DIR) / tool;
             complete = complete && fs::exists(real);
             std::ofstream(dir / tool)
@@ -384,9 +385,9 @@ TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
                       " REPORT_SAFETY='0.2 0.4 0.8' REPORT_BASE='1000 2 0.4' -j2");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     const std::string log = bin.take();
-    // 3 + 3 + 3 settings, the base shared, and two more packings of 1000 and 2000 spheres.
+    // 3 + 3 + 3 settings, the base shared, and two turned packings of 1000 and 2000 spheres.
     EXPECT_EQ(calls_of(log, "dem-run"), 11u) << log;
-    // The model: q = 30 MPa (1 + 0.02 rate)(1 + 50/N)(1 + 0.01 s)(1 + 0.002 (seed - 1)),
+    // The model: q = 30 MPa (1 + 0.02 rate)(1 + 50/N)(1 + 0.01 s)(1 + 0.002 (turn - 1)),
     // 1000/(rate s) steps.
     const std::string errors = slurp(out / "errors.csv");
     const auto error_of = [&](const std::string& prefix) {
@@ -399,10 +400,10 @@ TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
         return std::stod(f.at(11)); // error_q_peak
     };
     EXPECT_NEAR(error_of("strain_rate,4,uc"), 1.08 / 1.02 - 1, 2e-4);
-    // Three packings below the reference: the RMS of their errors.
+    // Three specimens (turns of the packing) below the reference: the RMS of their errors.
     double mean_square = 0;
-    for (int seed = 1; seed <= 3; ++seed)
-        mean_square += std::pow(1.05 * (1 + 0.002 * (seed - 1)) / 1.0125 - 1, 2) / 3;
+    for (int turn = 1; turn <= 3; ++turn)
+        mean_square += std::pow(1.05 * (1 + 0.002 * (turn - 1)) / 1.0125 - 1, 2) / 3;
     EXPECT_NEAR(error_of("spheres,1000,uc"), std::sqrt(mean_square), 2e-4);
     EXPECT_NEAR(error_of("time_step_safety,0.8,uc"), 1.008 / 1.002 - 1, 2e-4);
     EXPECT_NEAR(error_of("strain_rate,1,uc"), 0, 1e-9); // the reference
@@ -415,4 +416,15 @@ TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
     EXPECT_NE(md.find("make segmentation-report"), std::string::npos);
     EXPECT_TRUE(fs::exists(out / "error-vs-time.png"));
     EXPECT_TRUE(fs::exists(out / "error-vs-time.svg"));
+    // The second specimen is the packing turned so that its x axis is loaded (becomes z).
+    const auto base = packing::read_packing(out / "specimens" / "n1000" / "packing.h5");
+    const auto turned = packing::read_packing(out / "specimens" / "n1000" / "o2" / "packing.h5");
+    ASSERT_EQ(turned.size(), base.size());
+    for (std::size_t k = 0; k < base.size(); ++k) {
+        EXPECT_EQ(turned.position[k][0], base.position[k][1]);
+        EXPECT_EQ(turned.position[k][1], base.position[k][2]);
+        EXPECT_EQ(turned.position[k][2], base.position[k][0]);
+        EXPECT_EQ(turned.radius[k], base.radius[k]);
+    }
+    EXPECT_EQ(turned.box.max, base.box.max);
 }
