@@ -10,6 +10,10 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 option(TOMODEM_WERROR "Treat compiler warnings as errors" OFF)
+# The DEM module's force and integration loops are scalar floating-point work that AVX2 and FMA
+# speed up by about a fifth (bench_dem_speed); turn it off for binaries that must run on an
+# older CPU than the one that builds them.
+option(TOMODEM_NATIVE "Compile the DEM module for this machine's CPU (-march=native)" ON)
 
 set(TOMODEM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
     -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wformat=2 -Wimplicit-fallthrough)

@@ -6,3 +6,6 @@ tomodem_module(dem SOURCES
   engine/neighbour_grid.cpp engine/engine.cpp loading/loading_test.cpp simulation.cpp
   io/scene_file.cpp io/result_file.cpp io/snapshots.cpp
   DEPS tomodem::core tomodem::packing tomodem::h5 tomodem::vtk tomodem_toml Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)
+if(TOMODEM_NATIVE)
+  target_compile_options(tomodem_dem PRIVATE -march=native)
+endif()
