@@ -324,33 +324,29 @@ StepMeasures Engine::step(bool measure) {
             const double inv_m = p_.inverse_mass[i];
             const int fixed_axis = p_.clamp[i] != free_motion ? axis : -1;
             double dissipated = 0, ke_before = 0, ke_after = 0;
+            // One velocity component (translation or spin) through the damped leap-frog.
+            const auto advance = [&](double& velocity, double load, double inv_inertia) {
+                const auto u = damped_leapfrog(velocity, load, inv_inertia, dt, lambda);
+                dissipated += u.dissipated;
+                if (measure) {
+                    ke_before += 0.5 * velocity * velocity / inv_inertia;
+                    ke_after += 0.5 * u.velocity * u.velocity / inv_inertia;
+                }
+                velocity = u.velocity;
+            };
             for (int a = 0; a < 3; ++a) {
                 if (a == fixed_axis) {
                     clamp_force_[i] = f[a];
                     v[a] = platen_velocity_[p_.clamp[i] - 1];
                     continue;
                 }
-                const auto u = damped_leapfrog(v[a], f[a], inv_m, dt, lambda);
-                dissipated += u.dissipated;
-                if (measure) {
-                    ke_before += 0.5 * v[a] * v[a] / inv_m;
-                    ke_after += 0.5 * u.velocity * u.velocity / inv_m;
-                }
-                v[a] = u.velocity;
+                advance(v[a], f[a], inv_m);
             }
             if (rotations) {
                 Vec3& w = p_.angular_velocity[i];
                 const Vec3 t = -p_.radius[i] * m;
-                const double inv_i = p_.inverse_inertia[i];
-                for (int a = 0; a < 3; ++a) {
-                    const auto u = damped_leapfrog(w[a], t[a], inv_i, dt, lambda);
-                    dissipated += u.dissipated;
-                    if (measure) {
-                        ke_before += 0.5 * w[a] * w[a] / inv_i;
-                        ke_after += 0.5 * u.velocity * u.velocity / inv_i;
-                    }
-                    w[a] = u.velocity;
-                }
+                for (int a = 0; a < 3; ++a)
+                    advance(w[a], t[a], p_.inverse_inertia[i]);
             }
             p_.damping_work[i] += dissipated;
             Vec3& x = p_.position[i];
