@@ -86,11 +86,11 @@ $(R)/specimens/%/specimen.h5: $(R)/specimens/%/packing.h5 $(LABELS_FILE) $(BIN)/
 
 # --- the runs: <test>/n<spheres>_r<rate>_s<safety>[_o<turn>] ---------------------------------
 run_id = n$(1)_r$(2)_s$(3)
-reference_spheres := $(lastword $(sort $(foreach n,$(REPORT_SPHERES),$(shell printf '%012d' $(n)))))
+reference_spheres := $(shell printf '%s\n' $(REPORT_SPHERES) | sort -n | tail -n 1)
 RUN_IDS := $(sort \
   $(foreach n,$(REPORT_SPHERES),$(call run_id,$(n),$(base_rate),$(base_safety))) \
-  $(foreach n,$(REPORT_SPHERES),$(if $(filter-out $(reference_spheres),$(shell printf '%012d' $(n))),\
-    $(foreach k,$(REPORT_TURNS),$(call run_id,$(n),$(base_rate),$(base_safety))_o$(k)))) \
+  $(foreach n,$(filter-out $(reference_spheres),$(REPORT_SPHERES)),\
+    $(foreach k,$(REPORT_TURNS),$(call run_id,$(n),$(base_rate),$(base_safety))_o$(k))) \
   $(foreach r,$(REPORT_RATES),$(call run_id,$(base_spheres),$(r),$(base_safety))) \
   $(foreach s,$(REPORT_SAFETY),$(call run_id,$(base_spheres),$(base_rate),$(s))))
 run_field = $(patsubst $(1)%,%,$(filter $(1)%,$(subst _, ,$(2))))
