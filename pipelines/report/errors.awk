@@ -12,11 +12,11 @@ NR == 1 { next }
     n++; test[n] = $1; N[n] = $2 + 0; rate[n] = $3 + 0; safety[n] = $4 + 0; wall[n] = $5
     steps[n] = $6
     E[n] = $7; nu[n] = $8; q[n] = $9
-    base_packing = $11 == 1
+    unturned = $11 == 1
     sweeps[n] = ""
     if (rate[n] == base_rate && safety[n] == base_safety) sweeps[n] = sweeps[n] " spheres"
-    if (base_packing && N[n] == base_spheres && safety[n] == base_safety) sweeps[n] = sweeps[n] " strain_rate"
-    if (base_packing && N[n] == base_spheres && rate[n] == base_rate) sweeps[n] = sweeps[n] " time_step_safety"
+    if (unturned && N[n] == base_spheres && safety[n] == base_safety) sweeps[n] = sweeps[n] " strain_rate"
+    if (unturned && N[n] == base_spheres && rate[n] == base_rate) sweeps[n] = sweeps[n] " time_step_safety"
 }
 function value(i, sweep) {
     return sweep == "spheres" ? N[i] : sweep == "strain_rate" ? rate[i] : safety[i]
@@ -29,7 +29,7 @@ function rms(key, what) { return sum[key, what] == "nan" ? "nan" : sprintf("%.6g
 function add_squared(key, what, e) { sum[key, what] = (e == "nan" || sum[key, what] == "nan") ? "nan" : sum[key, what] + e * e }
 END {
     print "sweep,value,test,spheres,steps,wall_time_s,young_modulus_GPa,poisson_ratio," \
-          "q_peak_MPa,error_young,error_poisson,error_q_peak,reference,packings"
+          "q_peak_MPa,error_young,error_poisson,error_q_peak,reference,specimens"
     split("spheres strain_rate time_step_safety", order, " ")
     for (k = 1; k <= 3; k++) {
         sweep = order[k]

@@ -19,7 +19,7 @@ NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
     throughput[++nthroughput] = $col["spheres"] * $col["steps"] / $col["wall_time_s"]
     E[key] = $col["young_modulus_GPa"]; nu[key] = $col["poisson_ratio"]; q[key] = $col["q_peak_MPa"]
     err[key, 1] = $col["error_young"]; err[key, 2] = $col["error_poisson"]; err[key, 3] = $col["error_q_peak"]
-    ref[key] = $col["reference"]; packings[key] = $col["packings"]
+    ref[key] = $col["reference"]; specimens[key] = $col["specimens"]
     rows[++nrows] = key
 }
 function test_title(t) { return t == "uc" ? "uniaxial compression" : t == "tx200" ? "triaxial compression at 200 MPa" : t }
@@ -53,7 +53,7 @@ END {
             split(rows[r], k, SUBSEP)
             if (k[2] != t) continue
             printf "| %s | %s%s | %d | %d | %.1f | %.3g | %.3g | %.4g | %s | %s | %s |\n", sweep_title(k[1]), k[3],
-                   ref[rows[r]] == "yes" ? " (reference)" : "", packings[rows[r]], steps[rows[r]],
+                   ref[rows[r]] == "yes" ? " (reference)" : "", specimens[rows[r]], steps[rows[r]],
                    wall[rows[r]], E[rows[r]],
                    nu[rows[r]], q[rows[r]], pct(err[rows[r], 1]), pct(err[rows[r], 2]),
                    pct(err[rows[r], 3])
