@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
     cli::Tool tool("dem-run",
                    "Run the discrete model (cohesive links and contacts, paper §3) on a sphere "
                    "packing under the loading of a TOML scene file (uniaxial compression or "
-                   "tension, hydrostatic, triaxial), and write its history to HDF5. Stresses and "
+                   "tension, hydrostatic, triaxial, or a path of stages), and write its history to "
+                   "HDF5. Stresses and "
                    "strains in the result are tension positive, SI units. See docs/scene.md for "
                    "the scene keys and docs/formats.md for the result layout. SIGINT, SIGTERM or "
                    "SIGHUP stops the run at the end of the current step and writes the partial "
@@ -160,9 +161,13 @@ int main(int argc, char** argv) {
                     scene.loading.type == dem::loading::LoadingType::hydrostatic
                 ? scene.loading.confining_pressure
                 : 0.0;
-        meta.strain_rate = scene.loading.type == dem::loading::LoadingType::hydrostatic
-                               ? 0.0
-                               : scene.loading.axial_strain_rate;
+        meta.strain_rate = scene.loading.axial_strain_rate; // 0 where the stages set theirs
+        if (scene.loading.type == dem::loading::LoadingType::path) {
+            for (const auto& stage : scene.loading.stages)
+                meta.stage_names.push_back(std::string(dem::loading::stage_kind_name(stage.kind)) +
+                                           (stage.unload ? " (unload)" : ""));
+            meta.stage_ends = summary.stage_ends;
+        }
         meta.status = summary.status;
         meta.stop_reason = summary.stop_reason;
         meta.numbers = {{"sphere_count", static_cast<double>(packing.size())},

@@ -16,5 +16,7 @@ tomodem_test(test_dem_linear_network SOURCES test_linear_network.cpp
   DEPS tomodem::dem tomodem_dem_test_packings LABELS dem)
 tomodem_test(test_dem_confinement SOURCES test_confinement.cpp
   DEPS tomodem::dem tomodem_dem_test_packings LABELS dem)
+tomodem_test(test_dem_loading_paths SOURCES test_loading_paths.cpp
+  DEPS tomodem::dem tomodem_dem_test_packings LABELS dem)
 tomodem_test(test_dem_snapshots SOURCES test_snapshots.cpp
   DEPS tomodem::dem tomodem_dem_test_packings LABELS dem)

@@ -53,6 +53,18 @@ std::string scene_text(const std::string& type, const std::string& table = "",
     }
     if (type.rfind("uniaxial", 0) == 0)
         tables["loading"] = fmt::format("type = \"{}\"\naxial_strain_rate = 1\n", type);
+    if (type == "path") {
+        tables["loading"] = "type = \"path\"\n";
+        tables["stop"] = "";
+        // One stage, of the kind that reads the key `extra` sets.
+        std::string stage = "kind = \"triaxial_compression\"\naxial_strain_rate = 1\n"
+                            "stop_axial_strain = 0.01\n";
+        if (extra.rfind("mean_stress", 0) == 0 || extra.rfind("stress_rate", 0) == 0)
+            stage = "kind = \"hydrostatic\"\nmean_stress = 1e6\nstress_rate = 1e9\n";
+        if (extra.rfind("stress_ratio", 0) == 0)
+            stage.replace(0, stage.find('\n'), "kind = \"proportional\"\nstress_ratio = 0.5");
+        tables["loading.stage"] = stage;
+    }
     std::string text = materials;
     if (table.rfind("materials.", 0) == 0) {
         const std::string header = "[" + table + "]\n";
@@ -70,7 +82,7 @@ std::string scene_text(const std::string& type, const std::string& table = "",
                 body.erase(at, body.find('\n', at) - at + 1);
             body += extra + "\n";
         }
-        text += "[" + name + "]\n" + body;
+        text += (name == "loading.stage" ? "[[" + name + "]]\n" : "[" + name + "]\n") + body;
     }
     return text;
 }
@@ -92,7 +104,14 @@ std::string error_of(const std::string& text) {
 std::string type_for(const io::SceneKey& k) {
     if (k.name == "platens" || k.name == "clamped_layer_thickness")
         return "uniaxial_compression";
+    if (k.table == "loading.stage")
+        return "path";
     return "triaxial";
+}
+
+/// How messages name a table: a path's stages by their number.
+std::string shown_table(std::string_view table) {
+    return table == "loading.stage" ? "loading.stage[1]" : std::string(table);
 }
 
 /// The line of the first occurrence of `what` in `text`, 1-based.
@@ -157,8 +176,78 @@ TEST(SceneFile, EverySceneThePipelinesWriteParses) {
 }
 
 TEST(SceneFile, TheMinimalScenesParse) {
-    for (const auto* type : {"uniaxial_compression", "uniaxial_tension", "hydrostatic", "triaxial"})
+    for (const auto* type :
+         {"uniaxial_compression", "uniaxial_tension", "hydrostatic", "triaxial", "path"})
         EXPECT_NO_THROW(parse(scene_text(type))) << type;
+}
+
+TEST(SceneFile, APathReadsItsStagesInOrder) {
+    std::string text = scene_text("path");
+    text += R"(
+[[loading.stage]]
+kind = "hydrostatic"
+mean_stress = 100e6
+stress_rate = 1e9
+[[loading.stage]]
+kind = "triaxial_extension"
+axial_strain_rate = 0.5
+unload = true
+stop_deviator = -20e6
+[[loading.stage]]
+kind = "proportional"
+axial_strain_rate = 0.5
+stress_ratio = 0.3
+stop_axial_stress = 200e6
+stop_post_peak_stress_fraction = 0.8
+[[loading.stage]]
+kind = "oedometric"
+axial_strain_rate = 0.5
+stop_axial_strain = 0.05
+)";
+    const auto& stages = parse(text).scene.loading.stages;
+    using loading::StageKind;
+    ASSERT_EQ(stages.size(), 5u);
+    EXPECT_EQ(stages[0].kind, StageKind::triaxial_compression);
+    EXPECT_EQ(stages[1].kind, StageKind::hydrostatic);
+    EXPECT_EQ(stages[1].mean_stress, 100e6);
+    EXPECT_EQ(stages[2].kind, StageKind::triaxial_extension);
+    EXPECT_TRUE(stages[2].unload);
+    EXPECT_EQ(stages[2].axial_direction(), 1); // an extension unloaded shortens the axis
+    EXPECT_EQ(*stages[2].stop_deviator, -20e6);
+    EXPECT_EQ(stages[3].stress_ratio, 0.3);
+    EXPECT_EQ(*stages[3].stop_axial_stress, 200e6);
+    EXPECT_EQ(*stages[3].stop_post_peak_fraction, 0.8);
+    EXPECT_FALSE(stages[3].stop_axial_strain);
+    EXPECT_EQ(stages[4].kind, StageKind::oedometric);
+}
+
+TEST(SceneFile, APathRefusesStagesItCannotRun) {
+    const std::string path = scene_text("path");
+    // An axial stage without a stop.
+    std::string e =
+        error_of(path + "[[loading.stage]]\nkind = \"oedometric\"\naxial_strain_rate = 1\n");
+    EXPECT_NE(e.find("'loading.stage[2].stop_axial_strain'"), std::string::npos) << e;
+    EXPECT_NE(e.find("needs a stop"), std::string::npos) << e;
+    // A hydrostatic stage without its target, with its line.
+    e = error_of(path + "[[loading.stage]]\nkind = \"hydrostatic\"\nstress_rate = 1e9\n");
+    EXPECT_NE(e.find("missing key 'loading.stage[2].mean_stress'"), std::string::npos) << e;
+    // A key of another kind of stage.
+    e = error_of(path + "[[loading.stage]]\nkind = \"hydrostatic\"\nmean_stress = 1e6\n"
+                        "stress_rate = 1e9\nstop_deviator = 1e6\n");
+    EXPECT_NE(e.find("unknown key 'loading.stage[2].stop_deviator'"), std::string::npos) << e;
+    // An unknown kind.
+    e = error_of(path + "[[loading.stage]]\nkind = \"isotropic\"\n");
+    EXPECT_NE(e.find("'loading.stage[2].kind' = \"isotropic\" is not one of"), std::string::npos)
+        << e;
+    // Stages in a loading that is not a path, and a path without any.
+    e = error_of(scene_text("triaxial") +
+                 "[[loading.stage]]\nkind = \"hydrostatic\"\nmean_stress = 1e6\n");
+    EXPECT_NE(e.find("unknown key 'loading.stage'"), std::string::npos) << e;
+    std::string empty = path;
+    const auto stage = empty.find("[[loading.stage]]");
+    empty.erase(stage, empty.find("\n[", stage) + 1 - stage);
+    e = error_of(empty);
+    EXPECT_NE(e.find("missing key 'loading.stage'"), std::string::npos) << e;
 }
 
 TEST(SceneFile, EveryBoundedKeyRefusesAValueOutsideItsRangeNamingItsLine) {
@@ -174,8 +263,8 @@ TEST(SceneFile, EveryBoundedKeyRefusesAValueOutsideItsRangeNamingItsLine) {
         const std::string line = fmt::format("{} = {}", k.name, outside);
         const std::string text = scene_text(type_for(k), std::string(k.table), line);
         const std::string e = error_of(text);
-        EXPECT_NE(e.find(fmt::format("scene.toml:{}: '{}.{}' must be", line_of(text, line), k.table,
-                                     k.name)),
+        EXPECT_NE(e.find(fmt::format("scene.toml:{}: '{}.{}' must be", line_of(text, line),
+                                     shown_table(k.table), k.name)),
                   std::string::npos)
             << line << ": " << e;
         ++checked;
@@ -231,11 +320,14 @@ TEST(SceneFile, InterfaceOverridesReachTheInterfaceMaterial) {
 }
 
 TEST(SceneFile, AnUnknownKeyInAnyTableIsRefusedWithItsLine) {
-    for (const auto* table : {"model", "interface", "loading", "stop", "numerics", "output"}) {
-        const std::string text = scene_text("triaxial", table, "no_such_key = 1");
-        EXPECT_NE(error_of(text).find(fmt::format("scene.toml:{}: unknown key '{}.no_such_key'",
-                                                  line_of(text, "no_such_key"), table)),
-                  std::string::npos)
+    for (const auto* table :
+         {"model", "interface", "loading", "loading.stage", "stop", "numerics", "output"}) {
+        const std::string type = std::string(table) == "loading.stage" ? "path" : "triaxial";
+        const std::string text = scene_text(type, table, "no_such_key = 1");
+        EXPECT_NE(
+            error_of(text).find(fmt::format("scene.toml:{}: unknown key '{}.no_such_key'",
+                                            line_of(text, "no_such_key"), shown_table(table))),
+            std::string::npos)
             << error_of(text);
     }
 }

@@ -62,6 +62,24 @@ public:
         return Table(&v, name(key), file_);
     }
 
+    /// The tables of an array of tables (`[[table.key]]`), named key[1], key[2], ...
+    std::vector<Table> tables(const std::string& key) {
+        std::vector<Table> out;
+        if (!has(key))
+            return out;
+        const auto& v = at(key);
+        if (!v.is_array())
+            fail(v, fmt::format("'{}' must be an array of tables ([[{}]])", name(key), name(key)));
+        std::size_t i = 0;
+        for (const auto& x : v.as_array()) {
+            if (!x.is_table())
+                fail(x,
+                     fmt::format("'{}' must be an array of tables ([[{}]])", name(key), name(key)));
+            out.emplace_back(&x, fmt::format("{}[{}]", name(key), ++i), file_);
+        }
+        return out;
+    }
+
     /// A number within `bounds` once multiplied by `scale` (bounds in SI, the file in `unit`).
     std::optional<double> number(std::string_view key, const Bounds& bounds, std::string_view unit,
                                  double scale = 1) {
@@ -339,17 +357,51 @@ void read_materials(Table& top, Scene& s, SceneFile& out, const std::string& fil
 loading::LoadingType loading_type(const std::string& name) {
     using loading::LoadingType;
     for (auto t : {LoadingType::uniaxial_compression, LoadingType::uniaxial_tension,
-                   LoadingType::hydrostatic, LoadingType::triaxial})
+                   LoadingType::hydrostatic, LoadingType::triaxial, LoadingType::path})
         if (name == loading::loading_name(t))
             return t;
     throw std::logic_error("unknown loading type " + name);
 }
 
 bool is_axial(loading::LoadingType t) {
-    return t != loading::LoadingType::hydrostatic;
+    return t != loading::LoadingType::hydrostatic && t != loading::LoadingType::path;
 }
 bool is_pressure(loading::LoadingType t) {
     return t == loading::LoadingType::hydrostatic || t == loading::LoadingType::triaxial;
+}
+bool has_walls(loading::LoadingType t) {
+    return is_pressure(t) || t == loading::LoadingType::path;
+}
+
+loading::Stage read_stage(Table& t) {
+    using loading::StageKind;
+    auto key = [](const char* name) -> const SceneKey& { return scene_key("loading.stage", name); };
+    loading::Stage s;
+    const std::string kind = t.choice(key("kind"));
+    for (auto k : loading::path_stage_kinds)
+        if (kind == loading::stage_kind_name(k))
+            s.kind = k;
+    if (s.kind == StageKind::hydrostatic) {
+        s.mean_stress = t.required_number(key("mean_stress"));
+        s.stress_rate = t.required_number(key("stress_rate"));
+    } else {
+        s.axial_strain_rate = t.required_number(key("axial_strain_rate"));
+        s.unload = t.flag(key("unload")).value_or(false);
+        if (s.kind == StageKind::proportional)
+            s.stress_ratio = t.required_number(key("stress_ratio"));
+        s.stop_axial_strain = t.number(key("stop_axial_strain"));
+        s.stop_axial_stress = t.number(key("stop_axial_stress"));
+        s.stop_deviator = t.number(key("stop_deviator"));
+        s.stop_post_peak_fraction = t.number(key("stop_post_peak_stress_fraction"));
+        s.post_peak_min_strain = t.number_or_auto(key("post_peak_min_strain"), std::nullopt);
+        if (!s.stop_axial_strain && !s.stop_axial_stress && !s.stop_deviator &&
+            !s.stop_post_peak_fraction)
+            t.missing("stop_axial_strain",
+                      "or stop_axial_stress, stop_deviator, stop_post_peak_stress_fraction: an "
+                      "axial stage needs a stop");
+    }
+    t.finish();
+    return s;
 }
 
 void read_loading(Table& t, loading::LoadingSpec& l) {
@@ -367,8 +419,16 @@ void read_loading(Table& t, loading::LoadingSpec& l) {
     if (is_pressure(l.type)) {
         l.confining_pressure = t.required_number(key("confining_pressure"));
         l.pressure_rate = t.required_number(key("pressure_rate"));
+    }
+    if (has_walls(l.type)) {
         l.hold_tolerance = t.number(key("hold_tolerance")).value_or(l.hold_tolerance);
         l.stress_tolerance = t.number(key("stress_tolerance")).value_or(l.stress_tolerance);
+    }
+    if (l.type == LoadingType::path) {
+        for (auto& stage : t.tables("stage"))
+            l.stages.push_back(read_stage(stage));
+        if (l.stages.empty())
+            t.missing("stage", "a path needs at least one [[loading.stage]]");
     }
     t.finish();
 }
@@ -381,7 +441,7 @@ void read_stop(Table& t, loading::LoadingSpec& l) {
         l.post_peak_min_strain = t.number_or_auto(key("post_peak_min_strain"), std::nullopt);
     }
     l.max_steps = t.whole_number(key("max_steps")).value_or(l.max_steps);
-    if (is_pressure(l.type))
+    if (has_walls(l.type))
         l.max_hold_fraction = t.number(key("max_hold_fraction")).value_or(l.max_hold_fraction);
     t.finish();
 }

@@ -58,9 +58,10 @@ std::vector<SceneKey> make_keys() {
          "–",
          "required",
          any,
-         "the test; the loading axis is z",
+         "the test; the loading axis is z. `\"path\"`: the stages of `[[loading.stage]]` in a "
+         "cell of six walls",
          nullptr,
-         {"uniaxial_compression", "uniaxial_tension", "hydrostatic", "triaxial"}},
+         {"uniaxial_compression", "uniaxial_tension", "hydrostatic", "triaxial", "path"}},
         {"loading",
          "platens",
          K::choice,
@@ -96,6 +97,58 @@ std::vector<SceneKey> make_keys() {
          "warns when a wall leaves 1 % of its goal",
          [](const Scene& s) { return shown(s.loading.stress_tolerance); }},
 
+        {"loading.stage",
+         "kind",
+         K::choice,
+         "–",
+         "required",
+         any,
+         "`\"hydrostatic\"`: every wall ramps to `mean_stress`, then holds until at rest (a ramp "
+         "down unloads; the same stress, a hold); `\"triaxial_compression\"`, "
+         "`\"triaxial_extension\"`: the axis shortens or lengthens, the lateral walls keep their "
+         "stress; `\"oedometric\"`: the axis shortens, the lateral walls stay put; "
+         "`\"proportional\"`: the axis shortens, the lateral stress follows σ_l = σ_l0 + k (σ_a − "
+         "σ_a0)",
+         nullptr,
+         {"hydrostatic", "triaxial_compression", "triaxial_extension", "oedometric",
+          "proportional"}},
+        {"loading.stage", "mean_stress", K::number, "Pa", "required (hydrostatic)",
+         Bounds::between(0, 10e9, false, false),
+         "the compressive stress every wall goes to (at most 10 GPa)"},
+        {"loading.stage", "stress_rate", K::number, "Pa/s", "required (hydrostatic)",
+         Bounds::positive(), "rate of the ramp"},
+        {"loading.stage", "axial_strain_rate", K::number, "1/s", "required (axial stages)",
+         Bounds::positive(), "axial strain rate magnitude, applied to the initial length"},
+        {"loading.stage", "unload", K::flag, "–", "", any,
+         "axial stages: run the axial strain the other way (the unloading of an unload–reload "
+         "cycle; a later stage reloads)",
+         [](const Scene&) { return std::string("false"); }},
+        {"loading.stage", "stress_ratio", K::number, "–", "required (proportional)",
+         Bounds::between(0, 10, false, false), "k of the proportional path"},
+        {"loading.stage", "stop_axial_strain", K::number, "–", "",
+         Bounds::between(0, 0.5, true, true),
+         "end the stage at this axial strain magnitude, counted from its start",
+         [](const Scene&) { return std::string("0.5 (the largest)"); }},
+        {"loading.stage", "stop_axial_stress", K::number, "Pa", "",
+         Bounds::between(0, 10e9, false, false),
+         "end the stage when the compressive axial stress passes this value",
+         [](const Scene&) { return std::string("none"); }},
+        {"loading.stage", "stop_deviator", K::number, "Pa", "",
+         Bounds::between(-10e9, 10e9, false, false),
+         "end the stage when q = σ_a − σ_l (compression positive; negative in extension) passes "
+         "this value",
+         [](const Scene&) { return std::string("none"); }},
+        {"loading.stage", "stop_post_peak_stress_fraction", K::number, "–", "",
+         Bounds::between(0, 1, true, true),
+         "end the stage (the limit state) once |q| falls below this fraction of its peak in the "
+         "stage",
+         [](const Scene&) { return std::string("none"); }},
+        {"loading.stage", "post_peak_min_strain", K::number_or_auto, "–", "",
+         Bounds::non_negative(),
+         "the post-peak stop applies only beyond this axial strain of the stage; `\"auto\"`: "
+         "`stop_axial_strain`/10, else 0.001",
+         [](const Scene&) { return std::string("`\"auto\"`"); }},
+
         {"stop", "axial_strain", K::number, "–", "required (not hydrostatic)",
          Bounds::between(0, 0.5, true, true),
          "stop at this axial strain magnitude, counted from the start of the axial loading "
@@ -112,8 +165,9 @@ std::vector<SceneKey> make_keys() {
          "stop after this many steps (0: none; `--max-steps` overrides)",
          [](const Scene& s) { return shown(s.loading.max_steps); }},
         {"stop", "max_hold_fraction", K::number, "–", "", Bounds::positive(),
-         "hydrostatic and triaxial: end the hold after this fraction of the ramp time even if "
-         "not settled",
+         "hydrostatic ramps (of every loading but the uniaxial ones): end the hold after this "
+         "fraction of the ramp time even if not settled (a hold without a ramp: after 50 integral "
+         "times of the servo)",
          [](const Scene& s) { return shown(s.loading.max_hold_fraction); }},
 
         {"numerics", "damping", K::number, "–", "", Bounds::between(0, 1, false, true),
@@ -197,6 +251,8 @@ std::string scene_keys_markdown() {
             table = k.table;
             if (table == "materials")
                 out += "\n## [materials.mortar], [materials.aggregate]\n\n";
+            else if (table == "loading.stage")
+                out += "\n## [[loading.stage]] (type = \"path\"; an axial stage needs a stop)\n\n";
             else
                 out += fmt::format("\n## [{}]\n\n", table);
             out += header;

@@ -1,5 +1,7 @@
 #include "dem/loading/protocol.hpp"
 
+#include "core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -16,8 +18,57 @@ const char* loading_name(LoadingType t) {
         return "hydrostatic";
     case LoadingType::triaxial:
         return "triaxial";
+    case LoadingType::path:
+        return "path";
     }
     return "?";
+}
+
+const char* stage_kind_name(StageKind k) {
+    switch (k) {
+    case StageKind::hydrostatic:
+        return "hydrostatic";
+    case StageKind::uniaxial:
+        return "uniaxial";
+    case StageKind::triaxial_compression:
+        return "triaxial_compression";
+    case StageKind::triaxial_extension:
+        return "triaxial_extension";
+    case StageKind::oedometric:
+        return "oedometric";
+    case StageKind::proportional:
+        return "proportional";
+    }
+    return "?";
+}
+
+int Stage::axial_direction() const {
+    const int d = kind == StageKind::triaxial_extension ? -1 : 1;
+    return unload ? -d : d;
+}
+
+std::vector<Stage> stages_of(const LoadingSpec& spec) {
+    if (spec.type == LoadingType::path)
+        return spec.stages;
+    std::vector<Stage> out;
+    if (spec.type == LoadingType::hydrostatic || spec.type == LoadingType::triaxial) {
+        Stage h;
+        h.mean_stress = spec.confining_pressure;
+        h.stress_rate = spec.pressure_rate;
+        out.push_back(h);
+    }
+    if (spec.type != LoadingType::hydrostatic) {
+        Stage a;
+        a.kind = spec.type == LoadingType::triaxial ? StageKind::triaxial_compression
+                                                    : StageKind::uniaxial;
+        a.unload = spec.type == LoadingType::uniaxial_tension;
+        a.axial_strain_rate = spec.axial_strain_rate;
+        a.stop_axial_strain = spec.stop_axial_strain;
+        a.stop_post_peak_fraction = spec.stop_post_peak_fraction;
+        a.post_peak_min_strain = spec.post_peak_min_strain;
+        out.push_back(a);
+    }
+    return out;
 }
 
 const char* phase_name(LoadingPhase p) {
@@ -51,7 +102,7 @@ std::vector<std::string> guard_warnings(const RunGuards& g) {
 namespace {
 
 bool all_walls(LoadingType t) {
-    return t == LoadingType::hydrostatic || t == LoadingType::triaxial;
+    return t == LoadingType::hydrostatic || t == LoadingType::triaxial || t == LoadingType::path;
 }
 
 std::array<Face, 3> faces_of(const LoadingSpec& s) {
@@ -66,118 +117,231 @@ std::array<Face, 3> faces_of(const LoadingSpec& s) {
     return f;
 }
 
+/// Whether `value` has reached `target` coming from `start`.
+bool crossed(double start, double value, double target) {
+    return start <= target ? value >= target : value <= target;
+}
+
 } // namespace
 
 struct LoadingProtocol::Progress {
     std::vector<double> snapshots; // axial strains, sorted
     std::size_t next_snapshot = 0;
-    double peak = 0;
+    double peak = 0; // of the current stage
     std::int64_t peak_step = -1;
     bool stopping = false, take_snapshot = false;
     double axial_strain = 0, stress = 0; // after the latest step
     HistoryRecord last;
     bool have_last = false;
-    double largest_work = 0; // max |boundary work| so far, J
+    double largest_work = 0;           // max |boundary work| so far, J
+    const char* pending_end = nullptr; // why the stage ends after the next (measured) step
 };
 
 LoadingProtocol::LoadingProtocol(engine::Engine& engine, const LoadingSpec& spec,
                                  double mean_radius)
-    : engine_(engine), spec_(spec),
+    : engine_(engine), spec_(spec), stages_(stages_of(spec)),
       cell_(engine, faces_of(spec), spec.axis,
             spec.clamped_layer_thickness.value_or(2 * mean_radius),
             spec.gauge_margin * 2 * mean_radius, spec.servo_transits) {
-    phase_ = all_walls(spec_.type) ? LoadingPhase::hydrostatic : LoadingPhase::axial;
+    if (stages_.empty())
+        throw InputError("the loading has no stage");
 }
 
 double LoadingProtocol::axial_strain_now() const {
     return cell_.length(spec_.axis, nullptr) / cell_.reference_length(spec_.axis) - 1;
 }
 
-double LoadingProtocol::loading_stress_now() const {
+double LoadingProtocol::axial_stress_now() const {
+    return -cell_.normal_stress(spec_.axis, cell_.lengths(nullptr), nullptr);
+}
+
+double LoadingProtocol::lateral_stress_now() const {
     const auto l = cell_.lengths(nullptr);
-    double stress = cell_.normal_stress(spec_.axis, l, nullptr);
-    if (spec_.type == LoadingType::triaxial) {
-        double sum = 0, count = 0;
-        for (int a = 0; a < 3; ++a)
-            if (a != spec_.axis && cell_.face(a) == Face::wall) {
-                sum += cell_.normal_stress(a, l, nullptr);
-                count += 1;
-            }
-        stress -= count > 0 ? sum / count : 0.0;
+    double sum = 0, count = 0;
+    for (int a = 0; a < 3; ++a)
+        if (a != spec_.axis && cell_.face(a) == Face::wall) {
+            sum += cell_.normal_stress(a, l, nullptr);
+            count += 1;
+        }
+    return count > 0 ? -sum / count : 0.0;
+}
+
+double LoadingProtocol::loading_stress_now() const {
+    return all_walls(spec_.type) ? lateral_stress_now() - axial_stress_now() : -axial_stress_now();
+}
+
+void LoadingProtocol::begin_stage(std::size_t i, const Progress& run) {
+    const bool first = i == 0;
+    // A stress-controlled axis starts from its latest goal (the measure would carry the servo's
+    // ripple into the next goals), a strain-controlled one from what its walls feel.
+    const auto previous = controls(engine_.time() - stage_start_time_);
+    const auto l = cell_.lengths(nullptr);
+    for (int a = 0; a < 3; ++a) {
+        const auto sa = static_cast<std::size_t>(a);
+        const auto& c = previous[sa];
+        start_stress_[sa] = first ? 0.0
+                            : c.mode == AxisControl::Mode::stress
+                                ? c.goal_stress
+                                : -cell_.normal_stress(a, l, nullptr);
     }
-    return stress;
+    start_axial_stress_ = first ? 0.0 : axial_stress_now();
+    start_deviator_ = first ? 0.0 : -loading_stress_now();
+    stage_ = i;
+    stage_start_time_ = engine_.time();
+    axial_strain_at_stage_start_ = first ? 0.0 : run.axial_strain;
+    ramp_time_ = 0;
+    ramp_end_time_ = -1;
+    if (!stage().axial() && stage().stress_rate > 0) {
+        double change = 0;
+        for (double s0 : start_stress_)
+            change = std::max(change, std::abs(stage().mean_stress - s0));
+        ramp_time_ = change / stage().stress_rate;
+    }
+}
+
+std::string LoadingProtocol::stage_label() const {
+    if (spec_.type != LoadingType::path)
+        return phase_name(stage().axial() ? LoadingPhase::axial : LoadingPhase::hydrostatic);
+    return fmt::format("stage {}/{} {}{}", stage_ + 1, stages_.size(),
+                       stage_kind_name(stage().kind), stage().unload ? " (unload)" : "");
+}
+
+void LoadingProtocol::end_stage(Progress& run, const std::string& reason, RunSummary& summary) {
+    const Stage& s = stage();
+    if (!s.axial())
+        summary.guards.confinement_error =
+            std::max(summary.guards.confinement_error, largest_wall_error() / hydrostatic_scale());
+    summary.stage_ends.push_back(reason);
+    summary.stop_reason = reason;
+    if (stage_ + 1 == stages_.size()) {
+        run.stopping = true;
+        return;
+    }
+    begin_stage(stage_ + 1, run);
+    run.peak = 0;
+    run.peak_step = -1;
 }
 
 std::array<AxisControl, 3> LoadingProtocol::controls(double t) const {
     std::array<AxisControl, 3> c{};
-    if (phase_ == LoadingPhase::hydrostatic) {
-        const double goal = ramp_time_ > 0 ? std::min(spec_.confining_pressure,
-                                                      spec_.confining_pressure * t / ramp_time_)
-                                           : spec_.confining_pressure;
-        for (auto& x : c)
-            x.goal_stress = goal;
+    const Stage& s = stage();
+    if (!s.axial()) {
+        for (int a = 0; a < 3; ++a) {
+            const auto sa = static_cast<std::size_t>(a);
+            const double s0 = start_stress_[sa];
+            c[sa].goal_stress =
+                t < ramp_time_ ? s0 + (s.mean_stress - s0) * t / ramp_time_ : s.mean_stress;
+        }
         return c;
     }
-    // Under confinement the axial rate rises over four integral times of the servo, as a press
+    // In a cell of walls the axial rate rises over four integral times of the servo, as a press
     // accelerates, so the lateral walls follow the specimen's swelling from its start instead of
     // lagging a sudden one.
-    const double rise = spec_.type == LoadingType::triaxial
-                            ? std::min(1.0, t / (4 * cell_.servo_integral_time()))
-                            : 1.0;
+    const double rise =
+        all_walls(spec_.type) ? std::min(1.0, t / (4 * cell_.servo_integral_time())) : 1.0;
     for (int a = 0; a < 3; ++a) {
         auto& x = c[static_cast<std::size_t>(a)];
         if (a == spec_.axis) {
             x.mode = AxisControl::Mode::strain_rate;
-            x.strain_rate =
-                rise * (spec_.type == LoadingType::uniaxial_tension ? -spec_.axial_strain_rate
-                                                                    : spec_.axial_strain_rate);
+            x.strain_rate = rise * s.axial_direction() * s.axial_strain_rate;
+        } else if (s.kind == StageKind::oedometric) {
+            x.mode = AxisControl::Mode::strain_rate;
+        } else if (s.kind == StageKind::proportional) {
+            const auto sa = static_cast<std::size_t>(a);
+            x.goal_stress =
+                std::max(0.0, start_stress_[sa] +
+                                  s.stress_ratio * (axial_stress_now() - start_axial_stress_));
         } else {
-            x.goal_stress = spec_.type == LoadingType::triaxial ? spec_.confining_pressure : 0.0;
+            x.goal_stress = start_stress_[static_cast<std::size_t>(a)];
         }
     }
     return c;
+}
+
+void LoadingProtocol::request_end(Progress& run, const char* reason, bool measured,
+                                  RunSummary& summary) {
+    // A stage's last history row is the state it ended at: ended on a step that was not
+    // measured, it runs one step more, measured.
+    if (measured || stage_ + 1 == stages_.size())
+        end_stage(run, reason, summary);
+    else
+        run.pending_end = reason;
+}
+
+double LoadingProtocol::hydrostatic_scale() const {
+    double scale = stage().mean_stress;
+    for (double s0 : start_stress_)
+        scale = std::max(scale, s0);
+    return scale;
 }
 
 bool LoadingProtocol::hydrostatic_settled(const engine::StepMeasures& m) const {
     // At rest: the ramp's motion unwound from the servo, not just its goal crossed.
     const bool settled = m.unbalanced_force_ratio < spec_.hold_tolerance &&
                          cell_.integral_share() <= spec_.stress_tolerance;
-    return settled && largest_wall_error() <= spec_.stress_tolerance * spec_.confining_pressure;
+    return settled && largest_wall_error() <= spec_.stress_tolerance * hydrostatic_scale();
 }
 
 double LoadingProtocol::largest_wall_error() const {
     double error = 0;
     for (int w = 0; w < 6; ++w)
-        error = std::max(error, std::abs(cell_.wall_stress(w) - spec_.confining_pressure));
+        error = std::max(error, std::abs(cell_.wall_stress(w) - stage().mean_stress));
     return error;
 }
 
-void LoadingProtocol::end_hydrostatic_stage(Progress& run, bool settled, RunSummary& summary) {
-    if (spec_.type != LoadingType::triaxial) {
-        summary.guards.confinement_error = largest_wall_error() / spec_.confining_pressure;
-        summary.stop_reason = settled ? "pressure_reached"
-                                      : "pressure_reached (hold time ended before the unbalanced "
-                                        "force settled)";
-        run.stopping = true;
+void LoadingProtocol::check_hydrostatic_stop(Progress& run, bool measured,
+                                             const engine::StepMeasures& m, RunSummary& summary) {
+    const double t = engine_.time() - stage_start_time_;
+    const bool ramp_done = t >= ramp_time_;
+    if (!ramp_done)
         return;
-    }
-    phase_ = LoadingPhase::axial;
-    phase_start_time_ = engine_.time();
-    axial_strain_at_phase_start_ = run.axial_strain;
+    if (ramp_end_time_ < 0)
+        ramp_end_time_ = engine_.time();
+    // A stage that starts at its target (a hold) has no ramp to scale its hold by: it may take
+    // as long as fifty integral times of the servo, many times what the servo needs to settle.
+    const double longest_hold =
+        ramp_time_ > 0 ? spec_.max_hold_fraction * ramp_time_ : 50 * cell_.servo_integral_time();
+    const bool settled = measured && hydrostatic_settled(m);
+    if (settled)
+        end_stage(run, "pressure_reached", summary);
+    else if (engine_.time() - ramp_end_time_ >= longest_hold)
+        end_stage(run, "pressure_reached (hold time ended before the unbalanced force settled)",
+                  summary);
 }
 
-void LoadingProtocol::check_axial_stop(Progress& run, RunSummary& summary) const {
-    const double strain = std::abs(run.axial_strain - axial_strain_at_phase_start_);
-    if (strain >= spec_.stop_axial_strain) {
-        summary.stop_reason = "axial_strain";
-        run.stopping = true;
-    } else if (spec_.stop_post_peak_fraction && run.peak_step >= 0 &&
-               strain >= spec_.post_peak_min_strain.value_or(0.1 * spec_.stop_axial_strain) &&
-               engine_.steps() > run.peak_step &&
-               std::abs(run.stress) < *spec_.stop_post_peak_fraction * run.peak) {
-        summary.stop_reason = "post_peak_stress_fraction";
-        run.stopping = true;
-    }
+void LoadingProtocol::check_axial_stop(Progress& run, bool measured, RunSummary& summary) {
+    const Stage& s = stage();
+    const double strain = std::abs(run.axial_strain - axial_strain_at_stage_start_);
+    const double min_strain =
+        s.post_peak_min_strain.value_or(s.stop_axial_strain ? 0.1 * *s.stop_axial_strain : 1e-3);
+    if (strain >= s.stop_axial_strain.value_or(largest_stage_strain))
+        request_end(run, "axial_strain", measured, summary);
+    else if (s.stop_axial_stress &&
+             crossed(start_axial_stress_, axial_stress_now(), *s.stop_axial_stress))
+        request_end(run, "axial_stress", measured, summary);
+    else if (s.stop_deviator && crossed(start_deviator_, -run.stress, *s.stop_deviator))
+        request_end(run, "deviator", measured, summary);
+    else if (s.stop_post_peak_fraction && run.peak_step >= 0 && strain >= min_strain &&
+             engine_.steps() > run.peak_step &&
+             std::abs(run.stress) < *s.stop_post_peak_fraction * run.peak)
+        request_end(run, "post_peak_stress_fraction", measured, summary);
+}
+
+double LoadingProtocol::stage_fraction(const Progress& run, double t) const {
+    const Stage& s = stage();
+    if (!s.axial())
+        return ramp_time_ > 0 ? std::min(1.0, t / ramp_time_) : 1.0;
+    if (s.stop_axial_strain)
+        return std::min(1.0, std::abs(run.axial_strain - axial_strain_at_stage_start_) /
+                                 *s.stop_axial_strain);
+    const auto part = [](double start, double now, double target) {
+        return target != start ? std::clamp((now - start) / (target - start), 0.0, 1.0) : 1.0;
+    };
+    if (s.stop_axial_stress)
+        return part(start_axial_stress_, axial_stress_now(), *s.stop_axial_stress);
+    if (s.stop_deviator)
+        return part(start_deviator_, -run.stress, *s.stop_deviator);
+    return 0.0;
 }
 
 void LoadingProtocol::watch_guards(Progress& run, RunGuards& guards) const {
@@ -189,7 +353,7 @@ void LoadingProtocol::watch_guards(Progress& run, RunGuards& guards) const {
         guards.energy_balance_error =
             std::max(guards.energy_balance_error,
                      std::abs(r.boundary_work - stored - dissipated) / run.largest_work);
-    if (phase_ == LoadingPhase::axial)
+    if (stage().axial())
         guards.unbalanced_force_ratio =
             std::max(guards.unbalanced_force_ratio, r.unbalanced_force_ratio);
 }
@@ -199,7 +363,8 @@ HistoryRecord LoadingProtocol::record(const engine::StepMeasures& m) const {
     r.step = m.step;
     r.time = m.time;
     r.time_step = m.time_step;
-    r.phase = phase_;
+    r.phase = stage().axial() ? LoadingPhase::axial : LoadingPhase::hydrostatic;
+    r.stage = static_cast<std::int32_t>(stage_);
     const auto length = cell_.lengths(&m);
     for (int a = 0; a < 3; ++a) {
         const auto sa = static_cast<std::size_t>(a);
@@ -237,21 +402,19 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
     engine_.prepare();
     cell_.update_modulus();
     RunSummary summary;
-    ramp_time_ = phase_ == LoadingPhase::hydrostatic && spec_.pressure_rate > 0
-                     ? spec_.confining_pressure / spec_.pressure_rate
-                     : 0;
     Progress run;
     run.snapshots = output.snapshot_strains;
     std::sort(run.snapshots.begin(), run.snapshots.end());
+    begin_stage(0, run);
 
     for (;;) {
-        const double t = engine_.time() - phase_start_time_;
+        const double t = engine_.time() - stage_start_time_;
         cell_.drive(controls(t), engine_.time_step());
 
-        const bool measure =
-            run.stopping || run.take_snapshot || engine_.steps() % output.history_interval == 0;
+        const bool measure = run.stopping || run.take_snapshot || run.pending_end ||
+                             engine_.steps() % output.history_interval == 0;
         const auto m = engine_.step(measure);
-        if (phase_ == LoadingPhase::axial && spec_.type == LoadingType::triaxial)
+        if (stage().axial() && cell_.face((spec_.axis + 1) % 3) == Face::wall)
             summary.guards.confinement_error =
                 std::max(summary.guards.confinement_error, cell_.goal_error());
         if (measure) {
@@ -268,14 +431,21 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
         }
         if (run.stopping)
             break;
+        const std::size_t stage_before = stage_;
+        if (run.pending_end) {
+            end_stage(run, run.pending_end, summary);
+            run.pending_end = nullptr;
+        }
 
         run.axial_strain = axial_strain_now();
         run.stress = loading_stress_now();
-        if (phase_ == LoadingPhase::axial && std::abs(run.stress) > run.peak) {
+        if (stage().axial() && std::abs(run.stress) > run.peak) {
             run.peak = std::abs(run.stress);
             run.peak_step = engine_.steps();
-            summary.peak_stress = run.peak;
-            summary.strain_at_peak = run.axial_strain;
+            if (run.peak > summary.peak_stress) {
+                summary.peak_stress = run.peak;
+                summary.strain_at_peak = run.axial_strain;
+            }
         }
         if (run.next_snapshot < run.snapshots.size() &&
             std::abs(run.axial_strain) >= run.snapshots[run.next_snapshot]) {
@@ -285,17 +455,12 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
         if (output.snapshot_interval > 0 && engine_.steps() % output.snapshot_interval == 0)
             run.take_snapshot = true;
 
-        if (phase_ == LoadingPhase::hydrostatic) {
-            const bool ramp_done = t >= ramp_time_;
-            if (ramp_done && ramp_end_time_ < 0)
-                ramp_end_time_ = engine_.time();
-            const bool settled = ramp_done && measure && hydrostatic_settled(m);
-            const bool held_long = ramp_done && engine_.time() - ramp_end_time_ >=
-                                                    spec_.max_hold_fraction * ramp_time_;
-            if (settled || held_long)
-                end_hydrostatic_stage(run, settled, summary);
-        } else {
-            check_axial_stop(run, summary);
+        // A stage runs at least one step of its own, so each has a row in the history.
+        if (stage_ == stage_before) {
+            if (stage().axial())
+                check_axial_stop(run, measure, summary);
+            else
+                check_hydrostatic_stop(run, measure, m, summary);
         }
         if (!run.stopping && spec_.max_steps > 0 && engine_.steps() >= spec_.max_steps) {
             summary.stop_reason = "max_steps";
@@ -307,19 +472,15 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
             run.stopping = true;
         }
         if (cb.progress) {
-            const double fraction =
-                phase_ == LoadingPhase::hydrostatic
-                    ? (ramp_time_ > 0 ? std::min(1.0, t / ramp_time_) : 1.0)
-                    : std::min(1.0, std::abs(run.axial_strain - axial_strain_at_phase_start_) /
-                                        spec_.stop_axial_strain);
+            const double fraction = stage_ == stage_before ? stage_fraction(run, t) : 0.0;
             const std::int64_t broken =
                 run.have_last ? run.last.links_broken_tension + run.last.links_broken_shear : 0;
-            const bool triaxial = spec_.type == LoadingType::triaxial;
-            cb.progress(phase_name(phase_), fraction,
+            const bool walls = all_walls(spec_.type);
+            cb.progress(stage_label(), fraction,
                         fmt::format("step {}, axial strain {:+.4f} %, {} {:+.3f} MPa (tension +), "
                                     "{} broken links",
                                     engine_.steps(), 100 * run.axial_strain,
-                                    triaxial ? "deviator" : "axial stress", 1e-6 * run.stress,
+                                    walls ? "deviator" : "axial stress", 1e-6 * run.stress,
                                     broken));
         }
         if (run.stopping && output.snapshot_at_end)

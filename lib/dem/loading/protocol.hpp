@@ -1,13 +1,18 @@
 #pragma once
 // The loading protocol of the paper's tests on a cubic specimen (docs/model.md, "Loading"),
-// run in the loading cell (cell.hpp) until a stop rule holds:
+// run in the loading cell (cell.hpp) as a sequence of stages, each with its own controls and
+// stop rules:
 //   uniaxial compression  axial strain between walls or clamped platens, lateral faces free;
 //   uniaxial tension      axial strain between clamped platens;
 //   hydrostatic           a stress ramp on all six walls, then a hold;
 //   triaxial              the hydrostatic ramp and hold to the confining pressure, then axial
-//                         strain at constant lateral stress.
-// Each test is a sequence of stages (the hydrostatic ramp and hold, the axial loading), each with
-// its own controls and stop rules. Stresses and strains here are tension positive.
+//                         strain at constant lateral stress;
+//   path                  the stages of the scene, in a cell of six walls: hydrostatic ramps,
+//                         holds and unloads, triaxial compression and extension, oedometric
+//                         compression, proportional paths, with unload-reload cycles as stages
+//                         that run the axial strain backwards (the stress and strain paths of
+//                         Gabet et al. 2008 on R30A7).
+// Stresses and strains here are tension positive; goals and stop stresses are compressive.
 #include "dem/engine/engine.hpp"
 #include "dem/loading/cell.hpp"
 
@@ -19,17 +24,58 @@
 
 namespace tomodem::dem::loading {
 
-enum class LoadingType { uniaxial_compression, uniaxial_tension, hydrostatic, triaxial };
+enum class LoadingType { uniaxial_compression, uniaxial_tension, hydrostatic, triaxial, path };
 enum class Platens { walls, clamped };
 
 const char* loading_name(LoadingType t);
 
-/// The stage a history row belongs to; the codes are those of /history/phase.
+/// The kind of a history row's stage; the codes are those of /history/phase.
 enum class LoadingPhase : std::uint8_t { hydrostatic = 0, axial = 1 };
 const char* phase_name(LoadingPhase p);
 
 enum class RunStatus { completed, interrupted };
 const char* status_name(RunStatus s);
+
+enum class StageKind {
+    hydrostatic,          // every wall ramps to mean_stress, then holds until at rest
+    uniaxial,             // axial strain, lateral faces free (the uniaxial loadings)
+    triaxial_compression, // axial shortening, lateral walls hold their stress
+    triaxial_extension,   // axial lengthening, lateral walls hold their stress
+    oedometric,           // axial shortening, lateral walls fixed (zero lateral strain)
+    proportional,         // axial shortening, lateral stress σ_l = σ_l0 + k (σ_a − σ_a0)
+};
+const char* stage_kind_name(StageKind k);
+/// The kinds a path may hold (all but uniaxial), in document order.
+inline constexpr StageKind path_stage_kinds[] = {
+    StageKind::hydrostatic, StageKind::triaxial_compression, StageKind::triaxial_extension,
+    StageKind::oedometric, StageKind::proportional};
+
+/// An axial stage without an axial strain stop ends at this strain at the latest, so a stress
+/// target the specimen cannot reach does not run forever.
+inline constexpr double largest_stage_strain = 0.5;
+
+/// One stage of a loading path. Stop stresses are crossings: the stage ends when the measured
+/// value passes the target from the side it started on, so one rule serves loading and
+/// unloading. An axial stage needs at least one stop.
+struct Stage {
+    StageKind kind = StageKind::hydrostatic;
+    double mean_stress = 0;       // hydrostatic: the target of every wall, compressive, Pa
+    double stress_rate = 0;       // hydrostatic: of the ramp, Pa/s
+    double axial_strain_rate = 0; // axial stages: magnitude, 1/s of the initial length
+    bool unload = false;          // axial stages: the axial strain runs the other way
+    double stress_ratio = 0;      // proportional: k
+    std::optional<double> stop_axial_strain;       // magnitude, counted from the stage's start
+    std::optional<double> stop_axial_stress;       // compressive σ_a, Pa
+    std::optional<double> stop_deviator;           // q = σ_a − σ_l, compression positive, Pa
+    std::optional<double> stop_post_peak_fraction; // stop once |q| < fraction · its stage peak
+    // The post-peak criterion applies beyond this axial strain of the stage, so the transients
+    // of its first steps cannot pass for a peak; unset: stop_axial_strain / 10, else 1e-3.
+    std::optional<double> post_peak_min_strain;
+
+    bool axial() const { return kind != StageKind::hydrostatic; }
+    /// +1 when the stage shortens the loading axis, −1 when it lengthens it.
+    int axial_direction() const;
+};
 
 struct LoadingSpec {
     LoadingType type = LoadingType::uniaxial_compression;
@@ -56,7 +102,12 @@ struct LoadingSpec {
     // Servo: a stress-controlled wall follows its goal within servo_transits wave transits
     // (proportional-integral control, cell.hpp).
     double servo_transits = 2;
+    /// The stages of a path (type path); the other types make theirs (stages_of).
+    std::vector<Stage> stages;
 };
+
+/// The stages a loading runs: those of a path, or the one or two of the other types.
+std::vector<Stage> stages_of(const LoadingSpec& spec);
 
 /// One row of the history (docs/formats.md "DEM result"). Voigt order xx, yy, zz, yz, xz, xy.
 /// Two strains: the gauges' (the specimen's middle, cell.hpp) and the platens' (from the
@@ -71,6 +122,7 @@ struct HistoryRecord {
            kinetic = 0;
     std::int64_t links_intact = 0, links_broken_tension = 0, links_broken_shear = 0, contacts = 0;
     LoadingPhase phase = LoadingPhase::hydrostatic;
+    std::int32_t stage = 0; // index into the loading's stages
 };
 
 struct RunCallbacks {
@@ -116,8 +168,10 @@ struct RunSummary {
     std::string stop_reason;
     std::int64_t steps = 0;
     double time = 0;
-    double peak_stress = 0;    // the largest |axial stress| (|q| for triaxial), Pa
+    double peak_stress = 0;    // the largest |axial stress| (|q| in a cell of walls), Pa
     double strain_at_peak = 0; // axial strain there
+    /// Why each stage ended, in order (the stages run so far).
+    std::vector<std::string> stage_ends;
     HistoryRecord last;
     RunGuards guards;
 };
@@ -137,30 +191,54 @@ public:
 private:
     struct Progress; // the run's bookkeeping (peak, snapshots, stopping)
 
+    const Stage& stage() const { return stages_[stage_]; }
+    /// Starts stage `i` at the current state.
+    void begin_stage(std::size_t i, const Progress& run);
+    /// Ends the current stage for `reason`: moves on to the next, or stops the run.
+    void end_stage(Progress& run, const std::string& reason, RunSummary& summary);
+
+    /// Ends the current stage for `reason` now if its last row is in the history (the step was
+    /// `measured`, or this is the last stage, whose end is always measured), else after one step.
+    void request_end(Progress& run, const char* reason, bool measured, RunSummary& summary);
     /// The axis controls of the current stage at time t of it (s).
     std::array<AxisControl, 3> controls(double t) const;
     /// Hydrostatic stage: whether every wall holds the target and the forces balance.
     bool hydrostatic_settled(const engine::StepMeasures& m) const;
-    /// The largest |σ_w − confining_pressure| over the six walls, Pa.
+    /// The largest |σ_w − mean_stress| over the six walls, Pa.
     double largest_wall_error() const;
-    /// Hydrostatic stage: moves on (triaxial) or stops once the hold settled or ended.
-    void end_hydrostatic_stage(Progress& run, bool settled, RunSummary& summary);
-    /// Axial stage: the stop rules of the axial strain and the post-peak stress.
-    void check_axial_stop(Progress& run, RunSummary& summary) const;
+    /// The stress a hydrostatic stage's tolerances are fractions of, Pa.
+    double hydrostatic_scale() const;
+    /// Hydrostatic stage: ends it once the hold settled or ran out.
+    void check_hydrostatic_stop(Progress& run, bool measured, const engine::StepMeasures& m,
+                                RunSummary& summary);
+    /// Axial stage: the stop rules of the axial strain, the stresses and the post-peak stress.
+    void check_axial_stop(Progress& run, bool measured, RunSummary& summary);
+    /// "hydrostatic ramp" or "axial loading"; in a path, the stage's number and kind.
+    std::string stage_label() const;
+    /// The fraction of the current stage done, for the progress line.
+    double stage_fraction(const Progress& run, double t) const;
 
     /// Updates the guards from the latest sample.
     void watch_guards(Progress& run, RunGuards& guards) const;
 
     double axial_strain_now() const;
-    /// The axial stress, or the deviator in a triaxial test (tension positive), Pa.
+    /// Compressive axial stress and mean lateral stress from the walls or platens, Pa.
+    double axial_stress_now() const;
+    double lateral_stress_now() const;
+    /// The axial stress, or the deviator in a cell of walls (tension positive), Pa.
     double loading_stress_now() const;
 
     engine::Engine& engine_;
     LoadingSpec spec_;
+    std::vector<Stage> stages_;
     Cell cell_;
-    LoadingPhase phase_ = LoadingPhase::hydrostatic;
-    double phase_start_time_ = 0, ramp_time_ = 0, ramp_end_time_ = -1;
-    double axial_strain_at_phase_start_ = 0;
+    std::size_t stage_ = 0;
+    // The state at the stage's start: its time and axial strain, each axis' compressive stress
+    // (its goal if stress controlled, else the measured stress), the axial stress and deviator.
+    double stage_start_time_ = 0, axial_strain_at_stage_start_ = 0;
+    std::array<double, 3> start_stress_{};
+    double start_axial_stress_ = 0, start_deviator_ = 0;
+    double ramp_time_ = 0, ramp_end_time_ = -1;
 };
 
 } // namespace tomodem::dem::loading
