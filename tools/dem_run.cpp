@@ -162,12 +162,10 @@ int main(int argc, char** argv) {
                 ? scene.loading.confining_pressure
                 : 0.0;
         meta.strain_rate = scene.loading.axial_strain_rate; // 0 where the stages set theirs
-        if (scene.loading.type == dem::loading::LoadingType::path) {
-            for (const auto& stage : scene.loading.stages)
-                meta.stage_names.push_back(std::string(dem::loading::stage_kind_name(stage.kind)) +
-                                           (stage.unload ? " (unload)" : ""));
-            meta.stage_ends = summary.stage_ends;
-        }
+        for (const auto& stage : dem::loading::stages_of(scene.loading))
+            meta.stage_names.push_back(std::string(dem::loading::stage_kind_name(stage.kind)) +
+                                       (stage.unload ? " (unload)" : ""));
+        meta.stage_ends = summary.stage_ends;
         meta.status = summary.status;
         meta.stop_reason = summary.stop_reason;
         meta.numbers = {{"sphere_count", static_cast<double>(packing.size())},

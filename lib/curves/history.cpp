@@ -28,6 +28,10 @@ Loading parse_loading(const std::string& name) {
                       Loading::hydrostatic, Loading::triaxial})
         if (name == loading_name(l))
             return l;
+    if (name == "path")
+        throw InputError("loading 'path' (a sequence of stages) is not analysed by extract-curves, "
+                         "which knows the four fixed tests; read /history and /history/stage "
+                         "directly (docs/read_with_python.py)");
     throw InputError("loading '" + name +
                      "' is not uniaxial_compression, uniaxial_tension, hydrostatic or triaxial");
 }

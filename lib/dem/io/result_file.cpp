@@ -48,17 +48,15 @@ void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
             column([](const R& r) { return static_cast<std::int64_t>(r.phase); }));
     f.set_attribute("/history/phase", "codes",
                     std::string("0 hydrostatic ramp and hold, 1 axial loading"));
-    if (meta.loading == loading::LoadingType::path) {
-        const auto joined = [](const std::vector<std::string>& v) {
-            std::string out;
-            for (const auto& x : v)
-                out += (out.empty() ? "" : "; ") + x;
-            return out;
-        };
-        f.write("/history/stage", column([](const R& r) { return std::int64_t{r.stage}; }));
-        f.set_attribute("/history/stage", "kinds", joined(meta.stage_names));
-        f.set_attribute("/history/stage", "ends", joined(meta.stage_ends));
-    }
+    const auto joined = [](const std::vector<std::string>& v) {
+        std::string out;
+        for (const auto& x : v)
+            out += (out.empty() ? "" : "; ") + x;
+        return out;
+    };
+    f.write("/history/stage", column([](const R& r) { return std::int64_t{r.stage}; }));
+    f.set_attribute("/history/stage", "kinds", joined(meta.stage_names));
+    f.set_attribute("/history/stage", "ends", joined(meta.stage_ends));
     f.write("/history/strain_gauges", six([](const R& r) { return r.strain_gauges; }), {t, 6}, "1");
     f.set_attribute("/history/strain_gauges", "measure",
                     std::string("least-squares homogeneous strain of the spheres farther than "

@@ -21,8 +21,7 @@ struct ResultMetadata {
     double strain_rate = 0;        // 1/s, axial
     loading::RunStatus status = loading::RunStatus::completed;
     std::string stop_reason;
-    /// A path's stages ("triaxial_compression (unload)", ...) and why each ended; /history/stage
-    /// is written only for a path.
+    /// The stages run ("hydrostatic", "triaxial_compression (unload)", ...) and why each ended.
     std::vector<std::string> stage_names, stage_ends;
     /// Further numeric root attributes (sphere_count, cohesive_radius_factor, ...).
     std::map<std::string, double> numbers;

@@ -325,6 +325,56 @@ snapshot_interval = 150
     }
 }
 
+TEST(DemRunTool, APathRunsItsStagesInOrderAndSaysWhyEachEnded) {
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir, R"(
+[loading]
+type = "path"
+[[loading.stage]]
+kind = "hydrostatic"
+mean_stress = 2e6
+stress_rate = 2e10
+[[loading.stage]]
+kind = "triaxial_compression"
+axial_strain_rate = 20.0
+stop_axial_strain = 2e-4
+[[loading.stage]]
+kind = "triaxial_compression"
+axial_strain_rate = 20.0
+unload = true
+stop_deviator = 0.5e6
+[output]
+history_interval = 20
+)");
+    const auto r = test::run_tool(
+        "dem-run", {scene.string(), "-o", (dir / "result.h5").string(), "--threads", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto f = h5::File::open_read(dir / "result.h5");
+    EXPECT_EQ(f.string_attribute("/", "loading"), "path");
+    EXPECT_EQ(f.string_attribute("/", "stop_reason"), "deviator");
+    EXPECT_EQ(f.string_attribute("/history/stage", "kinds"),
+              "hydrostatic; triaxial_compression; triaxial_compression (unload)");
+    // (The hold of so short a ramp ends by its time limit, which the reason says.)
+    EXPECT_TRUE(std::regex_match(f.string_attribute("/history/stage", "ends"),
+                                 std::regex("pressure_reached[^;]*; axial_strain; deviator")))
+        << f.string_attribute("/history/stage", "ends");
+    // Rows of each stage, in order.
+    const auto stage = f.read<std::int64_t>("/history/stage");
+    EXPECT_TRUE(std::is_sorted(stage.begin(), stage.end()));
+    for (std::int64_t s : {0, 1, 2})
+        EXPECT_GT(std::count(stage.begin(), stage.end(), s), 1) << s;
+    const auto phase = f.read<std::int64_t>("/history/phase");
+    for (std::size_t i = 0; i < stage.size(); ++i)
+        EXPECT_EQ(phase[i], stage[i] == 0 ? 0 : 1);
+    // extract-curves says it does not analyse paths, in one line, and writes nothing.
+    const auto e = test::run_tool("extract-curves", {(dir / "result.h5").string(), "--limits",
+                                                     (dir / "limits.json").string()});
+    EXPECT_EQ(e.exit_code, 2);
+    EXPECT_NE(e.err.find("loading 'path'"), std::string::npos) << e.err;
+    EXPECT_EQ(std::count(e.err.begin(), e.err.end(), '\n'), 1) << e.err;
+    EXPECT_FALSE(fs::exists(dir / "limits.json"));
+}
+
 TEST(DemRunTool, ATimeStepAboveTheCriticalOneFailsWithoutOutput) {
     const auto dir = test::scratch_dir();
     const auto scene = write_scene(dir, compression, "[numerics]\ntime_step = 1e-5\n");
