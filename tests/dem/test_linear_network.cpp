@@ -2,7 +2,8 @@
 // checked itself on a lattice whose answer is known in closed form, then used to check what
 // dem-run measures: the quasi-static Young's modulus and Poisson's ratio of a random packing,
 // from the platen force and the gauge strains, within 1 % of the static solution of the same
-// network for K_S/K_N = 0, 0.2, 0.5 and 1 (and ν falls as K_S/K_N grows).
+// network for K_S/K_N = 0, 0.2, 0.5 and 1 (and ν falls as K_S/K_N grows); and the gauges' E, ν
+// and K against the walls' stiffness and the clamp rule.
 #include "dem/model/linear_network.hpp"
 #include "dem/simulation.hpp"
 #include "test_materials.hpp"
@@ -148,4 +149,81 @@ TEST(LinearNetwork, DemRunMeasuresTheStaticModulusAndPoissonRatioWithinOnePercen
         std::printf("K_S/K_N %.1f: E %.4g GPa (static %.4g), nu %.4f (static %.4f)\n", shear_ratio,
                     dem.young / 1e9, exact.young / 1e9, dem.poisson, exact.poisson);
     }
+}
+
+namespace {
+
+/// E and ν from the gauges of an elastic uniaxial compression held by `platens`, with walls of
+/// stiffness factor `wall_factor`.
+Elastic uniaxial(loading::Platens platens, double wall_factor) {
+    Scene s = clamped_compression_scene(0.2);
+    s.loading.platens = platens;
+    s.specimen.wall_stiffness_factor = wall_factor;
+    auto sim = prepare(s, specimen());
+    sim.engine->prepare();
+    s.loading.axial_strain_rate = s.loading.stop_axial_strain / (5000 * sim.engine->time_step());
+    sim = prepare(s, specimen());
+    std::vector<loading::HistoryRecord> h;
+    loading::RunCallbacks cb;
+    cb.history = [&](const loading::HistoryRecord& r) { h.push_back(r); };
+    sim.protocol->run(s.output, cb);
+    return fit(h, 0.3);
+}
+
+/// K = Δp/Δε_v from the gauges over the upper half of a hydrostatic ramp to 20 MPa.
+double bulk_modulus(double wall_factor) {
+    Scene s = clamped_compression_scene(0.2);
+    s.loading.type = loading::LoadingType::hydrostatic;
+    s.loading.confining_pressure = 20e6;
+    s.specimen.wall_stiffness_factor = wall_factor;
+    auto sim = prepare(s, specimen());
+    sim.engine->prepare();
+    s.loading.pressure_rate = s.loading.confining_pressure / (8000 * sim.engine->time_step());
+    sim = prepare(s, specimen());
+    std::vector<std::array<double, 2>> rows; // (ε_v, p), compression positive
+    loading::RunCallbacks cb;
+    cb.history = [&](const loading::HistoryRecord& r) {
+        const double p = -(r.stress_walls[0] + r.stress_walls[1] + r.stress_walls[2]) / 3;
+        const double ev = -(r.strain_gauges[0] + r.strain_gauges[1] + r.strain_gauges[2]);
+        if (p > 0.5 * s.loading.confining_pressure && p < 0.95 * s.loading.confining_pressure)
+            rows.push_back({ev, p});
+    };
+    sim.protocol->run(s.output, cb);
+    EXPECT_GT(rows.size(), 10u);
+    double mx = 0, my = 0;
+    for (const auto& r : rows) {
+        mx += r[0] / static_cast<double>(rows.size());
+        my += r[1] / static_cast<double>(rows.size());
+    }
+    double sxx = 0, sxy = 0;
+    for (const auto& r : rows) {
+        sxx += (r[0] - mx) * (r[0] - mx);
+        sxy += (r[0] - mx) * (r[1] - my);
+    }
+    return sxy / sxx;
+}
+
+} // namespace
+
+// The gauges make E, ν and K independent of the walls' stiffness (the platen strains moved E by
+// 31 % from factor 1 to 40). What remains is the window's own scatter: on this 1500-sphere
+// specimen E, ν and K of the gauges move by 0.6, 0.7 and 1.0 % from factor 1 to 40 (0.0, 0.1 and
+// 0.3 % with a gauge margin of 1 diameter, 0.1, 0.4 and 0.5 % with 3), and ν differs by 2.0 %
+// between walls and clamped layers (1.1-1.4 % on 4000 spheres): end conditions that hold the
+// sides free (walls) or the ends plane (layers) bracket the effective response of a specimen
+// this small, as static and kinematic boundary conditions do in homogenisation.
+TEST(Gauges, ElasticConstantsDoNotDependOnTheWallStiffnessNorOnTheClampRule) {
+    omp_set_num_threads(1);
+    const Elastic soft = uniaxial(loading::Platens::walls, 1);
+    for (double factor : {4.0, 40.0}) {
+        SCOPED_TRACE("wall_stiffness_factor " + std::to_string(factor));
+        const Elastic stiff = uniaxial(loading::Platens::walls, factor);
+        EXPECT_NEAR(stiff.young, soft.young, 0.01 * soft.young);
+        EXPECT_NEAR(stiff.poisson, soft.poisson, 0.01 * soft.poisson);
+    }
+    const double bulk_soft = bulk_modulus(1), bulk_stiff = bulk_modulus(40);
+    EXPECT_NEAR(bulk_soft, bulk_stiff, 0.015 * bulk_stiff);
+    const Elastic clamped = uniaxial(loading::Platens::clamped, 1);
+    EXPECT_NEAR(clamped.young, soft.young, 0.01 * soft.young);
+    EXPECT_NEAR(clamped.poisson, soft.poisson, 0.025 * soft.poisson);
 }
