@@ -32,16 +32,69 @@ keep_warnings = $(if $(filter keep,$(TOOL_WARNINGS)),\
 empty :=
 space := $(empty) $(empty)
 comma := ,
+tab := $(empty)	$(empty)
+define newline
 
-# A test's name gives its loading: uc, ut, hydro, tx<N> (triaxial at N MPa).
+
+endef
+
+# Paths and parameters reach Make's rule lines and the shell unquoted, where Make splits words
+# at blanks, reads ; # $ : % = | ( ) as its own syntax and globs * ? [ ], and the shell reads
+# the rest of these; quoting cannot survive both, so such values are refused before any rule
+# or $(shell) runs. Letters of every script (UTF-8) are fine.
+hash := \#
+dollar := $$
+open := (
+close := )
+make_shell_specials := ; $(hash) $(dollar) ' " ` \ | & < > $(open) $(close) [ ] { } * ? % : = !
+# $(call specials_in,TEXT): the characters of TEXT that Make or the shell would read.
+specials_in = $(strip $(foreach c,$(make_shell_specials),$(if $(findstring $(c),$(1)),$(c))) \
+  $(if $(findstring $(newline),$(1)),newline) $(if $(findstring $(tab),$(1)),tab))
+printable = $(subst $(newline),\n,$(subst $(tab),\t,$(1)))
+refuse = $(error $(1)='$(call printable,$(2))': $(3); choose another name)
+# $(call check_words,VAR): each blank-separated word of VAR free of those characters.
+check_words = $(if $(call specials_in,$(value $(1))),$(call refuse,$(1),$(value $(1)),$(strip \
+  Make or the shell would read its $(call specials_in,$(value $(1))))))
+# $(call check_path,VAR): also one word, not read as an option (-) or a home folder (~).
+check_path = $(call check_words,$(1))$(if $(findstring $(space),$(value $(1))),\
+  $(call refuse,$(1),$(value $(1)),Make splits a path at its blanks))$(if $(filter -% ~%,\
+  $(value $(1))),$(call refuse,$(1),$(value $(1)),a leading - or ~ would be read as an option \
+  or a home folder $(open)write ./$(value $(1))$(close)))
+# Lists of paths (one path per word).
+check_paths = $(call check_words,$(1))$(if $(filter -% ~%,$(value $(1))),\
+  $(call refuse,$(1),$(value $(1)),a path with a leading - or ~ would be read as an option or \
+  a home folder $(open)write ./<path>$(close)))
+path_variables := OUT SCAN LABELS BIN RESULTS_DIR TESTS_DIR CURVES_DIR FIGURES_DIR REPORT_OUT \
+  MATERIALS_MODEL MATERIALS_MORTAR MATERIALS_AGGREGATE MATERIALS_INTERFACE
+# Regular expressions, which reach the shell single-quoted ($(call shell_quote,...)).
+pattern_variables := DEMO_EXPECTED_WARNINGS
+shell_quote = '$(subst ','\'',$(1))'
+# Every value given on the command line or in the environment for a pipeline variable, and the
+# pipelines' own folder. The values set in the pipelines themselves are safe (and may hold $).
+$(foreach v,$(filter-out $(pattern_variables),$(.VARIABLES)),\
+  $(if $(filter command line,$(origin $(v))),\
+  $(if $(filter $(path_variables),$(v)),$(call check_path,$(v)),\
+  $(if $(filter EXPERIMENTAL_%,$(v)),$(call check_paths,$(v)),$(call check_words,$(v))))))
+$(foreach v,$(path_variables),$(if $(filter environment%,$(origin $(v))),$(call check_path,$(v))))
+$(if $(call specials_in,$(PIPELINES)),$(error the pipelines are in '$(PIPELINES)', a path \
+  with $(call specials_in,$(PIPELINES)) that Make cannot use: move or install them elsewhere))
+
+# A test's name gives its loading: uc, ut, hydro, tx<N> (triaxial at N MPa). Names come from
+# the command line and from folder names (curves.mk), so a name is checked before it reaches
+# $(shell) or a rule.
+is_mpa = $(and $(1),$(filter-out .%,$(1)),$(if $(filter-out .,$(call without_digits,$(1))),,yes))
+without_digits = $(subst 0,,$(subst 1,,$(subst 2,,$(subst 3,,$(subst 4,,$(subst 5,,$(subst 6,,\
+  $(subst 7,,$(subst 8,,$(subst 9,,$(1)))))))))))
 test_type = $(strip $(if $(filter uc,$(1)),uniaxial_compression,\
               $(if $(filter ut,$(1)),uniaxial_tension,\
               $(if $(filter hydro,$(1)),hydrostatic,\
-              $(if $(filter tx%,$(1)),triaxial,\
-              $(error test '$(1)': its name must be uc, ut, hydro or tx<MPa>))))))
+              $(if $(and $(filter tx%,$(1)),$(call is_mpa,$(patsubst tx%,%,$(1)))),triaxial,\
+              $(error test '$(call printable,$(1))': its name must be uc, ut, hydro or \
+                tx<MPa>))))))
 # uc, ut and hydro first, then the triaxial tests by increasing confinement.
-order_tests = $(filter uc,$(1)) $(filter ut,$(1)) $(filter hydro,$(1)) $(if $(filter tx%,$(1)),\
-  $(addprefix tx,$(shell printf '%s\n' $(patsubst tx%,%,$(filter tx%,$(1))) | sort -g)))
+order_tests = $(foreach t,$(1),$(if $(call test_type,$(t)),))$(filter uc,$(1)) $(filter ut,$(1)) \
+  $(filter hydro,$(1)) $(if $(filter tx%,$(1)),$(addprefix tx,$(shell printf '%s\n' \
+  $(patsubst tx%,%,$(filter tx%,$(1))) | sort -g)))
 
 # Recipe of a stage's parameter file: $(call write_params,WORDS) keeps the target equal to
 # WORDS, one per line, and touches it only when they change, so the stages that depend on it

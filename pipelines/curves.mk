@@ -23,8 +23,12 @@ OUT ?= out/curves
 ##   RESULTS_DIR=<dir>        where <test>/result.h5 are         [$(OUT)/06-tests]
 RESULTS_DIR ?= $(OUT)/06-tests
 ##   TESTS="uc tx50 ..."      tests to draw                       [every <test>/result.h5 there]
-TESTS ?= $(call order_tests,\
-  $(patsubst $(RESULTS_DIR)/%/result.h5,%,$(wildcard $(RESULTS_DIR)/*/result.h5)))
+TESTS ?= $(call order_tests,$(found_tests))
+# A blank in a folder's name splits it into words that match no test: refused, never dropped.
+found_tests = $(foreach r,$(wildcard $(RESULTS_DIR)/*/result.h5),\
+  $(if $(filter $(RESULTS_DIR)/%/result.h5,$(r)),$(patsubst $(RESULTS_DIR)/%/result.h5,%,$(r)),\
+  $(error $(RESULTS_DIR) holds a result folder whose name has a blank \
+  $(open)near '$(r)'$(close): rename it)))
 CURVES_DIR  ?= $(OUT)/07-curves
 FIGURES_DIR ?= $(OUT)/08-figures
 ##   CURVES_FIT_RANGE=a:b     elastic fit, fractions of the peak q or stresses [0.1:0.4]

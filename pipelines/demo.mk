@@ -44,9 +44,9 @@ demo: all
 	@$(if $(wildcard $(FIGURES_DIR)/limit-states.csv),echo "demo: limit states against \
 	  confinement: $(abspath $(FIGURES_DIR))/limit-states.csv",true)
 	@find $(OUT) -name '*.warnings' -exec cat {} + | sort -u > $(OUT)/warnings.txt
-	@expected=$$(grep -cE '$(DEMO_EXPECTED_WARNINGS)' $(OUT)/warnings.txt || true); \
+	@expected=$$(grep -cE $(call shell_quote,$(DEMO_EXPECTED_WARNINGS)) $(OUT)/warnings.txt || true); \
 	  [ "$$expected" -eq 0 ] || echo "demo: $$expected expected warnings from its short tests" \
 	    "(triaxial strengths are lower bounds, no residual strength or dilatancy reached)," \
 	    "listed in $(abspath $(OUT))/warnings.txt"; \
-	  grep -vE '$(DEMO_EXPECTED_WARNINGS)' $(OUT)/warnings.txt | sed 's/^/demo: not expected: /' \
-	    >&2 || true
+	  grep -vE $(call shell_quote,$(DEMO_EXPECTED_WARNINGS)) $(OUT)/warnings.txt \
+	    | sed 's/^/demo: not expected: /' >&2 || true

@@ -513,3 +513,130 @@ TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
     }
     EXPECT_EQ(turned.box.max, base.box.max);
 }
+
+namespace {
+
+/// The names a folder or parameter may be given that Make or the shell would read as syntax.
+/// `PWNED` is the file each would create if it ran.
+const std::vector<std::string> hostile_names = {"with space",
+                                                "quote'd",
+                                                "double\"quoted",
+                                                "semi;>PWNED",
+                                                "dollar$(shell touch PWNED)",
+                                                "back`>PWNED`tick",
+                                                "new\nline",
+                                                "-leading-dash",
+                                                "hash#mark",
+                                                "colon:name",
+                                                "paren(s)",
+                                                "pipe|>PWNED",
+                                                "glob*",
+                                                "percent%",
+                                                "equals=sign",
+                                                "amp&>PWNED"};
+
+/// Exactly one line of output, a make error naming `variable`.
+void expect_one_refusal(const Shell& r, const std::string& variable, const std::string& name) {
+    EXPECT_NE(r.exit_code, 0) << name << "\n" << r.out;
+    EXPECT_EQ(count(r.out, "\n"), 1u) << name << "\n" << r.out;
+    EXPECT_NE(r.out.find("*** " + variable + "='"), std::string::npos) << name << "\n" << r.out;
+}
+
+} // namespace
+
+TEST(Pipelines, HostilePathsAndParametersAreRefusedBeforeAnythingRuns) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    const std::string concrete =
+        "cd " + test::shell_quote(dir.string()) + " && PIPELINE_LOG=" + bin.log.string() +
+        " SYNTHETIC_RESULT=" + synthetic + " make --no-print-directory -f " +
+        (test::source_dir() / "pipelines" / "concrete.mk").string() + " BIN=" + bin.dir.string() +
+        " SPHERES=300 CUBE_EDGE=0.012 TESTS=uc ";
+    const std::string curves = "cd " + test::shell_quote(dir.string()) +
+                               " && make --no-print-directory -f " +
+                               (test::source_dir() / "pipelines" / "curves.mk").string() +
+                               " BIN=" + std::string(TOMODEM_BIN_DIR) + " ";
+    const auto results = make_results(dir);
+    for (const auto& name : hostile_names) {
+        const fs::path hostile = dir / name;
+        const std::string quoted =
+            test::shell_quote(name == "-leading-dash" ? name : hostile.string());
+        for (const char* variable : {"OUT", "SCAN", "LABELS"})
+            expect_one_refusal(sh(concrete + variable + "=" + quoted), variable, name);
+        expect_one_refusal(
+            sh(curves + "RESULTS_DIR=" + quoted + " OUT=" + (dir / "c").string() + " curves"),
+            "RESULTS_DIR", name);
+        if (name != "with space") // a blank separates the words of a parameter
+            expect_one_refusal(sh(concrete + "OUT=" + (dir / "o").string() +
+                                  " STRAIN_RATE=" + test::shell_quote(name)),
+                               "STRAIN_RATE", name);
+        EXPECT_FALSE(fs::exists(dir / "PWNED")) << name;
+        EXPECT_FALSE(fs::exists(hostile)) << name;
+    }
+    EXPECT_EQ(bin.take(), ""); // no tool ran
+    EXPECT_FALSE(fs::exists(dir / "o"));
+    EXPECT_FALSE(fs::exists(dir / "c"));
+}
+
+TEST(CurvesPipeline, ResultFoldersMakeCannotReadAreRefusedNotRunOrDropped) {
+    const auto dir = test::scratch_dir();
+    const auto results = make_results(dir);
+    const auto out = dir / "out";
+    // A test name reaches $(shell) (the tests' order) and the rules: each of these ran a
+    // command or split into names that matched no test, silently drawing fewer tests.
+    for (const std::string name : {"tx1;>PWNED", "tx1`>PWNED`", "tx1$(>PWNED)", "tx1|>PWNED",
+                                   "my test", "tx1 x", "txx", "tx1.2.3"}) {
+        fs::create_directories(results / name);
+        fs::copy_file(results / "uc" / "result.h5", results / name / "result.h5");
+        const auto r = sh("cd " + test::shell_quote(dir.string()) + " && " +
+                          curves_make(results, out, "curves"));
+        EXPECT_NE(r.exit_code, 0) << name << "\n" << r.out;
+        EXPECT_EQ(count(r.out, "\n"), 1u) << name << "\n" << r.out;
+        EXPECT_NE(
+            r.out.find(name.find(' ') != std::string::npos ? "has a blank" : "its name must be"),
+            std::string::npos)
+            << name << "\n"
+            << r.out;
+        EXPECT_FALSE(fs::exists(dir / "PWNED")) << name;
+        EXPECT_FALSE(fs::exists(out)) << name;
+        fs::remove_all(results / name);
+    }
+    ASSERT_EQ(sh(curves_make(results, out, "curves")).exit_code, 0); // the good ones still run
+    EXPECT_TRUE(fs::exists(out / "07-curves" / "tx50" / "curves.csv"));
+}
+
+TEST(ConcretePipeline, SliceNamesMakeCannotReadAreRefused) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    for (const std::string name :
+         {"slice 0001.tif", "slice;>PWNED.tif", "slice$(x).tif", "slice#1.tif", "slice:1.tif"}) {
+        const auto scan = dir / "scan";
+        fs::remove_all(scan);
+        fs::copy(test::source_dir() / "sample_data" / "scan", scan);
+        fs::copy_file(scan / "slice_0000.tif", scan / name);
+        const auto r = sh("cd " + test::shell_quote(dir.string()) + " && " +
+                          bin.make(dir / "out", "TESTS=uc SCAN=" + scan.string(), true));
+        EXPECT_NE(r.exit_code, 0) << name << "\n" << r.out;
+        EXPECT_EQ(count(r.out, "\n"), 1u) << name << "\n" << r.out;
+        EXPECT_NE(r.out.find("*** the scan holds "), std::string::npos) << name << "\n" << r.out;
+        EXPECT_FALSE(fs::exists(dir / "PWNED")) << name;
+        EXPECT_FALSE(fs::exists(dir / "out")) << name;
+    }
+    EXPECT_EQ(bin.take(), "");
+}
+
+TEST(ConcretePipeline, FolderNamesInAnyScriptWork) {
+    const auto dir = test::scratch_dir() / "béton-Бетон-混凝土";
+    fs::create_directories(dir);
+    const ConcreteBin bin(dir);
+    const auto labels = dir / "étiquettes.vdb";
+    fs::copy_file(test::source_dir() / "sample_data" / "truth.vdb", labels);
+    const auto out = dir / "résultats";
+    const auto r = sh(bin.make(out, "-j2 TESTS='uc tx50' LABELS=" + labels.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    for (const char* f :
+         {"05-specimen/specimen.h5", "06-tests/tx50/result.h5", "07-curves/uc/curves.csv",
+          "08-figures/triaxial.png", "08-figures/limit-states.png"})
+        EXPECT_TRUE(fs::exists(out / f)) << f;
+    EXPECT_EQ(calls_of(bin.take(), "dem-run"), 2u);
+}
