@@ -1,6 +1,7 @@
 // convert-scan: a CT scan from one supported form to another (slices, multipage TIFF, .mhd,
 // .vdb), keeping gray levels and voxel size, so scans from other software enter the pipeline.
 #include "cli/atomic_output.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
@@ -28,7 +29,8 @@ int main(int argc, char** argv) {
     app.add_option("--voxel-size", voxel_size,
                    "Voxel size in m (one value, or three for x y z); required when the input "
                    "does not carry it")
-        ->expected(1, 3);
+        ->expected(1, 3)
+        ->check(cli::positive());
     app.add_option("--grid", grid,
                    "Grid of a .vdb input: a FloatGrid of gray levels, or a BoolGrid mask or "
                    "Int32Grid label volume (codes 0..255)")
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
             vdb.add_gray("gray", scan.gray, {{{"bit_depth", scan.bit_depth}}, {}});
             vdb.write(out.temp_path());
         } else {
+            out.remove_stale(volume::is_written_slice_name);
             volume::write_tiff_slices(out.temp_path(), scan.gray, scan.bit_depth, prov);
         }
         out.commit();

@@ -1,6 +1,7 @@
 // dem-run: the discrete model of the paper on a sphere packing, under the loading a scene file
 // describes; writes the history (HDF5) and, when asked, ParaView snapshots.
 #include "cli/atomic_output.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "dem/io/result_file.hpp"
@@ -46,8 +47,10 @@ int main(int argc, char** argv) {
                    "ParaView collection (.pvd) for the snapshots of output.snapshot_strains and "
                    "output.snapshot_interval; the "
                    ".vtp files go in a directory beside it (default: beside the result)");
-    app.add_option("--threads", threads, "OpenMP threads (default: numerics.threads, else all)");
-    app.add_option("--max-steps", max_steps, "Stop after this many steps (overrides the scene)");
+    app.add_option("--threads", threads, "OpenMP threads (default: numerics.threads, else all)")
+        ->check(cli::non_negative());
+    app.add_option("--max-steps", max_steps, "Stop after this many steps (overrides the scene)")
+        ->check(cli::positive());
     tool.add_force_flag(force);
 
     const int status = tool.run(argc, argv, [&](cli::Run& run) {

@@ -1,5 +1,6 @@
 // extract-curves: stress-strain curves, limit states and figures from dem-run results.
 #include "cli/atomic_output.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "curves/curve.hpp"
@@ -89,17 +90,21 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--smoothing", o.smoothing_window,
                    "Savitzky-Golay window in samples, odd; 0 = from the noise level, 1 = none")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::non_negative());
     app.add_option("--peak-drop", o.peak_drop,
                    "A peak is a maximum followed by a drop of at least this fraction of it")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::in_range(0, 1));
     app.add_option("--plateau-slope", o.plateau_slope,
                    "Without a peak, a final slope below this fraction of E is a plateau")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::non_negative());
     app.add_option("--confinement-tolerance", o.confinement_tolerance,
                    "Triaxial: the axial loading starts when the stresses reach (1 - this) "
                    "sigma_c")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::in_range(0, 1));
 
     return tool.run(argc, argv, [&](cli::Run& run) {
         if (output.empty() && limits.empty() && summary.empty() && plot.empty() &&

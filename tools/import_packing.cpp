@@ -1,6 +1,7 @@
 // import-packing: text packings (CSV and columns, YADE, LAMMPS/LIGGGHTS data and dump) <->
 // tomodem HDF5 packing, so packings made elsewhere can be simulated here and ours run there.
 #include "cli/atomic_output.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "packing/packing.hpp"
@@ -41,10 +42,12 @@ int main(int argc, char** argv) {
     app.add_option("--box", box,
                    "Specimen box xmin ymin zmin xmax ymax zmax, in --unit (default: the file's "
                    "box, else the bounding box of the spheres)")
-        ->expected(6);
+        ->expected(6)
+        ->check(cli::finite());
     app.add_option("--density", export_options.density_kg_m3,
                    "Sphere density written to a LAMMPS data file, kg/m^3")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::positive());
 
     return tool.run(argc, argv, [&](cli::Run& run) {
         run.add_input(input);

@@ -1,5 +1,6 @@
 // make-phantom: a synthetic CT scan of a cylindrical concrete specimen and its ground truth.
 #include "cli/atomic_output.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "phantom/phantom.hpp"
@@ -30,28 +31,45 @@ int main(int argc, char** argv) {
                    "(multipage) or .mhd (+ .raw)")
         ->required();
     app.add_option("--size", size, "Voxels along x and y (and z unless --slices)")
-        ->capture_default_str();
-    app.add_option("--slices", slices, "Voxels along z (default: --size)");
-    app.add_option("--voxel-size", o.voxel_size_m, "Voxel size, m")->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::positive());
+    app.add_option("--slices", slices, "Voxels along z (default: --size)")->check(cli::positive());
+    app.add_option("--voxel-size", o.voxel_size_m, "Voxel size, m")
+        ->capture_default_str()
+        ->check(cli::positive());
     app.add_option("--mortar", o.mortar_fraction, "Mortar volume fraction of the specimen")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::in_range(0, 1));
     app.add_option("--aggregates", o.aggregate_fraction, "Aggregate volume fraction")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::in_range(0, 1));
     app.add_option("--pores", o.pore_fraction, "Entrapped pore volume fraction")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::in_range(0, 1));
     app.add_option("--aggregate-min-diameter", o.aggregate_min_diameter_m, "m")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::positive());
     app.add_option("--aggregate-max-diameter", o.aggregate_max_diameter_m, "m")
-        ->capture_default_str();
-    app.add_option("--pore-min-diameter", o.pore_min_diameter_m, "m")->capture_default_str();
-    app.add_option("--pore-max-diameter", o.pore_max_diameter_m, "m")->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::positive());
+    app.add_option("--pore-min-diameter", o.pore_min_diameter_m, "m")
+        ->capture_default_str()
+        ->check(cli::positive());
+    app.add_option("--pore-max-diameter", o.pore_max_diameter_m, "m")
+        ->capture_default_str()
+        ->check(cli::positive());
     app.add_option("--noise", o.noise_std, "Std of the additive Gaussian noise, gray levels")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::non_negative());
     app.add_option("--blur", o.blur_sigma_voxels, "Partial-volume blur sigma, voxels")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::non_negative());
     app.add_option("--cupping", o.cupping, "Relative darkening at the specimen axis")
-        ->capture_default_str();
-    app.add_option("--seed", o.seed, "Random seed")->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::in_range(0, 1));
+    app.add_option("--seed", o.seed, "Random seed")
+        ->capture_default_str()
+        ->check(cli::non_negative());
     app.add_option("--bit-depth", bit_depth, "8 or 16 (8 rescales gray levels by 1/256)")
         ->check(CLI::IsMember({8, 16}))
         ->capture_default_str();
@@ -87,6 +105,7 @@ int main(int argc, char** argv) {
             volume::write_mhd(scan_out.temp_path(), raw_out->temp_path(), raw_name, ph.gray,
                               bit_depth);
         } else {
+            scan_out.remove_stale(volume::is_written_slice_name);
             volume::write_tiff_slices(scan_out.temp_path(), ph.gray, bit_depth, prov);
         }
         volume::GridMetadata meta;

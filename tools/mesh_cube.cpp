@@ -1,6 +1,7 @@
 // mesh-cube: a quality tetrahedral mesh of the specimen cube (or box), the scaffold of the
 // Jerier packing (paper section 2.2).
 #include "cli/atomic_output.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "mesh/box_mesher.hpp"
@@ -29,16 +30,22 @@ int main(int argc, char** argv) {
     bool no_smooth = false;
     auto& app = tool.app();
     app.add_option("-o,--output", output, "Mesh file to write (.h5)")->required();
-    app.add_option("--cube", edge, "Cube edge length, m")->capture_default_str();
+    app.add_option("--cube", edge, "Cube edge length, m")
+        ->capture_default_str()
+        ->check(cli::positive());
     app.add_option("--box", box_size, "Box edge lengths along x y z, m (instead of --cube)")
-        ->expected(3);
-    auto* by_edge = app.add_option("--edge-length", mean_edge, "Target mean tetrahedron edge, m");
+        ->expected(3)
+        ->check(cli::positive());
+    auto* by_edge = app.add_option("--edge-length", mean_edge, "Target mean tetrahedron edge, m")
+                        ->check(cli::positive());
     app.add_option("--spheres", spheres,
                    "Target number of spheres pack-spheres will put in the box at --radius-ratio "
                    "(default 9449, the paper's specimen)")
-        ->excludes(by_edge);
+        ->excludes(by_edge)
+        ->check(cli::positive());
     app.add_option("--radius-ratio", ratio, "rmax / rmin the packing will use (with --spheres)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::positive());
     app.add_option("--vtu", vtu, "Also write the mesh for ParaView (.vtu)");
     app.add_option("--sliver-angle", sliver_angle,
                    "A tetrahedron with a dihedral angle below this is counted as a sliver, deg")

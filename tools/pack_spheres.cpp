@@ -1,6 +1,7 @@
 // pack-spheres: fill the meshed box with spheres by the geometric method of Jerier et al. 2009
 // (paper section 2.2), and report the figures the method is judged by.
 #include "cli/atomic_output.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "mesh/mesh_file.hpp"
@@ -31,25 +32,33 @@ int main(int argc, char** argv) {
     auto* by_ratio = app.add_option("--radius-ratio", ratio,
                                     "rmax / rmin, with the mean radius --mean-radius-factor x "
                                     "the mean mesh edge (SpherePadder's setRadiusRatio)")
-                         ->capture_default_str();
+                         ->capture_default_str()
+                         ->check(cli::positive());
     app.add_option("--mean-radius-factor", mean_factor, "Mean radius / mean mesh edge")
-        ->capture_default_str();
-    auto* by_min =
-        app.add_option("--rmin", rmin, "Smallest radius, m (with --rmax)")->excludes(by_ratio);
-    auto* by_max =
-        app.add_option("--rmax", rmax, "Largest radius, m (with --rmin)")->excludes(by_ratio);
+        ->capture_default_str()
+        ->check(cli::positive());
+    auto* by_min = app.add_option("--rmin", rmin, "Smallest radius, m (with --rmax)")
+                       ->excludes(by_ratio)
+                       ->check(cli::positive());
+    auto* by_max = app.add_option("--rmax", rmax, "Largest radius, m (with --rmin)")
+                       ->excludes(by_ratio)
+                       ->check(cli::positive());
     by_min->needs(by_max);
     by_max->needs(by_min);
     app.add_option("--spheres", spheres,
                    "Wanted number of spheres: the radius range is scaled (its ratio kept) until "
-                   "the count is within 2 %");
+                   "the count is within 2 %")
+        ->check(cli::positive());
     app.add_option("--max-overlap-rate", o.max_overlap_rate, "Allowed overlap / rmin")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::non_negative());
     app.add_option("--seed", o.seed, "Random seed (radii of long-edge spheres)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::non_negative());
     app.add_option("--threads", o.threads,
                    "Threads (0: all cores); the result does not depend on it")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::non_negative());
     app.add_option("--vtp", vtp, "Also write the spheres for ParaView (.vtp; Glyph by 'radius')");
 
     return tool.run(argc, argv, [&](cli::Run& run) {

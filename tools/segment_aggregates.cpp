@@ -1,6 +1,7 @@
 // segment-aggregates: the paper's aggregates segmentation (§2.1, Figures 2-3) and the combined
 // three-phase volume (mortar, aggregate, pore).
 #include "cli/atomic_output.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "segment/aggregates.hpp"
@@ -22,13 +23,6 @@ using Mask = volume::Volume<std::uint8_t>;
 namespace {
 
 constexpr double size_bin_m = 0.5e-3; // of the reported size distribution
-
-bool same_voxel_size(const std::array<double, 3>& a, const std::array<double, 3>& b) {
-    for (std::size_t i = 0; i < 3; ++i)
-        if (std::abs(a[i] - b[i]) > 1e-6 * std::max(a[i], b[i]))
-            return false;
-    return true;
-}
 
 double percentile(std::vector<double> v, double q) {
     if (v.empty())
@@ -62,10 +56,12 @@ int main(int argc, char** argv) {
     app.add_option("--window", window,
                    "Side of the cubic standard-deviation window, voxels along x (odd; cubic in "
                    "mm for non-cubic voxels)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::positive());
     app.add_option("--threshold", threshold,
                    "Threshold of the filtered volume instead of the valley between its two "
-                   "peaks, gray levels (aggregates are below it)");
+                   "peaks, gray levels (aggregates are below it)")
+        ->check(cli::finite());
     app.add_option("--boundary", boundary,
                    "'restore': grow homogeneous-window cores back by the window's erosion; "
                    "'window': the plain threshold of the filtered volume")
@@ -73,12 +69,16 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--min-aggregate-size", min_size_mm,
                    "Aggregates of smaller equivalent diameter are removed, mm")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(cli::non_negative());
     app.add_option("--slice-png", slice_png, "PNG of a slice: gray levels beside the phases");
-    app.add_option("--slice", slice, "Slice (z index) of --slice-png (default: the middle one)");
+    app.add_option("--slice", slice, "Slice (z index) of --slice-png (default: the middle one)")
+        ->check(cli::non_negative());
     app.add_option("--histogram-png", histogram_png,
                    "PNG of the filtered histogram with its peaks and thresholds");
-    app.add_option("--voxel-size", voxel_size, segment::voxel_size_help)->expected(1, 3);
+    app.add_option("--voxel-size", voxel_size, segment::voxel_size_help)
+        ->expected(1, 3)
+        ->check(cli::positive());
 
     return tool.run(argc, argv, [&](cli::Run& run) {
         if (window < 3 || window % 2 == 0)
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
                                          pores_path, pores.dims.nx, pores.dims.ny, pores.dims.nz,
                                          d.nx, d.ny, d.nz));
         if (scan.voxel_size_known || read.voxel_size_m) {
-            if (!same_voxel_size(gray.voxel_size_m, pores.voxel_size_m))
+            if (!volume::same_voxel_size(gray.voxel_size_m, pores.voxel_size_m))
                 throw InputError(
                     fmt::format("the scan's voxel size ({} m) differs from that of '{}' ({} m)",
                                 fmt::join(gray.voxel_size_m, " x "), pores_path,

@@ -1,6 +1,7 @@
 // segment-pores: the paper's entrapped porosity segmentation (§2.1, Figure 1): a porosity-matched
 // (or given) gray-level threshold, background removal, small-pore removal.
 #include "cli/atomic_output.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "segment/label_output.hpp"
@@ -32,11 +33,13 @@ int main(int argc, char** argv) {
     auto* porosity = app.add_option("--porosity", o.porosity,
                                     "Target pore fraction of the specimen; the threshold is "
                                     "identified to match it (measured experimentally)")
-                         ->capture_default_str();
+                         ->capture_default_str()
+                         ->check(cli::in_range(0, 1));
     app.add_option("--threshold", threshold,
                    "Gray-level threshold instead (pores are gray <= it), in the scan's gray "
                    "levels (after the linear map of a float or signed scan)")
-        ->excludes(porosity);
+        ->excludes(porosity)
+        ->check(cli::finite());
     app.add_option("--mode", mode, "Background removal slice by slice or on the volume")
         ->check(CLI::IsMember({"slice", "volume"}))
         ->capture_default_str();
@@ -46,11 +49,15 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"remove", "keep"}))
         ->capture_default_str();
     app.add_option("--air-threshold", air_threshold,
-                   "Gray level at or below which a voxel is air (default: Otsu's split)");
+                   "Gray level at or below which a voxel is air (default: Otsu's split)")
+        ->check(cli::finite());
     app.add_option("--min-pore-voxels", o.min_pore_voxels,
                    "Face-connected pores with fewer voxels are discarded")
-        ->capture_default_str();
-    app.add_option("--voxel-size", voxel_size, segment::voxel_size_help)->expected(1, 3);
+        ->capture_default_str()
+        ->check(cli::non_negative());
+    app.add_option("--voxel-size", voxel_size, segment::voxel_size_help)
+        ->expected(1, 3)
+        ->check(cli::positive());
 
     return tool.run(argc, argv, [&](cli::Run& run) {
         if (threshold && (*threshold < 0 || *threshold > 65535))

@@ -2,6 +2,7 @@
 // sphere takes a phase, spheres in pores are removed, aggregate spheres record their aggregate;
 // reports the paper's Table 1 for this specimen.
 #include "cli/atomic_output.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "packing/packing.hpp"
@@ -60,7 +61,8 @@ int main(int argc, char** argv) {
     app.add_option("--centre", centre,
                    "Where the centre of the packing's box goes, x y z in m in the scan frame "
                    "(default: the centroid of the specimen)")
-        ->expected(3);
+        ->expected(3)
+        ->check(cli::finite());
     app.add_option("--rule", rule,
                    "centre: phase at the sphere centre (the paper); volume: majority of the "
                    "voxels in the sphere (smooths: thin aggregates and small pores lose "
@@ -71,7 +73,9 @@ int main(int argc, char** argv) {
     app.add_option("--vtu", vtu,
                    "Also write the Laguerre cells for ParaView (.vtu, cell data "
                    "'phase' with pores as 3)");
-    app.add_option("--threads", threads, "Threads (0: all cores)")->capture_default_str();
+    app.add_option("--threads", threads, "Threads (0: all cores)")
+        ->capture_default_str()
+        ->check(cli::non_negative());
 
     return tool.run(argc, argv, [&](cli::Run& run) {
         run.add_input(packing_path);

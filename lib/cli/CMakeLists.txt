@@ -1,1 +1,1 @@
-tomodem_module(cli SOURCES tool.cpp atomic_output.cpp progress.cpp DEPS tomodem::provenance tomodem_cli11 fmt::fmt)
+tomodem_module(cli SOURCES tool.cpp atomic_output.cpp option_checks.cpp progress.cpp DEPS tomodem::provenance tomodem_cli11 fmt::fmt)

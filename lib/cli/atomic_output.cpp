@@ -143,6 +143,16 @@ fs::path create_temporary(const fs::path& dir, const fs::path& final, bool direc
     }
     if (stem.empty() || stem == "." || stem == "..")
         stem = "output";
+    // The temporary's name must fit NAME_MAX as the final one does: a long stem is shortened,
+    // at a UTF-8 character boundary, never the extension format-by-extension writers read.
+    constexpr std::size_t marks = 1 + 5 + 10 + 4; // ".", ".tmp-", the pid, "-<n>"
+    const std::size_t room = NAME_MAX > marks + ext.size() ? NAME_MAX - marks - ext.size() : 1;
+    if (stem.size() > room) {
+        std::size_t cut = room;
+        while (cut > 1 && (static_cast<unsigned char>(stem[cut]) & 0xC0) == 0x80)
+            --cut;
+        stem.resize(cut);
+    }
     const std::string base = "." + stem + ".tmp-" + std::to_string(::getpid());
     for (int n = 0; n < 1000; ++n) {
         const fs::path p = dir / (base + (n == 0 ? "" : "-" + std::to_string(n)) + ext);
@@ -224,7 +234,8 @@ AtomicOutput::AtomicOutput(fs::path final_path, bool is_directory, bool force)
 AtomicOutput::AtomicOutput(AtomicOutput&& other) noexcept
     : final_(std::move(other.final_)), target_(std::move(other.target_)),
       temp_(std::move(other.temp_)), is_directory_(other.is_directory_),
-      into_existing_(other.into_existing_), committed_(other.committed_), slot_(other.slot_) {
+      into_existing_(other.into_existing_), committed_(other.committed_), slot_(other.slot_),
+      is_own_name_(std::move(other.is_own_name_)) {
     other.committed_ = true;
     other.slot_ = -1;
     std::replace(live_outputs().begin(), live_outputs().end(),
@@ -261,6 +272,17 @@ void AtomicOutput::commit() {
                                          ": " + ec.message());
         }
         fs::remove(temp_, ec);
+        if (is_own_name_) {
+            std::vector<fs::path> stale;
+            for (const auto& e : fs::directory_iterator(target_, ec))
+                if (e.is_regular_file(ec) && is_own_name_(e.path().filename().string()) &&
+                    std::find(files.begin(), files.end(), e.path().filename()) == files.end())
+                    stale.push_back(e.path());
+            for (const auto& f : stale)
+                if (!fs::remove(f, ec) && ec)
+                    throw std::runtime_error("cannot remove the stale " + quoted(f) + ": " +
+                                             ec.message());
+        }
     } else {
         fs::rename(temp_, target_, ec);
         if (ec)

@@ -6,11 +6,13 @@
 //     a directory, device, FIFO or socket at its path is refused;
 //   - a directory output is created if absent; an existing empty directory is filled; an
 //     existing non-empty one is refused unless `force`, and even then only the files the tool
-//     writes are replaced, every other file is kept;
+//     writes are replaced, every other file is kept (see remove_stale);
 //   - an output that is one of the run's inputs, or that two outputs of one run share, is refused;
 //   - SIGINT, SIGTERM and SIGHUP remove the unfinished temporaries (see install_signal_handling).
 #include <csignal>
 #include <filesystem>
+#include <functional>
+#include <string>
 
 namespace tomodem::cli {
 
@@ -30,6 +32,14 @@ public:
     const std::filesystem::path& temp_path() const { return temp_; }
     const std::filesystem::path& final_path() const { return final_; }
 
+    /// For a directory output whose reader takes every file of a pattern (slices): commit()
+    /// then also removes the files of the existing directory that `is_own_name` says this tool
+    /// writes but this run did not, so no stale one from an earlier run is read with the new
+    /// ones. Every other file is kept.
+    void remove_stale(std::function<bool(const std::string& file_name)> is_own_name) {
+        is_own_name_ = std::move(is_own_name);
+    }
+
     /// Moves the temporary into place (for a directory: each file it holds).
     void commit();
 
@@ -41,6 +51,7 @@ private:
     bool into_existing_ = false; // a directory output filling a directory that exists
     bool committed_ = false;
     int slot_ = -1; // in the signal-cleanup table
+    std::function<bool(const std::string&)> is_own_name_;
 };
 
 /// Refuses (InputError) an input that is also one of this run's outputs; outputs made later

@@ -4,6 +4,7 @@
 #include "segment/phases.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace tomodem::segment {
 
@@ -13,6 +14,11 @@ Score score_segmentation(const volume::Volume<std::uint8_t>& truth,
         throw InputError(fmt::format("the truth is {}x{}x{} voxels but the segmentation {}x{}x{}",
                                      truth.dims.nx, truth.dims.ny, truth.dims.nz, segmented.dims.nx,
                                      segmented.dims.ny, segmented.dims.nz));
+    // The same voxel counts over other voxel sizes would compare two different specimens.
+    if (!volume::same_voxel_size(truth.voxel_size_m, segmented.voxel_size_m))
+        throw InputError(fmt::format("the truth's voxels are {} m but the segmentation's {} m",
+                                     fmt::join(truth.voxel_size_m, " x "),
+                                     fmt::join(segmented.voxel_size_m, " x ")));
     Score s;
     for (std::size_t i = 0; i < truth.size(); ++i) {
         const auto t = truth.values[i], g = segmented.values[i];

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -20,7 +21,9 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <tiffio.h>
+#include <unistd.h>
 
 namespace tomodem::volume {
 
@@ -335,12 +338,44 @@ void read_tiff_page(TIFF* t, const std::string& name, std::int64_t z, std::int64
     }
 }
 
+/// What `work` printed on stderr, which is caught instead of printed: libpng writes its
+/// errors and warnings there before OpenCV's imread returns, beside the tool's one error line.
+template <class Work> std::string caught_stderr(Work&& work) {
+    std::fflush(stderr);
+    const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::tmpfile(), &std::fclose);
+    const int saved = file ? ::dup(STDERR_FILENO) : -1;
+    if (saved < 0 || ::dup2(::fileno(file.get()), STDERR_FILENO) < 0) {
+        if (saved >= 0)
+            ::close(saved);
+        work();
+        return {};
+    }
+    struct Restore {
+        int saved;
+        ~Restore() {
+            std::fflush(stderr);
+            ::dup2(saved, STDERR_FILENO);
+            ::close(saved);
+        }
+    };
+    {
+        const Restore restore{saved};
+        work();
+    }
+    std::string text;
+    std::rewind(file.get());
+    for (int c; (c = std::fgetc(file.get())) != EOF;)
+        text += c == '\n' ? ' ' : static_cast<char>(c);
+    return std::string(trim(text));
+}
+
 /// A PNG slice through OpenCV (8- or 16-bit unsigned).
 void read_png_page(const fs::path& file, std::int64_t z, std::int64_t nz, RawVolume& raw) {
     const std::string name = file.string();
-    const cv::Mat m = cv::imread(name, cv::IMREAD_UNCHANGED);
+    cv::Mat m;
+    const std::string said = caught_stderr([&] { m = cv::imread(name, cv::IMREAD_UNCHANGED); });
     if (m.empty())
-        bad("cannot decode image '" + name + "'");
+        bad("cannot decode image '" + name + "'" + (said.empty() ? "" : " (" + said + ")"));
     if (m.channels() != 1)
         bad(fmt::format("'{}' has {} channels; expected a single-channel gray image", name,
                         m.channels()));
@@ -401,6 +436,16 @@ Scan read_slices(const fs::path& dir) {
                 bad("'" + sidecar.string() + "': voxel_size_m must be three positive numbers");
             scan.gray.voxel_size_m = {vs[0], vs[1], vs[2]};
             scan.voxel_size_known = true;
+            // A lost, extra or stale slice would shift every slice after it.
+            if (j.contains("dims")) {
+                const auto n = j.at("dims").get<std::vector<std::int64_t>>();
+                const auto& d = scan.gray.dims;
+                if (n.size() != 3 || n[0] != d.nx || n[1] != d.ny || n[2] != d.nz)
+                    bad(fmt::format("'{}' holds {} slices of {}x{} pixels but its {} says {}: a "
+                                    "slice is missing, or a file there is not one of its slices",
+                                    dir.string(), d.nz, d.nx, d.ny, slice_sidecar_name,
+                                    fmt::join(n, "x")));
+            }
         } catch (const nlohmann::json::exception& e) {
             bad("'" + sidecar.string() + "' is not a valid scan sidecar: " + e.what());
         }
@@ -417,6 +462,16 @@ Scan read_multipage(const fs::path& file) {
     const auto pages = static_cast<std::int64_t>(TIFFNumberOfDirectories(t.get()));
     if (pages < 1)
         bad("cannot decode TIFF '" + name + "'");
+    // A truncated file loses its last pages with no error from libtiff: ImageJ's description
+    // (ours too) says how many there are.
+    const auto keys = description_keys(t.get());
+    if (const auto it = keys.find("images"); it != keys.end()) {
+        std::int64_t stated = 0;
+        if (parse_int64(it->second, stated) && stated != pages)
+            bad(fmt::format("'{}' holds {} pages but its description says {}: the file is "
+                            "truncated or damaged",
+                            name, pages, stated));
+    }
     Scan scan;
     scan.format = "multipage-tiff";
     RawVolume raw;
@@ -748,6 +803,16 @@ void write_mhd_header(const fs::path& header, const std::string& element_data_fi
 }
 
 } // namespace
+
+bool is_written_slice_name(const std::string& file_name) {
+    constexpr std::string_view prefix = "slice_", suffix = ".tif";
+    if (file_name.size() < prefix.size() + 4 + suffix.size() || file_name.rfind(prefix, 0) != 0 ||
+        file_name.compare(file_name.size() - suffix.size(), suffix.size(), suffix) != 0)
+        return false;
+    const auto digits = std::string_view(file_name).substr(
+        prefix.size(), file_name.size() - prefix.size() - suffix.size());
+    return std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
 
 void write_tiff_slices(const fs::path& dir, const Volume<std::uint16_t>& gray, int bit_depth,
                        const std::string& provenance_json) {

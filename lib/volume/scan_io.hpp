@@ -45,9 +45,13 @@ struct ScanReadOptions {
 Scan read_scan(const std::filesystem::path& path, const ScanReadOptions& options = {});
 
 /// Writes slice_0000.tif ... into an existing (empty) directory, plus scan.json with the voxel
-/// size and provenance. bit_depth 8 requires values <= 255.
+/// size, the dimensions (which read_scan checks the slices against) and provenance. bit_depth 8
+/// requires values <= 255.
 void write_tiff_slices(const std::filesystem::path& dir, const Volume<std::uint16_t>& gray,
                        int bit_depth, const std::string& provenance_json);
+
+/// Whether write_tiff_slices names files so: "slice_" with four or more digits, ".tif".
+bool is_written_slice_name(const std::string& file_name);
 
 /// Writes all slices as pages of one TIFF file with the voxel size in its resolution tags and
 /// an ImageJ description (unit, z spacing; also the provenance).

@@ -5,6 +5,7 @@
 #include "core/phase.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -38,6 +39,14 @@ template <class T> struct Volume {
     std::size_t slice_size() const { return static_cast<std::size_t>(dims.nx * dims.ny); }
     double voxel_volume_m3() const { return voxel_size_m[0] * voxel_size_m[1] * voxel_size_m[2]; }
 };
+
+/// Voxel sizes equal to a part in a million (sizes round-trip through mm and text).
+inline bool same_voxel_size(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    for (std::size_t i = 0; i < 3; ++i)
+        if (!(std::fabs(a[i] - b[i]) <= 1e-6 * std::fmax(a[i], b[i])))
+            return false;
+    return true;
+}
 
 using tomodem::Phase;
 using tomodem::phase_name;

@@ -1,1 +1,1 @@
-tomodem_test(test_cli SOURCES test_atomic_output.cpp test_progress.cpp DEPS tomodem::cli LABELS cli)
+tomodem_test(test_cli SOURCES test_atomic_output.cpp test_option_checks.cpp test_progress.cpp DEPS tomodem::cli LABELS cli)

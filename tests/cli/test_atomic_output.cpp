@@ -2,6 +2,8 @@
 #include "core/error.hpp"
 #include "test_support.hpp"
 
+#include <algorithm>
+#include <climits>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -67,6 +69,43 @@ TEST(AtomicOutput, ANonEmptyDirectoryIsRefusedUnlessForcedAndThenKeepsOtherFiles
     EXPECT_EQ(notes, "mine");
     EXPECT_EQ(tif, "new");
     EXPECT_TRUE(test::leftover_temporaries(dir / "slices").empty());
+}
+
+TEST(AtomicOutput, ForcedIntoADirectoryItRemovesOnlyItsOwnStaleFiles) {
+    const auto dir = test::scratch_dir();
+    const auto own = [](const std::string& name) { return name.rfind("s_", 0) == 0; };
+    // An earlier run wrote s_0 .. s_4; this one writes s_0 .. s_1.
+    fs::create_directory(dir / "slices");
+    for (int k = 0; k < 5; ++k)
+        std::ofstream(dir / "slices" / ("s_" + std::to_string(k))) << "old";
+    for (const char* user : {"notes.txt", "x_s_9"})
+        std::ofstream(dir / "slices" / user) << "mine";
+    fs::create_directory(dir / "slices" / "s_sub"); // a directory is never removed
+    {
+        cli::AtomicOutput out(dir / "slices", true, true);
+        out.remove_stale(own);
+        for (int k = 0; k < 2; ++k)
+            std::ofstream(out.temp_path() / ("s_" + std::to_string(k))) << "new";
+        // Nothing goes before the commit: an abandoned run leaves the old slices.
+        EXPECT_TRUE(fs::exists(dir / "slices" / "s_4"));
+        out.commit();
+    }
+    std::vector<std::string> left;
+    for (const auto& e : fs::directory_iterator(dir / "slices"))
+        left.push_back(e.path().filename().string());
+    std::sort(left.begin(), left.end());
+    EXPECT_EQ(left, (std::vector<std::string>{"notes.txt", "s_0", "s_1", "s_sub", "x_s_9"}));
+    std::string s0;
+    std::ifstream(dir / "slices" / "s_0") >> s0;
+    EXPECT_EQ(s0, "new");
+
+    // Without remove_stale, a forced run keeps every file it does not write.
+    {
+        cli::AtomicOutput out(dir / "slices", true, true);
+        std::ofstream(out.temp_path() / "s_7") << "new";
+        out.commit();
+    }
+    EXPECT_TRUE(fs::exists(dir / "slices" / "s_0"));
 }
 
 TEST(AtomicOutput, AnAbandonedDirectoryOutputLeavesTheExistingOneAlone) {
@@ -140,4 +179,25 @@ TEST(AtomicOutput, UnwritableDestinationsAreInputErrors) {
     EXPECT_THROW(cli::AtomicOutput(dir / "fifo"), InputError);
     EXPECT_EQ(fs::status(dir / "fifo").type(), fs::file_type::fifo);
     EXPECT_THROW(cli::AtomicOutput(""), InputError);
+}
+
+TEST(AtomicOutput, NamesUpToTheFileSystemsLimitAreWritten) {
+    const auto dir = test::scratch_dir();
+    std::string accents;
+    for (int k = 0; k < 125; ++k)
+        accents += "\xc3\xa9"; // é, two bytes
+    for (const std::string name : {std::string(251, 'a') + ".csv", std::string(255, 'b'),
+                                   accents + ".h5", std::string(240, 'c') + ".tar.gz"}) {
+        {
+            cli::AtomicOutput out(dir / name);
+            EXPECT_LE(out.temp_path().filename().string().size(), std::size_t{NAME_MAX});
+            EXPECT_EQ(out.temp_path().extension(), fs::path(name).extension());
+            std::ofstream(out.temp_path()) << "data";
+            out.commit();
+        }
+        EXPECT_TRUE(fs::exists(dir / name)) << name.size();
+        EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+        cli::AtomicOutput directory(dir / (name + "-d").substr(1), true);
+        EXPECT_LE(directory.temp_path().filename().string().size(), std::size_t{NAME_MAX});
+    }
 }

@@ -41,3 +41,17 @@ TEST(Scoring, MismatchedOrInvalidVolumesAreInputErrors) {
     c.values[4] = 7;
     EXPECT_THROW(segment::score_segmentation(a, c), InputError);
 }
+
+TEST(Scoring, TheSameVoxelCountsAtOtherVoxelSizesAreRefused) {
+    volume::Volume<std::uint8_t> a({3, 3, 3}, {1e-4, 1e-4, 1e-4}, 1);
+    for (const std::array<double, 3> other :
+         {std::array<double, 3>{2e-4, 1e-4, 1e-4}, {1e-4, 1e-4, 1.01e-4}, {1e-4, 0.99e-4, 1e-4}}) {
+        auto b = a;
+        b.voxel_size_m = other;
+        EXPECT_THROW(segment::score_segmentation(a, b), InputError);
+        EXPECT_THROW(segment::score_segmentation(b, a), InputError);
+    }
+    auto c = a; // a part in ten million: the same size written through another unit
+    c.voxel_size_m[2] *= 1 + 1e-7;
+    EXPECT_NO_THROW(segment::score_segmentation(a, c));
+}

@@ -418,3 +418,82 @@ TEST(ScanIo, MaskWrittenAsTiffAndMetaImageReadsBackEqual) {
     EXPECT_NEAR(xres, 1e4, 1e-2); // pixels per cm
     TIFFClose(t);
 }
+
+TEST(ScanIoErrors, ATruncatedMultipageTiffIsRefusedWhereverItIsCut) {
+    const auto dir = test::scratch_dir();
+    const auto v = random_volume({16, 12, 10}, 16);
+    write_multipage_tiff(dir / "whole.tif", v, 16, "");
+    const auto size = fs::file_size(dir / "whole.tif");
+    // Cut in the last page, at 80 % (pages lost) and in the middle.
+    for (const double keep : {0.98, 0.8, 0.5, 0.2}) {
+        const auto cut = dir / "cut.tif";
+        fs::copy_file(dir / "whole.tif", cut, fs::copy_options::overwrite_existing);
+        fs::resize_file(cut, static_cast<std::uintmax_t>(keep * static_cast<double>(size)));
+        try {
+            const auto scan = read_scan(cut);
+            ADD_FAILURE() << "a file cut to " << keep << " read as " << scan.gray.dims.nz
+                          << " slices";
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST(ScanIoErrors, APageCountDisagreeingWithTheDescriptionIsRefused) {
+    const auto dir = test::scratch_dir();
+    auto v = random_volume({8, 8, 6}, 16);
+    write_multipage_tiff(dir / "stack.tif", v, 16, "");
+    // The same description over fewer pages: write 6, then rewrite the file with 5 pages but
+    // the 6-page description (what a copy that lost its tail looks like).
+    TIFF* in = TIFFOpen((dir / "stack.tif").string().c_str(), "r");
+    ASSERT_NE(in, nullptr);
+    char* text = nullptr;
+    ASSERT_TRUE(TIFFGetField(in, TIFFTAG_IMAGEDESCRIPTION, &text));
+    const std::string description = text;
+    TIFFClose(in);
+    v.dims.nz = 5;
+    v.values.resize(v.dims.count());
+    write_multipage_tiff(dir / "short.tif", v, 16, "");
+    TIFF* t = TIFFOpen((dir / "short.tif").string().c_str(), "r+");
+    ASSERT_NE(t, nullptr);
+    const auto pos = description.find("images=6");
+    ASSERT_NE(pos, std::string::npos) << description;
+    TIFFSetField(t, TIFFTAG_IMAGEDESCRIPTION, description.c_str());
+    TIFFRewriteDirectory(t);
+    TIFFClose(t);
+    expect_input_error(dir / "short.tif", "holds 5 pages but its description says 6");
+}
+
+TEST(ScanIoErrors, ASliceDirectoryDisagreeingWithItsSidecarIsRefused) {
+    const auto v = random_volume({9, 7, 6}, 16);
+    const auto fresh = [&] {
+        const auto dir = test::scratch_dir() / "scan";
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        write_tiff_slices(dir, v, 16, "");
+        return dir;
+    };
+    auto dir = fresh();
+    fs::remove(dir / "slice_0003.tif"); // a slice lost in the middle
+    expect_input_error(dir, "holds 5 slices of 9x7 pixels but its scan.json says 9x7x6");
+    dir = fresh();
+    fs::remove(dir / "slice_0005.tif"); // the last one
+    expect_input_error(dir, "holds 5 slices");
+    dir = fresh();
+    fs::copy_file(dir / "slice_0001.tif", dir / "slice_0006.tif"); // a stale or stray one
+    expect_input_error(dir, "holds 7 slices");
+    dir = fresh();
+    cv::imwrite((dir / "preview.png").string(), cv::Mat(7, 9, CV_16UC1, cv::Scalar(1)));
+    expect_input_error(dir, "holds 7 slices");
+    dir = fresh();
+    std::ofstream(dir / "notes.txt") << "not a slice\n"; // not an image: not read, no error
+    EXPECT_EQ(read_scan(dir).gray.dims, v.dims);
+}
+
+TEST(ScanIo, OnlyTheNamesWriteTiffSlicesGivesAreItsOwn) {
+    for (const char* own : {"slice_0000.tif", "slice_0127.tif", "slice_12345.tif"})
+        EXPECT_TRUE(is_written_slice_name(own)) << own;
+    for (const char* other : {"slice_000.tif", "slice_0000.png", "slice_0000.tiff", "scan.json",
+                              "my_slice_0000.tif", "slice_00a0.tif", "slice_0000.tif.bak", ""})
+        EXPECT_FALSE(is_written_slice_name(other)) << other;
+}

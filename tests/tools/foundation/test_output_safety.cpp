@@ -3,6 +3,7 @@
 // inputs or each other are refused, and a signal leaves no temporaries.
 #include "test_support.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <fstream>
@@ -42,6 +43,12 @@ void expect_failed_without_output(const test::CommandResult& r, const fs::path& 
     EXPECT_TRUE(test::leftover_temporaries(output.parent_path()).empty());
 }
 
+/// slice_0003.tif, as make-phantom and convert-scan name a slice.
+std::string fmt_slice(int z) {
+    std::string digits = std::to_string(z);
+    return "slice_" + std::string(4 - digits.size(), '0') + digits + ".tif";
+}
+
 /// A text packing of `n` spheres on a grid.
 fs::path text_packing(const fs::path& dir, int n) {
     std::ofstream out(dir / "p.csv");
@@ -75,6 +82,67 @@ TEST(OutputSafety, ConvertScanSliceDirectoryKeepsWhatIsThere) {
         },
         dir);
     EXPECT_EQ(test::run_tool("tomodem-info", {(dir / "mine").string()}).exit_code, 0);
+}
+
+namespace {
+
+/// The names in `dir`, sorted.
+std::vector<std::string> names_in(const fs::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir))
+        names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+} // namespace
+
+TEST(OutputSafety, AForcedSliceDirectoryHoldsNoStaleSlicesOfAnEarlierRun) {
+    // A reader takes every slice of a directory: slices 8..15 of an earlier, longer run left
+    // beside the new 8 would make a 16-slice scan of two specimens.
+    const auto dir = test::scratch_dir();
+    small_phantom(dir);
+    const auto scan = dir / "scan";
+    const auto phantom = [&](const std::string& slices) {
+        return test::run_tool("make-phantom",
+                              {"-q", "--size", "16", "--slices", slices, "-o", scan.string(), "-t",
+                               (dir / "t2.vdb").string(), "--force"});
+    };
+    const auto convert = [&](const fs::path& from) {
+        return test::run_tool("convert-scan", {"-q", from.string(), scan.string(), "--force"});
+    };
+    ASSERT_EQ(phantom("16").exit_code, 0);
+    for (const char* user : {"notes.txt", "slice_0020.tif.bak", "slice_01.tif"})
+        std::ofstream(scan / user) << "mine\n";
+    std::vector<std::string> expected = {"notes.txt", "scan.json", "slice_01.tif",
+                                         "slice_0020.tif.bak"};
+    for (int z = 0; z < 8; ++z)
+        expected.push_back(fmt_slice(z));
+    std::sort(expected.begin(), expected.end());
+    {
+        const auto r = phantom("8");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_EQ(names_in(scan), expected);
+    }
+    // convert-scan the same way: the 24 slices of the .mhd, then the 4 of a shorter scan.
+    fs::remove(scan / "slice_01.tif"); // a user's slice would (rightly) make the scan unreadable
+    expected.erase(std::find(expected.begin(), expected.end(), "slice_01.tif"));
+    ASSERT_EQ(convert(dir / "s.mhd").exit_code, 0);
+    EXPECT_EQ(names_in(scan).size(), expected.size() + 16);
+    ASSERT_EQ(test::run_tool("make-phantom",
+                             {"-q", "--size", "16", "--slices", "4", "-o",
+                              (dir / "short.mhd").string(), "-t", (dir / "t3.vdb").string()})
+                  .exit_code,
+              0);
+    ASSERT_EQ(convert(dir / "short.mhd").exit_code, 0);
+    expected.erase(
+        std::remove_if(expected.begin(), expected.end(),
+                       [](const std::string& n) { return n >= fmt_slice(4) && n <= fmt_slice(7); }),
+        expected.end());
+    EXPECT_EQ(names_in(scan), expected);
+    const auto info = test::run_tool("tomodem-info", {scan.string()});
+    EXPECT_EQ(info.exit_code, 0) << info.err;
+    EXPECT_NE(info.out.find("16x16x4 voxels"), std::string::npos) << info.out;
 }
 
 TEST(OutputSafety, AFailedHdf5PackingWriteLeavesNoFile) {

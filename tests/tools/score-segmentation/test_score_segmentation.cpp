@@ -37,6 +37,15 @@ TEST(ScoreSegmentationTool, MismatchedOrMissingVolumes) {
     test::expect_one_line_error(
         test::run_tool("score-segmentation", {(dir / "truth.vdb").string(), "-t", truth}),
         "score-segmentation", "voxels");
+    // The same grid of voxels at another voxel size: another specimen.
+    std::filesystem::create_directory(dir / "coarse");
+    test::make_phantom(dir / "coarse", 128, 46, {"--voxel-size", "5e-4"});
+    test::expect_one_line_error(
+        test::run_tool("score-segmentation",
+                       {(dir / "coarse" / "truth.vdb").string(), "-t", truth}),
+        "score-segmentation",
+        "the truth's voxels are 0.00025 x 0.00025 x 0.00025 m but the "
+        "segmentation's 0.0005 x 0.0005 x 0.0005 m");
     test::expect_one_line_error(
         test::run_tool("score-segmentation", {truth, "-t", truth, "--grid", "nothing"}),
         "score-segmentation", "no grid named 'nothing'");
