@@ -46,22 +46,26 @@ hash := \#
 dollar := $$
 open := (
 close := )
-make_shell_specials := ; $(hash) $(dollar) ' " ` \ | & < > $(open) $(close) [ ] { } * ? % : = !
-# $(call specials_in,TEXT): the characters of TEXT that Make or the shell would read.
-specials_in = $(strip $(foreach c,$(make_shell_specials),$(if $(findstring $(c),$(1)),$(c))) \
+make_shell_specials := ; $(hash) $(dollar) ' " ` \ | & < > $(open) $(close) [ ] { } * ? !
+# In a rule's targets and prerequisites (paths) Make also reads these; a parameter such as a
+# fit range (0.1:0.4) only reaches recipes.
+rule_specials := : % =
+# $(call specials_in,TEXT[,MORE]): the characters of TEXT that Make or the shell would read.
+specials_in = $(strip $(foreach c,$(make_shell_specials) $(2),$(if $(findstring $(c),$(1)),$(c))) \
   $(if $(findstring $(newline),$(1)),newline) $(if $(findstring $(tab),$(1)),tab))
+path_specials_in = $(call specials_in,$(1),$(rule_specials))
 printable = $(subst $(newline),\n,$(subst $(tab),\t,$(1)))
 refuse = $(error $(1)='$(call printable,$(2))': $(3); choose another name)
 # $(call check_words,VAR): each blank-separated word of VAR free of those characters.
-check_words = $(if $(call specials_in,$(value $(1))),$(call refuse,$(1),$(value $(1)),$(strip \
-  Make or the shell would read its $(call specials_in,$(value $(1))))))
+check_words = $(if $(call specials_in,$(value $(1)),$(2)),$(call refuse,$(1),$(value $(1)),$(strip \
+  Make or the shell would read its $(call specials_in,$(value $(1)),$(2)))))
 # $(call check_path,VAR): also one word, not read as an option (-) or a home folder (~).
-check_path = $(call check_words,$(1))$(if $(findstring $(space),$(value $(1))),\
+check_path = $(call check_words,$(1),$(rule_specials))$(if $(findstring $(space),$(value $(1))),\
   $(call refuse,$(1),$(value $(1)),Make splits a path at its blanks))$(if $(filter -% ~%,\
   $(value $(1))),$(call refuse,$(1),$(value $(1)),a leading - or ~ would be read as an option \
   or a home folder $(open)write ./$(value $(1))$(close)))
 # Lists of paths (one path per word).
-check_paths = $(call check_words,$(1))$(if $(filter -% ~%,$(value $(1))),\
+check_paths = $(call check_words,$(1),$(rule_specials))$(if $(filter -% ~%,$(value $(1))),\
   $(call refuse,$(1),$(value $(1)),a path with a leading - or ~ would be read as an option or \
   a home folder $(open)write ./<path>$(close)))
 path_variables := OUT SCAN LABELS BIN RESULTS_DIR TESTS_DIR CURVES_DIR FIGURES_DIR REPORT_OUT \
@@ -76,8 +80,8 @@ $(foreach v,$(filter-out $(pattern_variables),$(.VARIABLES)),\
   $(if $(filter $(path_variables),$(v)),$(call check_path,$(v)),\
   $(if $(filter EXPERIMENTAL_%,$(v)),$(call check_paths,$(v)),$(call check_words,$(v))))))
 $(foreach v,$(path_variables),$(if $(filter environment%,$(origin $(v))),$(call check_path,$(v))))
-$(if $(call specials_in,$(PIPELINES)),$(error the pipelines are in '$(PIPELINES)', a path \
-  with $(call specials_in,$(PIPELINES)) that Make cannot use: move or install them elsewhere))
+$(if $(call path_specials_in,$(PIPELINES)),$(error the pipelines are in '$(PIPELINES)', a path \
+  with $(call path_specials_in,$(PIPELINES)) that Make cannot use: move or install them elsewhere))
 
 # A test's name gives its loading: uc, ut, hydro, tx<N> (triaxial at N MPa). Names come from
 # the command line and from folder names (curves.mk), so a name is checked before it reaches

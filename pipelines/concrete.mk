@@ -58,9 +58,9 @@ SCAN_FILES := $(if $(wildcard $(SCAN)/.),$(wildcard $(SCAN)/*),$(SCAN) \
               $(wildcard $(basename $(SCAN)).raw))
 # A slice whose name Make cannot read would split or run as syntax: refused, like SCAN itself.
 $(foreach f,$(if $(wildcard $(SCAN)/.),$(SCAN_FILES)),$(if $(filter $(SCAN)/%,$(f)),\
-  $(if $(call specials_in,$(f)),$(error the scan holds '$(call printable,$(f))', a file name \
-  with $(call specials_in,$(f)) that Make cannot use: rename it)),$(error the scan holds a file \
-  whose name has a blank $(open)near '$(f)'$(close) that Make cannot use: rename it)))
+  $(if $(call path_specials_in,$(f)),$(error the scan holds '$(call printable,$(f))', a file \
+  name with $(call path_specials_in,$(f)) that Make cannot use: rename it)),$(error the scan \
+  holds a file whose name has a blank $(open)near '$(f)'$(close) that Make cannot use: rename it)))
 PORES_DIR      := $(OUT)/01-pores
 AGGREGATES_DIR := $(OUT)/02-aggregates
 PORES_ARGS = --porosity $(POROSITY)

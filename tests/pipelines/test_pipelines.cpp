@@ -566,7 +566,9 @@ TEST(Pipelines, HostilePathsAndParametersAreRefusedBeforeAnythingRuns) {
         expect_one_refusal(
             sh(curves + "RESULTS_DIR=" + quoted + " OUT=" + (dir / "c").string() + " curves"),
             "RESULTS_DIR", name);
-        if (name != "with space") // a blank separates the words of a parameter
+        // A blank separates the words of a parameter, which reach recipes only (where : % =
+        // and a leading - are plain text).
+        if (name.find_first_of(" :%=") == std::string::npos && name[0] != '-')
             expect_one_refusal(sh(concrete + "OUT=" + (dir / "o").string() +
                                   " STRAIN_RATE=" + test::shell_quote(name)),
                                "STRAIN_RATE", name);

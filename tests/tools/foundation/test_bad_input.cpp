@@ -180,3 +180,60 @@ TEST(BadInput, EveryTruncationOfAVdbIsRefusedWithoutHugeAllocations) {
         EXPECT_FALSE(fs::exists(dir / "o.mhd"));
     }
 }
+
+TEST(BadInput, ADamagedFileGivesOneLineAndNoLibraryDiagnostics) {
+    // HDF5, libtiff, libpng and OpenCV print their own diagnostics unless told not to: each
+    // damaged file must give the tool's one error line (which may quote them) and nothing else.
+    const auto dir = test::scratch_dir();
+    ASSERT_EQ(test::run_tool("make-phantom", {"-q", "--size", "16", "-o", (dir / "scan").string(),
+                                              "-t", (dir / "t.vdb").string()})
+                  .exit_code,
+              0);
+    ASSERT_EQ(test::run_tool("convert-scan",
+                             {"-q", (dir / "scan").string(), (dir / "stack.tif").string()})
+                  .exit_code,
+              0);
+    const auto cut_copy = [&](const fs::path& from, const fs::path& to, std::uintmax_t size) {
+        fs::create_directories(to.parent_path());
+        fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+        fs::resize_file(to, size);
+        return to;
+    };
+    std::vector<fs::path> damaged;
+    for (const std::uintmax_t size : {8u, 600u, 3000u})
+        damaged.push_back(
+            cut_copy(dir / "stack.tif", dir / ("stack" + std::to_string(size) + ".tif"), size));
+    const auto slices = dir / "slices";
+    fs::copy(dir / "scan", slices);
+    cut_copy(dir / "scan" / "slice_0003.tif", slices / "slice_0003.tif", 200);
+    damaged.push_back(slices);
+    const auto pngs = dir / "pngs";
+    fs::create_directories(pngs);
+    cv::imwrite((pngs / "a0.png").string(), cv::Mat(16, 16, CV_16UC1, cv::Scalar(7)));
+    cut_copy(pngs / "a0.png", pngs / "a1.png", 60);
+    damaged.push_back(pngs);
+    std::ofstream(dir / "p.csv") << "x_m,y_m,z_m,r_m\n0,0,0,0.001\n0.003,0,0,0.001\n";
+    ASSERT_EQ(
+        test::run_tool("import-packing", {"-q", (dir / "p.csv").string(), (dir / "p.h5").string()})
+            .exit_code,
+        0);
+    for (const std::uintmax_t size :
+         {std::uintmax_t{100}, std::uintmax_t{1000}, fs::file_size(dir / "p.h5") - 100})
+        damaged.push_back(cut_copy(dir / "p.h5", dir / ("p" + std::to_string(size) + ".h5"), size));
+    for (const auto& input : damaged) {
+        for (const std::string tool : {"tomodem-info", "convert-scan"}) {
+            if (tool == "convert-scan" && input.extension() == ".h5")
+                continue;
+            std::vector<std::string> args = {input.string()};
+            if (tool == "convert-scan")
+                args.push_back((dir / "out.mhd").string());
+            const auto r = test::run_tool(tool, args);
+            EXPECT_EQ(r.exit_code, 2) << tool << " " << input << "\n" << r.err;
+            EXPECT_EQ(r.err.rfind(tool + ": error: ", 0), 0u) << tool << " " << input << "\n"
+                                                              << r.err;
+            EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1)
+                << tool << " " << input << "\n"
+                << r.err;
+        }
+    }
+}
