@@ -271,3 +271,17 @@ TEST(SceneFile, DocsSceneMdShowsTheVocabulary) {
     EXPECT_EQ(doc.substr(from, to - from), io::scene_keys_markdown())
         << "docs/scene.md is out of date: run scripts/update-scene-doc.sh";
 }
+
+TEST(SceneFile, HugeAndNonFiniteValuesOfBoundedKeysAreRefused) {
+    // 1e20 Pa of confinement, an unbounded cohesive radius (every sphere linked to every
+    // other: an abort on memory) and TOML's inf and nan.
+    for (const auto& [table, key] :
+         {std::pair<std::string, std::string>{"loading", "confining_pressure"},
+          {"model", "cohesive_radius_factor"}})
+        for (const char* value : {"1e20", "inf", "-inf", "nan"}) {
+            const std::string line = key + " = " + value;
+            const std::string text = scene_text("triaxial", table, line);
+            EXPECT_NE(error_of(text).find("'" + table + "." + key + "' must be"), std::string::npos)
+                << line << ": " << error_of(text);
+        }
+}
