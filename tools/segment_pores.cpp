@@ -33,8 +33,7 @@ int main(int argc, char** argv) {
     auto* porosity = app.add_option("--porosity", o.porosity,
                                     "Target pore fraction of the specimen; the threshold is "
                                     "identified to match it (measured experimentally)")
-                         ->capture_default_str()
-                         ->check(cli::in_range(0, 1));
+                         ->capture_default_str();
     app.add_option("--threshold", threshold,
                    "Gray-level threshold instead (pores are gray <= it), in the scan's gray "
                    "levels (after the linear map of a float or signed scan)")

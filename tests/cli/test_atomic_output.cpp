@@ -186,12 +186,14 @@ TEST(AtomicOutput, NamesUpToTheFileSystemsLimitAreWritten) {
     std::string accents;
     for (int k = 0; k < 125; ++k)
         accents += "\xc3\xa9"; // é, two bytes
-    for (const std::string name : {std::string(251, 'a') + ".csv", std::string(255, 'b'),
-                                   accents + ".h5", std::string(240, 'c') + ".tar.gz"}) {
+    for (const std::string& name : {std::string(251, 'a') + ".csv", std::string(255, 'b'),
+                                    accents + ".h5", std::string(240, 'c') + ".tar.gz"}) {
         {
             cli::AtomicOutput out(dir / name);
             EXPECT_LE(out.temp_path().filename().string().size(), std::size_t{NAME_MAX});
-            EXPECT_EQ(out.temp_path().extension(), fs::path(name).extension());
+            if (fs::path(name).has_extension()) {
+                EXPECT_EQ(out.temp_path().extension(), fs::path(name).extension());
+            }
             std::ofstream(out.temp_path()) << "data";
             out.commit();
         }

@@ -87,7 +87,8 @@ TEST(MeshCubeTool, WritesWhatDocsFormatsSays) {
 TEST(MeshCubeTool, BadInput) {
     const auto dir = test::scratch_dir();
     const auto out = dir / "m.h5";
-    test::expect_rejected("mesh-cube", {"-o", out.string(), "--cube", "-0.01"}, out, "positive");
+    test::expect_rejected("mesh-cube", {"-o", out.string(), "--cube", "-0.01"}, out,
+                          "--cube: must be a finite number > 0");
     test::expect_rejected("mesh-cube",
                           {"-o", out.string(), "--edge-length", "0.002", "--spheres", "100"}, out,
                           "excludes");

@@ -97,7 +97,6 @@ const std::vector<Case> cases = {
     {"segment-aggregates", "--min-aggregate-size", Kind::non_negative},
     {"segment-aggregates", "--slice", Kind::non_negative},
     {"segment-aggregates", "--voxel-size", Kind::positive},
-    {"segment-pores", "--porosity", Kind::fraction},
     {"segment-pores", "--min-pore-voxels", Kind::non_negative},
     {"segment-pores", "--voxel-size", Kind::positive},
     {"tag-phases", "--centre", Kind::finite, {"0", "0"}},

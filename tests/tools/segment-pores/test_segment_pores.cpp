@@ -224,7 +224,7 @@ TEST(SegmentPoresTool, BadArgumentsAndPaths) {
     test::expect_one_line_error(
         test::run_tool("segment-pores", {sample_scan.string(), "-o", (dir / "p.vdb").string(),
                                          "--voxel-size", "-1"}),
-        "segment-pores", "positive");
+        "segment-pores", "--voxel-size: must be a finite number > 0");
 }
 
 TEST(SegmentPoresTool, VdbGrayInput) {
