@@ -104,10 +104,11 @@ int main(int argc, char** argv) {
         auto sim = dem::prepare(scene, packing);
         const auto& links = sim.links;
         run.info(fmt::format(
-            "{} spheres, {} cohesive links ({:.2f} links per sphere, cohesive radius "
-            "factor {:.4f}{})",
+            "{} spheres, {} cohesive links ({:.2f} links per sphere, {:.2f} per interior "
+            "sphere, cohesive radius factor {:.4f}{})",
             packing.size(), links.pairs.size(), links.links_per_sphere,
-            links.cohesive_radius_factor, scene.cohesive_radius_factor ? "" : ", auto"));
+            links.interior_links_per_sphere, links.cohesive_radius_factor,
+            scene.cohesive_radius_factor ? "" : ", auto"));
         const auto& cell = sim.protocol->cell();
         if (cell.gauges_cover_whole_specimen())
             run.warn(fmt::format("the specimen's middle holds fewer than {} spheres: the strain "
@@ -197,6 +198,8 @@ int main(int argc, char** argv) {
         r["spheres"] = packing.size();
         r["cohesive_links"] = links.pairs.size();
         r["links_per_sphere"] = links.links_per_sphere;
+        r["interior_links_per_sphere"] = links.interior_links_per_sphere;
+        r["interior_spheres"] = links.interior_spheres;
         r["cohesive_radius_factor"] = links.cohesive_radius_factor;
         r["cohesive_radius_factor_auto"] = !scene.cohesive_radius_factor.has_value();
         r["solid_fraction"] = sim.specimen.solid_fraction;

@@ -100,18 +100,49 @@ TEST(CohesiveLinks, FixedFactorLinksExactlyThePairsOfEq1) {
     EXPECT_EQ(links.pairs, brute);
 }
 
-TEST(CohesiveLinks, AutoFactorGivesTwelveLinksPerSphere) {
-    const auto pk = test::jittered_fcc(5, 1e-3, 0.25, 0.3, 11);
+namespace {
+
+model::CohesiveLinks auto_links(const packing::Packing& pk) {
     std::vector<Vec3> x;
     for (const auto& c : pk.position)
         x.emplace_back(c[0], c[1], c[2]);
-    const auto links = model::create_cohesive_links(x, pk.radius, std::nullopt);
+    return model::create_cohesive_links(x, pk.radius, std::nullopt);
+}
+
+} // namespace
+
+TEST(CohesiveLinks, AutoFactorGivesTwelveLinksPerSphereWithinItsBound) {
+    const auto pk = test::jittered_fcc(5, 1e-3, 0.25, 0.3, 11);
+    const auto links = auto_links(pk);
     EXPECT_NEAR(links.links_per_sphere, 12.0, 0.02);
     EXPECT_GT(links.cohesive_radius_factor, 1.0);
+    EXPECT_LE(links.cohesive_radius_factor, model::largest_auto_factor);
     // The factor found is the one that, given explicitly, reproduces the same links.
+    std::vector<Vec3> x;
+    for (const auto& c : pk.position)
+        x.emplace_back(c[0], c[1], c[2]);
     const auto again = model::create_cohesive_links(x, pk.radius, links.cohesive_radius_factor);
     EXPECT_EQ(again.pairs, links.pairs);
     EXPECT_THROW(model::create_cohesive_links(x, pk.radius, 0.9), InputError);
+    // Spread apart, the spheres cannot have 12 links each within the bound: refused, not a
+    // factor beyond it.
+    for (auto& c : x)
+        c *= 2.5;
+    EXPECT_THROW(model::create_cohesive_links(x, pk.radius, std::nullopt), InputError);
+}
+
+TEST(CohesiveLinks, TheInteriorSpheresOfASmallSpecimenHaveMoreLinksThanItsMean) {
+    // The boundary spheres lack the neighbours beyond the faces, so the mean of 12 over all
+    // spheres gives the interior ones more, the more so the smaller the specimen: what the
+    // report's interior_links_per_sphere shows (docs/model.md).
+    const auto small = auto_links(test::jittered_fcc(5, 1e-3, 0.25, 0.3, 11));
+    const auto large = auto_links(test::jittered_fcc(10, 1e-3, 0.25, 0.3, 12));
+    EXPECT_GT(small.interior_spheres, 50u);
+    EXPECT_LT(small.interior_spheres, 250u);
+    EXPECT_GT(small.interior_links_per_sphere, 13.0);
+    EXPECT_GT(large.interior_links_per_sphere, 12.3);
+    EXPECT_LT(large.interior_links_per_sphere, small.interior_links_per_sphere);
+    EXPECT_GT(small.cohesive_radius_factor, large.cohesive_radius_factor);
 }
 
 TEST(NeighbourGrid, MatchesBruteForceOnARadiusRatioOfTen) {

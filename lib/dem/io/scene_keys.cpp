@@ -28,8 +28,9 @@ std::vector<SceneKey> make_keys() {
 
         {"model", "cohesive_radius_factor", K::number_or_auto, "–", "",
          Bounds::between(1, 3, false, false),
-         "λ_coh of eq. 1, or `\"auto\"`: the λ_coh giving 12 links per sphere on average "
-         "(reported, and stored in the result)",
+         "λ_coh of eq. 1, or `\"auto\"`: the λ_coh (at most 3) giving 12 links per sphere on "
+         "average over all spheres (reported with the interior spheres' mean, and stored in the "
+         "result; docs/model.md says why a calibration should give it)",
          [](const Scene&) { return std::string("`\"auto\"`"); }},
         {"model",
          "c1_reading",
