@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -13,11 +14,13 @@ namespace tomodem::segment {
 namespace {
 
 void write_png(const std::filesystem::path& path, const cv::Mat& image) {
+    // A failed write is reported by the tool's one error line, not by OpenCV's log beside it.
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     bool ok = false;
     try {
         ok = cv::imwrite(path.string(), image);
     } catch (const cv::Exception& e) {
-        throw std::runtime_error("cannot write '" + path.string() + "': " + e.what());
+        throw std::runtime_error("cannot write '" + path.string() + "': " + e.err);
     }
     if (!ok)
         throw std::runtime_error("cannot write '" + path.string() + "'");
