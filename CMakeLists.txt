@@ -22,6 +22,9 @@ if(build_testing_help STREQUAL "Build the testing tree.")
   unset(BUILD_TESTING CACHE)
 endif()
 option(BUILD_TESTING "Build the tests and benchmarks (needs GoogleTest)" ON)
+# A fuzzing build holds only the readers' modules and the libFuzzer harnesses of tests/fuzz/,
+# compiled by clang with ASan and UBSan; the normal tests configure it in build/fuzz/.
+option(TOMODEM_FUZZ "Build only the libFuzzer harnesses (clang; see tests/fuzz/)" OFF)
 
 set(TOMODEM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
     -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wformat=2 -Wimplicit-fallthrough)
@@ -62,6 +65,19 @@ target_include_directories(tomodem_cli11 SYSTEM INTERFACE ${CLI11_INCLUDE_DIR})
 include(cmake/TomodemHelpers.cmake)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+if(TOMODEM_FUZZ)
+  # Every object, the library's included, is instrumented for coverage and checked by the
+  # sanitizers; -O1 keeps the reports' stacks readable at most of -O2's speed. Only the modules
+  # the harnesses link are built.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fsanitize-ignorelist=${CMAKE_SOURCE_DIR}/tests/fuzz/ubsan_ignorelist.txt
+                      -O1 -gline-tables-only)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(lib ${CMAKE_BINARY_DIR}/lib EXCLUDE_FROM_ALL)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(lib)
 add_subdirectory(tools)

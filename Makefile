@@ -1,7 +1,7 @@
 # tomodem: the two commands a newcomer needs.
 #   make demo   install missing Debian packages, build, run the pipeline on the bundled sample
 #   make test   install missing Debian packages, build, run every test (what .ci/run calls)
-# Other targets: build, bench, format, clean, help.
+# Other targets: build, bench, fuzz, format, clean, help.
 
 BUILD_DIR ?= build
 JOBS      ?= 2
@@ -9,7 +9,8 @@ CMAKE_FLAGS ?=
 MAKEFLAGS += --no-print-directory
 
 PREFIX    ?= /usr/local
-.PHONY: all deps configure build test demo bench install format clean help
+FUZZ_SECONDS ?= 300
+.PHONY: all deps configure build test demo bench fuzz install format clean help
 
 all: build
 
@@ -38,6 +39,15 @@ demo: build
 bench: build
 	@set -e; for b in $(BUILD_DIR)/bench/*; do \
 	  [ -f "$$b" ] && [ -x "$$b" ] || continue; echo "== $$(basename $$b)"; "$$b"; done
+
+## fuzz      : build the libFuzzer harnesses of tests/fuzz/ (clang, ASan, UBSan) in
+##             $(BUILD_DIR)/fuzz/ and run each for FUZZ_SECONDS (300); `make test` runs each
+##             briefly. A failing input is kept in $(BUILD_DIR)/fuzz/artifacts/<reader>/
+fuzz: deps
+	@JOBS=$(JOBS) scripts/fuzz build $(BUILD_DIR)/fuzz
+	@set -e; for h in $(BUILD_DIR)/fuzz/bin/fuzz_*; do \
+	  echo "== $$(basename $$h) ($(FUZZ_SECONDS) s)"; \
+	  scripts/fuzz run $(BUILD_DIR)/fuzz $${h##*/fuzz_} $(FUZZ_SECONDS); done
 
 .PHONY: segmentation-report
 ## segmentation-report : segmentation accuracy against run time on 256^3 phantoms (CSV, plot,

@@ -23,4 +23,8 @@ bool parse_int64(std::string_view s, std::int64_t& value);
 
 std::string to_lower(std::string_view s);
 
+/// The offset of the first byte that does not belong to valid UTF-8 (overlong forms, surrogates
+/// and code points above U+10FFFF included), or std::string_view::npos if there is none.
+std::size_t invalid_utf8_offset(std::string_view s);
+
 } // namespace tomodem

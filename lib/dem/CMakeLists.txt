@@ -11,5 +11,7 @@ if(TOMODEM_NATIVE)
 endif()
 # GCC 12 warns of an uninitialised variable inside its own AVX-512 intrinsics when Eigen's sparse
 # solver is built for the native CPU (a false positive in a system header).
-set_source_files_properties(model/linear_network.cpp PROPERTIES COMPILE_OPTIONS
-  -Wno-maybe-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(model/linear_network.cpp PROPERTIES COMPILE_OPTIONS
+    -Wno-maybe-uninitialized)
+endif()

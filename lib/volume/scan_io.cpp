@@ -148,7 +148,9 @@ void raw_to_gray(const RawVolume& raw, const std::string& name, Scan& scan) {
 // libtiff reports through global handlers; keep its last message for our one-line errors.
 thread_local std::string tiff_message;
 
-void tiff_handler(const char*, const char* format, va_list args) {
+// The format attribute tells the compiler that libtiff passes the format with its arguments.
+__attribute__((format(printf, 2, 0))) void tiff_handler(const char*, const char* format,
+                                                        va_list args) {
     char buffer[512];
     std::vsnprintf(buffer, sizeof buffer, format, args);
     tiff_message = buffer;

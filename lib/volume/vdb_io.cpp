@@ -8,6 +8,7 @@
 #include <openvdb/io/File.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
+#include <unistd.h>
 
 namespace tomodem::volume {
 
@@ -182,6 +183,23 @@ openvdb::GridBase::Ptr open_grid(const fs::path& path, const std::string& name) 
     }
 }
 
+// A few bytes of volume_dims, or one voxel far from the origin, can ask for a dense volume
+// larger than any memory (or than a voxel count can hold): refuse it before allocating.
+void check_dense_size(const fs::path& path, const std::string& name, const Dims& d,
+                      std::size_t voxel_bytes) {
+    const double voxels =
+        static_cast<double>(d.nx) * static_cast<double>(d.ny) * static_cast<double>(d.nz);
+    const double memory =
+        static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+    const std::int64_t max_extent = std::numeric_limits<int>::max();
+    if (d.nx > max_extent || d.ny > max_extent || d.nz > max_extent ||
+        voxels * static_cast<double>(voxel_bytes) > memory)
+        bad(path, fmt::format("grid '{}' spans {} x {} x {} voxels: {:.3g} GB as a dense volume, "
+                              "more than this machine's {:.3g} GB of memory",
+                              name, d.nx, d.ny, d.nz,
+                              voxels * static_cast<double>(voxel_bytes) / 1e9, memory / 1e9));
+}
+
 template <class T, class GridT>
 Volume<T> grid_to_dense(const fs::path& path, const std::string& name, const char* kind) {
     auto base = open_grid(path, name);
@@ -209,10 +227,13 @@ Volume<T> grid_to_dense(const fs::path& path, const std::string& name, const cha
         const auto box = grid->evalActiveVoxelBoundingBox();
         if (box.empty() || box.min().x() < 0 || box.min().y() < 0 || box.min().z() < 0)
             bad(path, "grid '" + name + "' has no volume_dims and no active voxels at >= 0");
-        v.dims = {box.max().x() + 1, box.max().y() + 1, box.max().z() + 1};
+        // In 64 bits: a voxel at the largest coordinate would overflow an int.
+        const std::int64_t one = 1;
+        v.dims = {box.max().x() + one, box.max().y() + one, box.max().z() + one};
     }
     if (v.dims.nx < 1 || v.dims.ny < 1 || v.dims.nz < 1)
         bad(path, "grid '" + name + "' has invalid volume_dims");
+    check_dense_size(path, name, v.dims, sizeof(T));
     v.values.assign(v.dims.count(), T{});
     openvdb::tools::Dense<T, openvdb::tools::LayoutXYZ> dense(bbox_of(v.dims), v.values.data());
     openvdb::tools::copyToDense(*grid, dense);

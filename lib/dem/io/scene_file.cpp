@@ -1,9 +1,11 @@
 #include "dem/io/scene_file.hpp"
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "dem/io/scene_keys.hpp"
 #include "dem/model/material_keys.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
@@ -248,6 +250,16 @@ void check_nesting(const std::string& text, const std::string& file) {
     }
 }
 
+/// TOML is UTF-8, and toml11 reads past its buffer when it reports some invalid sequences (in
+/// a literal string, for one), so text that is not UTF-8 is refused before parsing.
+void check_utf8(const std::string& text, const std::string& file) {
+    const std::size_t at = invalid_utf8_offset(text);
+    if (at != std::string::npos)
+        throw InputError(fmt::format("{}:{}: not UTF-8 text (byte {})", file,
+                                     1 + std::count(text.begin(), text.begin() + at, '\n'),
+                                     at + 1));
+}
+
 void read_packing(Table& t, SceneFile& out, const std::filesystem::path& base) {
     if (auto f = t.string(scene_key("packing", "file").name)) {
         out.packing_path = std::filesystem::path(*f);
@@ -414,6 +426,7 @@ void read_output(Table& t, loading::OutputSpec& o) {
 
 SceneFile parse_scene(const std::string& text, const std::string& file,
                       const std::filesystem::path& base) {
+    check_utf8(text, file);
     check_nesting(text, file);
     toml::value root;
     try {
