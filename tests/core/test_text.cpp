@@ -35,3 +35,18 @@ TEST(ParseDouble, RejectsTrailingGarbage) {
     EXPECT_FALSE(parse_double("1.0x", v));
     EXPECT_FALSE(parse_double("", v));
 }
+
+TEST(InvalidUtf8Offset, FindsTheFirstByteOutsideUtf8) {
+    constexpr auto none = std::string_view::npos;
+    EXPECT_EQ(invalid_utf8_offset(""), none);
+    EXPECT_EQ(invalid_utf8_offset("sigma_a = 50 # MPa, \xcf\x83 \xe2\x89\xa4 \xf0\x9f\x98\x80"),
+              none);
+    EXPECT_EQ(invalid_utf8_offset("ab\xff"), 2u);             // never in UTF-8
+    EXPECT_EQ(invalid_utf8_offset("a\xc3"), 1u);              // cut short
+    EXPECT_EQ(invalid_utf8_offset("a\xc3(b"), 1u);            // not a continuation byte
+    EXPECT_EQ(invalid_utf8_offset("\xc0\xaf"), 0u);           // overlong '/'
+    EXPECT_EQ(invalid_utf8_offset("\xe0\x80\xaf"), 0u);       // overlong '/'
+    EXPECT_EQ(invalid_utf8_offset("x\xed\xa0\x80"), 1u);      // a surrogate
+    EXPECT_EQ(invalid_utf8_offset("\xf4\x90\x80\x80"), 0u);   // above U+10FFFF
+    EXPECT_EQ(invalid_utf8_offset("\xf4\x8f\xbf\xbf"), none); // U+10FFFF
+}

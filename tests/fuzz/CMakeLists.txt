@@ -11,8 +11,14 @@ if(NOT TOMODEM_FUZZ)
   set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz_harnesses PROCESSORS 2
     TIMEOUT 1800 LABELS fuzz)
   foreach(reader ${TOMODEM_FUZZ_READERS})
+    # About ten seconds a reader; the VDB harness writes and reads whole OpenVDB trees.
+    set(runs 3000)
+    if(reader STREQUAL "vdb")
+      set(runs 300)
+    endif()
     add_test(NAME fuzz_${reader} COMMAND ${CMAKE_SOURCE_DIR}/scripts/fuzz check ${fuzz_dir} ${reader})
-    set_tests_properties(fuzz_${reader} PROPERTIES FIXTURES_REQUIRED fuzz_harnesses LABELS fuzz)
+    set_tests_properties(fuzz_${reader} PROPERTIES FIXTURES_REQUIRED fuzz_harnesses LABELS fuzz
+      ENVIRONMENT FUZZ_RUNS=${runs})
   endforeach()
   return()
 endif()
@@ -20,8 +26,9 @@ endif()
 set(lib ${CMAKE_SOURCE_DIR}/lib)
 # OpenVDB's templates take minutes and over a gigabyte to compile with UBSan at -O1; at -O0
 # they take half a minute, and small grids stay fast.
+set(vdb_options -O0 -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignorelist.txt)
 set_property(SOURCE ${lib}/volume/vdb_io.cpp DIRECTORY ${lib}/volume APPEND PROPERTY
-  COMPILE_OPTIONS -O0)
+  COMPILE_OPTIONS ${vdb_options})
 
 # Of the mesh module only the reader: CGAL's meshing would take minutes to compile with the
 # sanitizers.
@@ -39,4 +46,4 @@ foreach(reader ${TOMODEM_FUZZ_READERS})
 endforeach()
 # The VDB harness writes its inputs with OpenVDB.
 target_link_libraries(fuzz_vdb PRIVATE OpenVDB::openvdb)
-set_property(SOURCE fuzz_vdb.cpp APPEND PROPERTY COMPILE_OPTIONS -O0)
+set_property(SOURCE fuzz_vdb.cpp APPEND PROPERTY COMPILE_OPTIONS ${vdb_options})
