@@ -565,6 +565,10 @@ Scan read_mhd(const fs::path& header_path) {
         double hs = 0;
         if (!parse_double(keys["HeaderSize"], hs) || hs < -1 || hs != std::floor(hs))
             bad("'" + h + "': HeaderSize must be an integer >= -1");
+        // Checked as a double: a size beyond the file may be beyond any integer type too.
+        if (hs > static_cast<double>(file_size))
+            bad(fmt::format("'{}': HeaderSize {} is beyond the end of '{}' ({} bytes)", h,
+                            keys["HeaderSize"], data_path.string(), file_size));
         offset = hs < 0 ? (file_size >= expected ? file_size - expected : 0)
                         : static_cast<std::uintmax_t>(hs);
     }

@@ -179,6 +179,13 @@ TEST(ScanIoErrors, WrongMhdKeys) {
     std::ofstream(dir / "dims.mhd") << "NDims = 2\nDimSize = 2 2\nElementType = MET_UCHAR\n"
                                        "ElementDataFile = x.raw\n";
     expect_input_error(dir / "dims.mhd", "NDims must be 3");
+    // Beyond the file, and beyond any integer type (found by tests/fuzz/fuzz_mhd.cpp).
+    for (const char* size : {"9", "1e30"}) {
+        std::ofstream(dir / "skip.mhd") << "NDims = 3\nDimSize = 1 1 1\nElementType = MET_UCHAR\n"
+                                        << "HeaderSize = " << size << "\nElementDataFile = x.raw\n";
+        std::ofstream(dir / "x.raw") << 'x';
+        expect_input_error(dir / "skip.mhd", "is beyond the end of");
+    }
 }
 
 TEST(ScanIoErrors, UnknownExtension) {
