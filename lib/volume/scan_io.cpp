@@ -151,7 +151,9 @@ void raw_to_gray(const RawVolume& raw, const std::string& name, Scan& scan) {
 // libtiff reports through global handlers; keep its last message for our one-line errors.
 thread_local std::string tiff_message;
 
-void tiff_handler(const char*, const char* format, va_list args) {
+// The format attribute tells the compiler that libtiff passes the format with its arguments.
+__attribute__((format(printf, 2, 0))) void tiff_handler(const char*, const char* format,
+                                                        va_list args) {
     char buffer[512];
     std::vsnprintf(buffer, sizeof buffer, format, args);
     tiff_message = buffer;
@@ -618,6 +620,10 @@ Scan read_mhd(const fs::path& header_path) {
         double hs = 0;
         if (!parse_double(keys["HeaderSize"], hs) || hs < -1 || hs != std::floor(hs))
             bad("'" + h + "': HeaderSize must be an integer >= -1");
+        // Checked as a double: a size beyond the file may be beyond any integer type too.
+        if (hs > static_cast<double>(file_size))
+            bad(fmt::format("'{}': HeaderSize {} is beyond the end of '{}' ({} bytes)", h,
+                            keys["HeaderSize"], data_path.string(), file_size));
         offset = hs < 0 ? (file_size >= expected ? file_size - expected : 0)
                         : static_cast<std::uintmax_t>(hs);
     }
