@@ -6,6 +6,7 @@
 #include "test_materials.hpp"
 #include "test_packings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -33,7 +34,8 @@ double first_time_step(const Scene& s, const packing::Packing& pk) {
 struct Outcome {
     std::vector<HistoryRecord> history;
     loading::RunSummary summary;
-    double consolidated_fraction = 0; // of the interactions, at the end
+    double consolidated_fraction = 0;      // of the interactions, at the end
+    double deepest_past_consolidation = 0; // largest (closing − δ_cons) / D_init, at the end
 };
 
 Outcome run(const Scene& s, const packing::Packing& pk) {
@@ -52,6 +54,8 @@ Outcome run(const Scene& s, const packing::Packing& pk) {
                                        sim.engine->particles().position[m.list().first[k]])
                                           .norm();
         consolidated += closing > d_cons ? 1 : 0;
+        o.deepest_past_consolidation =
+            std::max(o.deepest_past_consolidation, (closing - d_cons) / m.reference_distance(k));
     }
     o.consolidated_fraction = consolidated / static_cast<double>(m.list().size());
     return o;
@@ -109,6 +113,42 @@ INSTANTIATE_TEST_SUITE_P(StiffAndExtreme, Consolidation,
                          ::testing::Values(std::make_tuple(10.0, 650e6), std::make_tuple(10.0, 1e9),
                                            std::make_tuple(100.0, 650e6),
                                            std::make_tuple(100.0, 1e9)));
+
+// Deep past consolidation on a random packing, at the default time-step safety factor and at
+// the top of its range: K_N3 = 100 K_N on a mortar soft enough (E_micro 0.015 GPa) that 1 GPa
+// closes interactions 45 % of D_init past their consolidation (the deepest; 20 % asked). The
+// walls are as stiff as consolidated links (factor 40): walls of the default factor do not
+// consolidate, and at 1 GPa on so soft a mortar spheres pass through them at safety factors
+// above 0.5 (docs/model.md, "Loading").
+class DeepConsolidation : public ::testing::TestWithParam<double> {};
+
+TEST_P(DeepConsolidation, StaysStableAndBalancedFarPastConsolidation) {
+    omp_set_num_threads(1);
+    static const auto pk = test::random_packing(400, 0.006, 3);
+    auto m = compacting(100);
+    m.micro_young_modulus = 0.015e9;
+    auto s = test::uniform_scene(m);
+    s.loading.type = LoadingType::hydrostatic;
+    s.loading.confining_pressure = 1e9;
+    s.loading.max_hold_fraction = 0.1;
+    s.specimen.wall_stiffness_factor = 40;
+    // One loading for every safety factor: the ramp in 8000 steps of the default one.
+    s.loading.pressure_rate = 1e9 / (8000 * first_time_step(s, pk));
+    s.numerics.time_step_safety = GetParam();
+    const auto o = run(s, pk);
+    expect_sound(o);
+    EXPECT_GT(o.deepest_past_consolidation, 0.2);
+    EXPECT_GT(o.consolidated_fraction, 0.4);
+    // The consolidated links, stiffer than the walls, take over the step.
+    EXPECT_LT(o.history.back().time_step, 0.5 * o.history.front().time_step);
+    const auto& last = o.history.back();
+    for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(-last.stress_walls[static_cast<std::size_t>(a)], 1e9, 0.02 * 1e9);
+}
+
+INSTANTIATE_TEST_SUITE_P(StiffAndExtreme, DeepConsolidation,
+                         ::testing::Values(0.4,
+                                           engine::IntegrationSettings::largest_time_step_safety));
 
 TEST(StiffAndExtreme, RadiusRatioOfTenBreaksStably) {
     omp_set_num_threads(1);
