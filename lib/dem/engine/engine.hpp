@@ -20,8 +20,8 @@ namespace tomodem::dem::engine {
 /// The numerical settings of the time integration (the scene's [numerics]; these defaults are
 /// the scene file's).
 struct IntegrationSettings {
-    /// The largest s the scene accepts: beyond it a deep consolidation on a random packing goes
-    /// unstable (docs/model.md, "Time integration").
+    /// The largest s the scene accepts: a stiff case lost its energy balance at 1.0, and the
+    /// deep consolidation of the tests holds at 0.9 (docs/model.md, "Time integration").
     static constexpr double largest_time_step_safety = 0.9;
 
     double damping = 0.3;                   // Cundall λ_d
