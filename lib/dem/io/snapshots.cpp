@@ -3,6 +3,7 @@
 #include "core/constants.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -140,10 +141,13 @@ void SnapshotWriter::write(const engine::Engine& engine, const model::ConcreteMo
     const std::string walls = fmt::format("walls_{:09d}.vtp", at.step);
     vtk::write_vtp(directory_ / name, snapshot_polydata(engine, model, specimen_volume),
                    provenance_);
-    vtk::write_vtp(directory_ / walls, walls_polydata(engine.walls(), at.wall_position),
-                   provenance_);
     entries_.push_back({at.time, reference_name_ + "/" + name, 0});
-    entries_.push_back({at.time, reference_name_ + "/" + walls, 1});
+    // A run held by clamped platens alone has no wall to draw.
+    const auto& w = engine.walls();
+    if (std::any_of(w.begin(), w.end(), [](const engine::Wall& x) { return x.active; })) {
+        vtk::write_vtp(directory_ / walls, walls_polydata(w, at.wall_position), provenance_);
+        entries_.push_back({at.time, reference_name_ + "/" + walls, 1});
+    }
 }
 
 void SnapshotWriter::write_collection(const std::filesystem::path& pvd) const {

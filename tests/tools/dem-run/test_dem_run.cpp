@@ -325,6 +325,28 @@ snapshot_interval = 150
     }
 }
 
+TEST(DemRunTool, AClampedRunWritesNoWallFile) {
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir, R"(
+[loading]
+type = "uniaxial_tension"
+axial_strain_rate = 20.0
+[stop]
+axial_strain = 1e-4
+[output]
+history_interval = 20
+snapshot_at_end = true
+)");
+    const auto r = test::run_tool(
+        "dem-run", {scene.string(), "-o", (dir / "result.h5").string(), "--threads", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto pvd = slurp(dir / "result.pvd");
+    EXPECT_NE(pvd.find("step_"), std::string::npos);
+    EXPECT_EQ(pvd.find("walls_"), std::string::npos) << pvd;
+    for (const auto& e : fs::directory_iterator(dir / "result_vtp"))
+        EXPECT_NE(e.path().filename().string().rfind("step_", 0), std::string::npos) << e.path();
+}
+
 TEST(DemRunTool, APathRunsItsStagesInOrderAndSaysWhyEachEnded) {
     const auto dir = test::scratch_dir();
     const auto scene = write_scene(dir, R"(
