@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <new>
 #include <optional>
 
 namespace tomodem::cli {
@@ -96,6 +97,11 @@ int Tool::run(int argc, char** argv, const std::function<void(Run&)>& body) {
         return exit_ok;
     } catch (const InputError& e) {
         return fail(name_, e.what(), exit_bad_input);
+    } catch (const std::bad_alloc&) {
+        return fail(name_,
+                    "out of memory: this run needs more memory than the machine (or its limit) "
+                    "gives; use smaller inputs or options (a region of the scan, fewer spheres)",
+                    exit_failed);
     } catch (const std::exception& e) {
         return fail(name_, e.what(), exit_failed);
     } catch (...) {

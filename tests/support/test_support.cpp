@@ -99,6 +99,11 @@ CommandResult run_tool(const std::string& tool, const std::vector<std::string>& 
     return run_shell(tool_command(tool, args));
 }
 
+CommandResult run_tool_with_memory_limit(std::size_t bytes, const std::string& tool,
+                                         const std::vector<std::string>& args) {
+    return run_shell("prlimit --as=" + std::to_string(bytes) + " " + tool_command(tool, args));
+}
+
 CommandResult run_tool_with_file_size_limit(std::size_t bytes, const std::string& tool,
                                             const std::vector<std::string>& args) {
     return run_shell("prlimit --fsize=" + std::to_string(bytes) + " " + tool_command(tool, args));

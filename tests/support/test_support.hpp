@@ -21,6 +21,11 @@ CommandResult run_tool(const std::string& tool, const std::vector<std::string>& 
 /// The shell command line that runs build/bin/<tool> with `args`, every word quoted.
 std::string tool_command(const std::string& tool, const std::vector<std::string>& args);
 
+/// Runs the tool with an address-space limit of `bytes` (RLIMIT_AS, via prlimit): an allocation
+/// past it fails as on a machine without the memory.
+CommandResult run_tool_with_memory_limit(std::size_t bytes, const std::string& tool,
+                                         const std::vector<std::string>& args);
+
 /// Runs the tool with a file-size limit of `bytes` (RLIMIT_FSIZE, via prlimit): a write past
 /// it fails as on a full disk. Keep stderr short (-q): the limit applies to it as well.
 CommandResult run_tool_with_file_size_limit(std::size_t bytes, const std::string& tool,

@@ -4,6 +4,7 @@
 #include "test_support.hpp"
 #include "volume/scan_io.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -179,6 +180,21 @@ TEST(BadInput, EveryTruncationOfAVdbIsRefusedWithoutHugeAllocations) {
         }
         EXPECT_FALSE(fs::exists(dir / "o.mhd"));
     }
+}
+
+TEST(BadInput, RunningOutOfMemoryIsOneLineSayingSo) {
+    // A 1024³ phantom needs gigabytes; under a 600 MB limit its allocation fails.
+    const auto dir = test::scratch_dir();
+    const auto r =
+        test::run_tool_with_memory_limit(600u << 20, "make-phantom",
+                                         {"--size", "1024", "-o", (dir / "scan.mhd").string(), "-t",
+                                          (dir / "truth.mhd").string(), "-q"});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("make-phantom: error: out of memory"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("bad_alloc"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+    EXPECT_FALSE(fs::exists(dir / "scan.mhd"));
 }
 
 TEST(BadInput, ADamagedFileGivesOneLineAndNoLibraryDiagnostics) {
