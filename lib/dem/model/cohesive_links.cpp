@@ -29,22 +29,17 @@ std::vector<char> interior_spheres(const std::vector<engine::Vec3>& x, const std
     return inside;
 }
 
-/// The smallest λ at which the pairs give `target` links per counted sphere on average: the
-/// pairs sorted by D / (R_a + R_b), each adding one link to each counted end (infinite if they
-/// do not).
-double factor_for(std::vector<engine::PairWithRatio> candidates, const std::vector<char>& counted,
-                  double target) {
-    std::sort(candidates.begin(), candidates.end(),
-              [](const auto& a, const auto& b) { return a.ratio < b.ratio; });
-    const double spheres = static_cast<double>(std::count(counted.begin(), counted.end(), 1));
-    double ends = 0;
-    for (const auto& c : candidates) {
-        ends += counted[static_cast<std::size_t>(c.pair.first)] +
-                counted[static_cast<std::size_t>(c.pair.second)];
-        if (ends >= target * spheres)
-            return std::max(1.0, c.ratio);
-    }
-    return INFINITY;
+/// The smallest λ at which the candidate pairs give `wanted` links (infinite if they do not).
+double factor_for(const std::vector<engine::PairWithRatio>& candidates, std::size_t wanted) {
+    if (wanted == 0 || candidates.size() < wanted)
+        return INFINITY;
+    std::vector<double> ratios;
+    ratios.reserve(candidates.size());
+    for (const auto& c : candidates)
+        ratios.push_back(c.ratio);
+    std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(wanted - 1),
+                     ratios.end());
+    return std::max(1.0, ratios[wanted - 1]);
 }
 
 } // namespace
@@ -58,13 +53,15 @@ CohesiveLinks create_cohesive_links(const std::vector<engine::Vec3>& x,
         if (!(*factor >= 1.0) || !std::isfinite(*factor))
             throw InputError(fmt::format("cohesive_radius_factor = {} must be >= 1", *factor));
         out.cohesive_radius_factor = *factor;
+        for (const auto& p : engine::find_close_pairs(x, r, *factor, 0.0))
+            out.pairs.push_back(p.pair);
     } else {
-        const std::vector<char> all(x.size(), 1);
+        const auto wanted = static_cast<std::size_t>(std::llround(0.5 * target * n));
         std::vector<engine::PairWithRatio> candidates;
         double reach = INFINITY;
         for (double search = 1.5; !std::isfinite(reach); search *= 1.25) {
             candidates = engine::find_close_pairs(x, r, std::min(search, largest_auto_factor), 0.0);
-            reach = factor_for(candidates, all, target);
+            reach = factor_for(candidates, wanted);
             if (search >= largest_auto_factor)
                 break;
         }
@@ -74,10 +71,11 @@ CohesiveLinks create_cohesive_links(const std::vector<engine::Vec3>& x,
                 "average with a factor up to {:g}; give the factor explicitly",
                 x.size(), target, largest_auto_factor));
         out.cohesive_radius_factor = reach;
+        for (const auto& c : candidates)
+            if (c.ratio <= reach)
+                out.pairs.push_back(c.pair);
     }
-    const auto counted = interior_spheres(x, r, out.cohesive_radius_factor);
-    for (const auto& p : engine::find_close_pairs(x, r, out.cohesive_radius_factor, 0.0))
-        out.pairs.push_back(p.pair);
+    const auto interior = interior_spheres(x, r, out.cohesive_radius_factor);
     out.links_per_sphere = n > 0 ? 2.0 * static_cast<double>(out.pairs.size()) / n : 0.0;
     std::vector<double> links(x.size());
     for (const auto& p : out.pairs) {
@@ -86,7 +84,7 @@ CohesiveLinks create_cohesive_links(const std::vector<engine::Vec3>& x,
     }
     double sum = 0;
     for (std::size_t i = 0; i < x.size(); ++i)
-        if (counted[i]) {
+        if (interior[i]) {
             sum += links[i];
             ++out.interior_spheres;
         }
