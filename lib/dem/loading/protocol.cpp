@@ -301,12 +301,11 @@ void LoadingProtocol::check_hydrostatic_stop(Progress& run, bool measured,
     // as long as fifty integral times of the servo, many times what the servo needs to settle.
     const double longest_hold =
         ramp_time_ > 0 ? spec_.max_hold_fraction * ramp_time_ : 50 * cell_.servo_integral_time();
-    const bool settled = measured && hydrostatic_settled(m);
-    if (settled)
+    if (measured && hydrostatic_settled(m))
         end_stage(run, "pressure_reached", summary);
     else if (engine_.time() - ramp_end_time_ >= longest_hold)
-        end_stage(run, "pressure_reached (hold time ended before the unbalanced force settled)",
-                  summary);
+        request_end(run, "pressure_reached (hold time ended before the unbalanced force settled)",
+                    measured, summary);
 }
 
 void LoadingProtocol::check_axial_stop(Progress& run, bool measured, RunSummary& summary) {
