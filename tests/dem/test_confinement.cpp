@@ -26,19 +26,13 @@ const packing::Packing& specimen() {
     return pk;
 }
 
-double first_time_step(const Scene& s) {
-    auto sim = prepare(s, specimen());
-    sim.engine->prepare();
-    return sim.engine->time_step();
-}
-
 /// A triaxial test at `pressure`: the ramp in about 15k steps, then 1 % axial strain in 20k.
 Scene triaxial(double pressure) {
     Scene s = test::uniform_scene(test::illustrative_mortar());
     s.loading.type = LoadingType::triaxial;
     s.loading.confining_pressure = pressure;
     s.output.history_interval = 100;
-    const double dt = first_time_step(s);
+    const double dt = test::first_time_step(s, specimen());
     s.loading.pressure_rate = pressure / (15000 * dt);
     s.loading.stop_axial_strain = 0.01;
     s.loading.axial_strain_rate = 0.01 / (5000 * dt);

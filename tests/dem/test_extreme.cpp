@@ -25,12 +25,6 @@ model::InteractionMaterial compacting(double kn3_ratio) {
     return m;
 }
 
-double first_time_step(const Scene& s, const packing::Packing& pk) {
-    auto sim = prepare(s, pk);
-    sim.engine->prepare();
-    return sim.engine->time_step();
-}
-
 struct Outcome {
     std::vector<HistoryRecord> history;
     loading::RunSummary summary;
@@ -94,7 +88,7 @@ TEST_P(Consolidation, HydrostaticRampStaysStableAndBalanced) {
     s.loading.type = LoadingType::hydrostatic;
     s.loading.confining_pressure = pressure;
     s.loading.max_hold_fraction = 0.2;
-    s.loading.pressure_rate = pressure / (20000 * first_time_step(s, specimen()));
+    s.loading.pressure_rate = pressure / (20000 * test::first_time_step(s, specimen()));
     const auto o = run(s, specimen());
     expect_sound(o);
     const auto& last = o.history.back();
@@ -133,7 +127,7 @@ TEST_P(DeepConsolidation, StaysStableAndBalancedFarPastConsolidation) {
     s.loading.max_hold_fraction = 0.1;
     s.specimen.wall_stiffness_factor = 40;
     // One loading for every safety factor: the ramp in 8000 steps of the default one.
-    s.loading.pressure_rate = 1e9 / (8000 * first_time_step(s, pk));
+    s.loading.pressure_rate = 1e9 / (8000 * test::first_time_step(s, pk));
     s.numerics.time_step_safety = GetParam();
     const auto o = run(s, pk);
     expect_sound(o);
@@ -158,7 +152,7 @@ TEST(StiffAndExtreme, RadiusRatioOfTenBreaksStably) {
     s.loading.stop_axial_strain = 0.005;
     s.loading.stop_post_peak_fraction = 0.5;
     s.loading.post_peak_min_strain = 3e-4;
-    s.loading.axial_strain_rate = 0.003 / (8000 * first_time_step(s, pk));
+    s.loading.axial_strain_rate = 0.003 / (8000 * test::first_time_step(s, pk));
     const auto o = run(s, pk);
     expect_sound(o);
     EXPECT_EQ(o.summary.stop_reason, "post_peak_stress_fraction");
@@ -173,7 +167,7 @@ TEST(StiffAndExtreme, MostLinksBreakingUnderConfinementStaysBalanced) {
     auto s = test::uniform_scene(m);
     s.loading.type = LoadingType::triaxial;
     s.loading.confining_pressure = 5e6;
-    const double dt = first_time_step(s, specimen());
+    const double dt = test::first_time_step(s, specimen());
     s.loading.pressure_rate = 5e6 / (3000 * dt);
     s.loading.stop_axial_strain = 0.04;
     s.loading.axial_strain_rate = 0.04 / (30000 * dt);
@@ -192,7 +186,7 @@ TEST(StiffAndExtreme, AFixedTimeStepAboveTheCriticalOneIsRefused) {
     s.loading.type = LoadingType::uniaxial_compression;
     s.loading.stop_axial_strain = 1e-3;
     s.loading.axial_strain_rate = 1;
-    const double dt = first_time_step(s, specimen());
+    const double dt = test::first_time_step(s, specimen());
     s.numerics.forced_time_step = 3 * dt / s.numerics.time_step_safety;
     auto sim = prepare(s, specimen());
     try {
@@ -210,7 +204,7 @@ TEST(StiffAndExtreme, ATimeStepThatConsolidationMakesTooLargeIsCaughtDuringTheRu
     s.specimen.wall_stiffness_factor = 1; // so the walls do not set the first critical step
     s.loading.type = LoadingType::hydrostatic;
     s.loading.confining_pressure = 650e6;
-    const double dt = first_time_step(s, specimen());
+    const double dt = test::first_time_step(s, specimen());
     s.numerics.forced_time_step = 0.9 * dt / s.numerics.time_step_safety; // below critical at start
     s.loading.pressure_rate = 650e6 / (20000 * dt);
     auto sim = prepare(s, specimen());

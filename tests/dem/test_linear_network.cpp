@@ -159,10 +159,9 @@ Elastic uniaxial(loading::Platens platens, double wall_factor) {
     Scene s = clamped_compression_scene(0.2);
     s.loading.platens = platens;
     s.specimen.wall_stiffness_factor = wall_factor;
+    s.loading.axial_strain_rate =
+        s.loading.stop_axial_strain / (5000 * test::first_time_step(s, specimen()));
     auto sim = prepare(s, specimen());
-    sim.engine->prepare();
-    s.loading.axial_strain_rate = s.loading.stop_axial_strain / (5000 * sim.engine->time_step());
-    sim = prepare(s, specimen());
     std::vector<loading::HistoryRecord> h;
     loading::RunCallbacks cb;
     cb.history = [&](const loading::HistoryRecord& r) { h.push_back(r); };
@@ -176,10 +175,9 @@ double bulk_modulus(double wall_factor) {
     s.loading.type = loading::LoadingType::hydrostatic;
     s.loading.confining_pressure = 20e6;
     s.specimen.wall_stiffness_factor = wall_factor;
+    s.loading.pressure_rate =
+        s.loading.confining_pressure / (8000 * test::first_time_step(s, specimen()));
     auto sim = prepare(s, specimen());
-    sim.engine->prepare();
-    s.loading.pressure_rate = s.loading.confining_pressure / (8000 * sim.engine->time_step());
-    sim = prepare(s, specimen());
     std::vector<std::array<double, 2>> rows; // (ε_v, p), compression positive
     loading::RunCallbacks cb;
     cb.history = [&](const loading::HistoryRecord& r) {

@@ -60,11 +60,11 @@ Scene path_scene(const model::InteractionMaterial& m) {
     return s;
 }
 
+/// The first time step of a path scene, given a stage to run (any: the step does not depend on
+/// it).
 double first_time_step(Scene s) {
     s.loading.stages = {loading::Stage{}};
-    auto sim = prepare(s, specimen());
-    sim.engine->prepare();
-    return sim.engine->time_step();
+    return test::first_time_step(s, specimen());
 }
 
 PathRun run(Scene s, const std::vector<Stage>& stages) {

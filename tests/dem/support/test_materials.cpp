@@ -38,4 +38,10 @@ Scene uniform_scene(const model::InteractionMaterial& m) {
     return s;
 }
 
+double first_time_step(const Scene& s, const packing::Packing& pk) {
+    auto sim = prepare(s, pk);
+    sim.engine->prepare();
+    return sim.engine->time_step();
+}
+
 } // namespace tomodem::dem::test

@@ -15,4 +15,7 @@ model::InteractionMaterial unbreakable_mortar();
 /// A scene with `m` for all interactions and density 2250 kg/m³.
 Scene uniform_scene(const model::InteractionMaterial& m);
 
+/// The time step `s` starts with on `pk` (s): what loading rates are scaled by.
+double first_time_step(const Scene& s, const packing::Packing& pk);
+
 } // namespace tomodem::dem::test
