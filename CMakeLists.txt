@@ -46,6 +46,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(CLI11 CONFIG QUIET)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)                 # header-only: Boost.Math root finding
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
 endif()

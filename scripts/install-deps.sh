@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
     build-essential cmake pkg-config
     libopencv-dev libtiff-dev libcgal-dev libeigen3-dev libhdf5-dev hdf5-tools
-    libopenvdb-dev libopenvdb-tools libtbb-dev libboost-iostreams-dev libblosc-dev
+    libopenvdb-dev libopenvdb-tools libtbb-dev libboost-dev libboost-iostreams-dev libblosc-dev
     libcli11-dev nlohmann-json3-dev libtoml11-dev libssl-dev libfmt-dev
     libgtest-dev libbenchmark-dev gnuplot-nox time jq help2man
     # Tests only: clang and its libFuzzer and sanitizer runtimes for the harnesses of tests/fuzz/.

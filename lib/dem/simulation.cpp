@@ -24,4 +24,21 @@ Simulation prepare(const Scene& scene, const packing::Packing& packing) {
     return s;
 }
 
+ElasticConstants static_uniaxial_response(const Simulation& sim,
+                                          const model::LinearNetwork& network) {
+    const auto& p = sim.engine->particles();
+    const int axis = sim.protocol->cell().axis();
+    // Any shortening: the response is linear; this one keeps the solve well scaled.
+    const double shortening = 1e-7 * sim.protocol->cell().initial_length(axis);
+    const auto st = model::clamped_compression(network, p.clamp, axis, shortening);
+    std::vector<engine::Vec3> displaced = p.initial_position;
+    for (std::size_t i = 0; i < displaced.size(); ++i)
+        displaced[i] += st.displacement[i];
+    const auto e = sim.engine->gauges().strain(p.initial_position, displaced);
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    const double area =
+        sim.protocol->cell().initial_length(a) * sim.protocol->cell().initial_length(b);
+    return {st.axial_force / area / -e(axis, axis), -0.5 * (e(a, a) + e(b, b)) / e(axis, axis)};
+}
+
 } // namespace tomodem::dem

@@ -6,6 +6,7 @@
 #include "dem/loading/protocol.hpp"
 #include "dem/model/cohesive_links.hpp"
 #include "dem/model/concrete_model.hpp"
+#include "dem/model/linear_network.hpp"
 #include "dem/model/specimen.hpp"
 #include "dem/scene.hpp"
 
@@ -22,5 +23,17 @@ struct Simulation {
 };
 
 Simulation prepare(const Scene& scene, const packing::Packing& packing);
+
+struct ElasticConstants {
+    double young_modulus = 0; // Pa
+    double poisson_ratio = 0;
+};
+
+/// E and ν of the exact static response (model/linear_network.hpp) of `network` under a clamped
+/// uniaxial compression of `sim`, which must be prepared with clamped platens: the axial force
+/// of the high layer over the initial section, against the strain of the run's gauges. The
+/// network is the simulation's (model::linear_network), perhaps with other spring stiffnesses.
+ElasticConstants static_uniaxial_response(const Simulation& sim,
+                                          const model::LinearNetwork& network);
 
 } // namespace tomodem::dem

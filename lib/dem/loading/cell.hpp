@@ -50,6 +50,7 @@ public:
     static constexpr std::size_t min_gauge_spheres = 20;
 
     Face face(int a) const { return face_[static_cast<std::size_t>(a)]; }
+    int axis() const { return axis_; } // the loading axis
     /// Current length along `a`, from `m` (a measured step) or the engine's current state.
     double length(int a, const engine::StepMeasures* m) const;
     std::array<double, 3> lengths(const engine::StepMeasures* m) const;

@@ -40,6 +40,8 @@ std::vector<std::string> required_args(const std::string& tool, const fs::path& 
     const std::string existing = (test::source_dir() / "sample_data" / "truth.vdb").string();
     if (tool == "convert-scan" || tool == "import-packing")
         return {d + "/in.tif", d + "/out.tif"};
+    if (tool == "calibrate")
+        return {d + "/scene.toml", "-o", d + "/m.toml"};
     if (tool == "dem-run")
         return {d + "/scene.toml", "-o", d + "/r.h5"};
     if (tool == "extract-curves")
@@ -58,6 +60,12 @@ std::vector<std::string> required_args(const std::string& tool, const fs::path& 
 }
 
 const std::vector<Case> cases = {
+    {"calibrate", "--young-modulus", Kind::positive},
+    {"calibrate", "--poisson-ratio", Kind::fraction},
+    {"calibrate", "--young-tolerance", Kind::fraction},
+    {"calibrate", "--run-steps", Kind::positive},
+    {"calibrate", "--max-runs", Kind::positive},
+    {"calibrate", "--threads", Kind::non_negative},
     {"convert-scan", "--voxel-size", Kind::positive, {"1e-4", "1e-4"}},
     {"dem-run", "--threads", Kind::non_negative},
     {"dem-run", "--max-steps", Kind::positive},

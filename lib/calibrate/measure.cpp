@@ -1,0 +1,67 @@
+#include "calibrate/measure.hpp"
+
+#include "core/error.hpp"
+#include "curves/curve.hpp"
+#include "dem/simulation.hpp"
+
+#include <chrono>
+
+namespace tomodem::calibrate {
+
+namespace {
+
+curves::TestHistory to_test_history(const dem::Scene& scene, const dem::loading::RunSummary& run,
+                                    const std::vector<dem::loading::HistoryRecord>& rows) {
+    using dem::loading::LoadingType;
+    curves::TestHistory h;
+    h.source = "calibration run";
+    h.loading = scene.loading.type == LoadingType::uniaxial_tension
+                    ? curves::Loading::uniaxial_tension
+                    : curves::Loading::uniaxial_compression;
+    h.axial_axis = scene.loading.axis;
+    h.strain_rate_per_s = scene.loading.axial_strain_rate;
+    h.interrupted = run.status == dem::loading::RunStatus::interrupted;
+    h.status = dem::loading::status_name(run.status);
+    h.stop_reason = run.stop_reason;
+    h.strain_dataset = "gauges";
+    for (const auto& r : rows) {
+        h.step.push_back(r.step);
+        h.time_s.push_back(r.time);
+        h.strain.push_back(r.strain_gauges);
+        h.stress_pa.push_back(r.stress_walls);
+        h.phase.push_back(static_cast<std::int64_t>(r.phase));
+    }
+    return h;
+}
+
+} // namespace
+
+Measurement measure_uniaxial(dem::Scene scene, const packing::Packing& packing,
+                             std::int64_t steps_to_stop, const curves::LimitStateOptions& options) {
+    using dem::loading::LoadingType;
+    if (scene.loading.type != LoadingType::uniaxial_compression &&
+        scene.loading.type != LoadingType::uniaxial_tension)
+        throw InputError("a calibration measures uniaxial loadings only");
+    const auto start = std::chrono::steady_clock::now();
+    Measurement m;
+    {
+        auto probe = dem::prepare(scene, packing);
+        probe.engine->prepare();
+        m.time_step_s = probe.engine->time_step();
+    }
+    scene.loading.axial_strain_rate =
+        scene.loading.stop_axial_strain / (static_cast<double>(steps_to_stop) * m.time_step_s);
+    scene.output.history_interval = std::max<std::int64_t>(1, steps_to_stop / 200);
+    auto sim = dem::prepare(scene, packing);
+    std::vector<dem::loading::HistoryRecord> rows;
+    dem::loading::RunCallbacks callbacks;
+    callbacks.history = [&](const dem::loading::HistoryRecord& r) { rows.push_back(r); };
+    m.summary = sim.protocol->run(scene.output, callbacks);
+    m.history = to_test_history(scene, m.summary, rows);
+    m.states =
+        curves::find_limit_states(m.history, curves::to_compression_positive(m.history), options);
+    m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return m;
+}
+
+} // namespace tomodem::calibrate

@@ -1,0 +1,28 @@
+#pragma once
+// One evaluation of a calibration: a scene run in process on a packing (dem::prepare and its
+// loading protocol) and its history analysed as extract-curves analyses a result (curves/), so
+// a calibration matches what a user of the pipeline measures: the walls' stress against the
+// gauges' strain.
+#include "curves/limit_states.hpp"
+#include "dem/scene.hpp"
+#include "packing/packing.hpp"
+
+#include <cstdint>
+
+namespace tomodem::calibrate {
+
+struct Measurement {
+    curves::TestHistory history;
+    curves::LimitStates states;
+    dem::loading::RunSummary summary;
+    double time_step_s = 0;
+    double wall_time_s = 0;
+};
+
+/// Runs a uniaxial loading of `scene` whose axial strain rate makes its stop strain last
+/// `steps_to_stop` time steps (quasi-static when they are many wave transits), and finds its
+/// limit states with `options`. Throws InputError for a scene whose loading is not uniaxial.
+Measurement measure_uniaxial(dem::Scene scene, const packing::Packing& packing,
+                             std::int64_t steps_to_stop, const curves::LimitStateOptions& options);
+
+} // namespace tomodem::calibrate
