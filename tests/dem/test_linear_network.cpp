@@ -132,15 +132,8 @@ TEST(LinearNetwork, DemRunMeasuresTheStaticModulusAndPoissonRatioWithinOnePercen
         const auto& p = sim.engine->particles();
         auto net = model::linear_network(p, *sim.model);
         net.position = p.initial_position;
-        const double shortening = 1e-7;
-        const auto st = model::clamped_compression(net, p.clamp, 2, shortening);
-        std::vector<engine::Vec3> displaced = p.initial_position;
-        for (std::size_t i = 0; i < displaced.size(); ++i)
-            displaced[i] += st.displacement[i];
-        const auto e = sim.engine->gauges().strain(p.initial_position, displaced);
-        const double area =
-            sim.protocol->cell().initial_length(0) * sim.protocol->cell().initial_length(1);
-        const Elastic exact{st.axial_force / area / -e(2, 2), -0.5 * (e(0, 0) + e(1, 1)) / e(2, 2)};
+        const auto c = static_uniaxial_response(sim, net);
+        const Elastic exact{c.young_modulus, c.poisson_ratio};
 
         EXPECT_NEAR(dem.young, exact.young, 0.01 * exact.young);
         EXPECT_NEAR(dem.poisson, exact.poisson, 0.01 * std::abs(exact.poisson) + 1e-4);
