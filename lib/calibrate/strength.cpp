@@ -1,0 +1,168 @@
+#include "calibrate/strength.hpp"
+
+#include "calibrate/measure.hpp"
+#include "core/error.hpp"
+
+#include <boost/math/tools/roots.hpp>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace tomodem::calibrate {
+
+namespace {
+
+using dem::loading::LoadingType;
+
+// The search range of C0/T: beyond it the compressive strength no longer follows C0 (links
+// fail in tension or friction first).
+constexpr double smallest_cohesion_ratio = 0.25, largest_cohesion_ratio = 64;
+
+struct Peak {
+    double stress = 0; // Pa: the peak, or the largest stress of a run without one
+    bool found = false;
+};
+
+/// The strength of one run: the peak extract-curves finds.
+Peak peak_strength(dem::Scene s, const packing::Packing& packing, LoadingType type,
+                   double stop_strain, double steps_per_strain, double& seconds) {
+    s.loading.type = type;
+    if (type == LoadingType::uniaxial_tension)
+        s.loading.platens = dem::loading::Platens::clamped;
+    s.loading.stop_axial_strain = stop_strain;
+    // Only the peak is wanted: a drop of 10 % ends the run (extract-curves needs 3 %).
+    s.loading.stop_post_peak_fraction = 0.9;
+    s.loading.post_peak_min_strain.reset();
+    const auto steps = static_cast<std::int64_t>(std::ceil(steps_per_strain * stop_strain));
+    const auto m = measure_uniaxial(s, packing, steps, curves::LimitStateOptions{});
+    seconds += m.wall_time_s;
+    return {m.states.limit_kind == curves::LimitKind::peak ? std::abs(m.states.limit.sigma_a)
+                                                           : m.summary.peak_stress,
+            m.states.limit_kind == curves::LimitKind::peak};
+}
+
+} // namespace
+
+StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::Packing& packing,
+                                       double young_modulus, const StrengthTargets& targets,
+                                       const std::function<void(const std::string&)>& log) {
+    const auto start = std::chrono::steady_clock::now();
+    const double sc = targets.compressive_strength, st = targets.tensile_strength;
+    if (!(st > 0) || !(sc > st))
+        throw InputError(fmt::format("the target compressive strength ({} Pa) must exceed the "
+                                     "tensile strength ({} Pa), both positive",
+                                     sc, st));
+    auto base = scene.parameters.pair[dem::model::mortar_mortar];
+    if (!std::isfinite(base.tensile_strength) || !std::isfinite(base.cohesion))
+        throw InputError("the scene's mortar needs finite tensile_strength and cohesion to start "
+                         "the strength search from");
+    StrengthCalibration out;
+    // The runs end at this multiple of the strain of the target strength at the specimen's E.
+    constexpr double strain_cap = 3;
+    auto evaluate = [&](double t, double c0) {
+        dem::Scene s = scene;
+        base.tensile_strength = t;
+        base.cohesion = c0;
+        for (auto& pair : s.parameters.pair)
+            pair = base;
+        StrengthEvaluation e{t, c0, 0, 0, 0};
+        const Peak compression =
+            peak_strength(s, packing, LoadingType::uniaxial_compression,
+                          strain_cap * sc / young_modulus, targets.steps_per_strain, e.wall_time_s);
+        const Peak tension =
+            peak_strength(s, packing, LoadingType::uniaxial_tension,
+                          strain_cap * st / young_modulus, targets.steps_per_strain, e.wall_time_s);
+        if (!tension.found)
+            throw std::runtime_error(fmt::format("the tension run of T {:.4g} MPa, C0 {:.4g} MPa "
+                                                 "reached no peak within {:.3g} axial strain",
+                                                 t / 1e6, c0 / 1e6, strain_cap * st / young_modulus));
+        e.compressive_strength = compression.stress;
+        e.tensile_strength = tension.stress;
+        // Without a peak the compressive strength is a lower bound: it still tells the search
+        // the ratio is too high once that bound is.
+        if (!compression.found &&
+            compression.stress / tension.stress < targets.compressive_strength / targets.tensile_strength)
+            throw std::runtime_error(fmt::format(
+                "the compression run of T {:.4g} MPa, C0 {:.4g} MPa reached no peak within {:.3g} "
+                "axial strain, below the target ratio{}",
+                t / 1e6, c0 / 1e6, strain_cap * sc / young_modulus,
+                std::isfinite(base.compaction_onset_strain)
+                    ? fmt::format(" (the compaction branch from {:.3g} strain may cap it)",
+                                  base.compaction_onset_strain)
+                    : ""));
+        e.compressive_peak_found = compression.found;
+        out.evaluations.push_back(e);
+        if (log)
+            log(fmt::format("evaluation {}: T {:.4g} MPa, C0 {:.4g} MPa: sigma_c {:.4g} MPa "
+                            "({:+.2f} %), sigma_t {:.4g} MPa ({:+.2f} %), {:.1f} s",
+                            out.evaluations.size(), t / 1e6, c0 / 1e6,
+                            e.compressive_strength / 1e6, 100 * (e.compressive_strength / sc - 1),
+                            e.tensile_strength / 1e6, 100 * (e.tensile_strength / st - 1),
+                            e.wall_time_s));
+        if (static_cast<int>(out.evaluations.size()) > targets.max_evaluations)
+            throw std::runtime_error(fmt::format(
+                "the strength calibration did not match its targets in {} pairs of runs",
+                targets.max_evaluations));
+        return e;
+    };
+    auto within = [&](const StrengthEvaluation& e) {
+        return e.compressive_peak_found && std::abs(e.compressive_strength / sc - 1) <= targets.tolerance &&
+               std::abs(e.tensile_strength / st - 1) <= targets.tolerance;
+    };
+
+    auto finish = [&](const StrengthEvaluation& last) {
+        out.tensile_link_strength = last.tensile_link_strength;
+        out.cohesion = last.cohesion;
+        out.compressive_strength = last.compressive_strength;
+        out.tensile_strength = last.tensile_strength;
+        out.wall_time_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return out;
+    };
+
+    // T follows σ_t from the latest run, so each evaluation of the ratio starts near the target.
+    double t = base.tensile_strength;
+    struct OutOfRange {};
+    auto ratio_error = [&](double c_over_t) {
+        if (c_over_t < smallest_cohesion_ratio || c_over_t > largest_cohesion_ratio)
+            throw OutOfRange{};
+        const auto e = evaluate(t, t * c_over_t);
+        t *= st / e.tensile_strength;
+        // Within the tolerance counts as the root: the search ends there.
+        if (within(e))
+            return 0.0;
+        return std::log(e.compressive_strength / e.tensile_strength / (sc / st));
+    };
+    const double start_ratio = base.cohesion / base.tensile_strength;
+    if (ratio_error(start_ratio) == 0)
+        return finish(out.evaluations.back());
+    std::uintmax_t iterations = static_cast<std::uintmax_t>(targets.max_evaluations);
+    std::pair<double, double> bracket;
+    try {
+        // C0/T is positive and σ_c/σ_t rises with it: the bracket grows by factors of 2.
+        bracket = boost::math::tools::bracket_and_solve_root(
+            ratio_error, start_ratio, 2.0, true,
+            [&](double a, double b) { return b - a < 0.5 * targets.tolerance * a; }, iterations);
+    } catch (const OutOfRange&) {
+        double r_min = INFINITY, r_max = 0;
+        for (const auto& e : out.evaluations) {
+            r_min = std::min(r_min, e.compressive_strength / e.tensile_strength);
+            r_max = std::max(r_max, e.compressive_strength / e.tensile_strength);
+        }
+        throw InputError(fmt::format(
+            "the target ratio sigma_c/sigma_t = {:.3g} is beyond what this packing and its "
+            "other micro-parameters give for C0/T from {} to {}: the runs gave {:.3g} to {:.3g} "
+            "(the softening zeta and the friction angle phi_i move the reachable range)",
+            sc / st, smallest_cohesion_ratio, largest_cohesion_ratio, r_min, r_max));
+    }
+    const double c_over_t = 0.5 * (bracket.first + bracket.second);
+    // The last evaluation may be the root itself; else confirm the ratio found with T rescaled.
+    StrengthEvaluation last = out.evaluations.back();
+    while (!within(last)) {
+        last = evaluate(t, t * c_over_t);
+        t *= st / last.tensile_strength;
+    }
+    return finish(last);
+}
+
+} // namespace tomodem::calibrate

@@ -1,0 +1,56 @@
+#pragma once
+// Step 2 of the paper's identification (§3.3): the link strengths T and C0 of one material, so
+// that a homogeneous specimen of the packing has a target uniaxial compressive strength σ_c and
+// tensile strength σ_t, its stiffnesses (step 1) and the other micro-parameters (ζ, φ_i, φ_c,
+// C1, compaction) given.
+// At fixed stiffnesses, scaling T and C0 together scales every link's failure force and so,
+// nearly, the whole response to the peak: the ratio σ_c/σ_t depends on C0/T alone, and σ_t is
+// proportional to T. So a bracketed root search on C0/T (Boost.Math bracket_and_solve_root,
+// TOMS 748 once bracketed) matches σ_c/σ_t, each evaluation a uniaxial compression and a
+// uniaxial tension run to their peaks with T rescaled to the latest σ_t, and a last rescaling of
+// both strengths matches σ_t itself; runs confirm both within the tolerance. The strengths are
+// the peaks extract-curves finds (smoothed, the walls' stress).
+#include "dem/scene.hpp"
+#include "packing/packing.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace tomodem::calibrate {
+
+struct StrengthTargets {
+    double compressive_strength = 0; // σ_c, Pa
+    double tensile_strength = 0;     // σ_t, Pa
+    double tolerance = 0.02;         // relative, on each strength
+    int max_evaluations = 10;        // pairs of runs before giving up
+    // Time steps per unit axial strain of the runs: 2000 per 2e-4 (the elastic runs take 5000;
+    // the peaks move by less than the tolerance at half this rate, test_strength.cpp).
+    double steps_per_strain = 1e7;
+};
+
+struct StrengthEvaluation {
+    double tensile_link_strength = 0, cohesion = 0; // T, C0, Pa
+    double compressive_strength = 0, tensile_strength = 0;
+    bool compressive_peak_found = true; // else compressive_strength is a lower bound
+    double wall_time_s = 0;
+};
+
+struct StrengthCalibration {
+    double tensile_link_strength = 0, cohesion = 0; // found, Pa
+    double compressive_strength = 0, tensile_strength = 0; // of the last pair of runs
+    std::vector<StrengthEvaluation> evaluations;
+    double wall_time_s = 0;
+};
+
+/// `scene`'s mortar material, made homogeneous, with its stiffnesses as they are: T and C0 are
+/// searched, starting from the scene's. `young_modulus` (Pa), the specimen's, sets how far the
+/// runs go (three times the strain of the target strength). Throws InputError for inconsistent
+/// targets (σ_c ≤ σ_t) or a ratio σ_c/σ_t the packing does not give for any C0/T, and
+/// std::runtime_error if a run shows no peak or the search does not converge.
+StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::Packing& packing,
+                                       double young_modulus, const StrengthTargets& targets,
+                                       const std::function<void(const std::string&)>& log = {});
+
+} // namespace tomodem::calibrate

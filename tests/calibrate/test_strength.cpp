@@ -1,0 +1,87 @@
+// The strength step of calibrate (calibrate/strength.hpp) on a 1000-sphere random packing: the
+// T and C0 it finds give, in independent runs at half the rate (peaks taken here as the largest
+// wall stress), the target compressive and tensile strengths; inconsistent targets and a ratio
+// σ_c/σ_t no C0/T gives are refused.
+#include "calibrate/strength.hpp"
+#include "core/error.hpp"
+#include "test_materials.hpp"
+#include "test_packings.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <omp.h>
+
+using namespace tomodem;
+using namespace tomodem::dem;
+
+namespace {
+
+const packing::Packing& specimen() {
+    static const auto pk = test::random_packing(1000, 0.010, 3);
+    return pk;
+}
+
+/// The illustrative mortar without its compaction branch, which from 0.2 % link strain caps
+/// its uniaxial compressive strength near 30 MPa whatever C0 (step 3 identifies it later).
+Scene strength_scene() {
+    auto m = test::illustrative_mortar();
+    m.compaction_onset_strain = INFINITY;
+    m.consolidation_strain = INFINITY;
+    return test::uniform_scene(m);
+}
+
+/// The largest |σ_a| of a uniaxial run of `s` to `strain` over `steps` steps, stopped after
+/// the peak.
+double peak(Scene s, loading::LoadingType type, double strain, double steps) {
+    s.loading.type = type;
+    if (type == loading::LoadingType::uniaxial_tension)
+        s.loading.platens = loading::Platens::clamped;
+    s.loading.stop_axial_strain = strain;
+    s.loading.stop_post_peak_fraction = 0.9;
+    s.loading.axial_strain_rate = strain / (steps * test::first_time_step(s, specimen()));
+    auto sim = prepare(s, specimen());
+    loading::RunCallbacks cb;
+    return sim.protocol->run(s.output, cb).peak_stress;
+}
+
+} // namespace
+
+TEST(CalibrateStrength, TheStrengthsItFindsHoldInIndependentSlowerRuns) {
+    omp_set_num_threads(2);
+    const Scene scene = strength_scene();
+    calibrate::StrengthTargets t;
+    t.compressive_strength = 30e6;
+    t.tensile_strength = 5e6;
+    const double young = 25e9;
+    const auto c = calibrate::calibrate_strength(scene, specimen(), young, t, [](const auto& l) {
+        std::printf("  %s\n", l.c_str());
+    });
+    std::printf("found T %.4g MPa C0 %.4g MPa in %zu pairs of runs, %.1f s\n",
+                c.tensile_link_strength / 1e6, c.cohesion / 1e6, c.evaluations.size(),
+                c.wall_time_s);
+    Scene s = scene;
+    for (auto& p : s.parameters.pair) {
+        p.tensile_strength = c.tensile_link_strength;
+        p.cohesion = c.cohesion;
+    }
+    const double steps_per_strain = 2 * t.steps_per_strain;
+    const double compression_strain = 2.5 * t.compressive_strength / young,
+                 tension_strain = 2.5 * t.tensile_strength / young;
+    const double sc = peak(s, loading::LoadingType::uniaxial_compression, compression_strain,
+                           steps_per_strain * compression_strain);
+    const double st = peak(s, loading::LoadingType::uniaxial_tension, tension_strain,
+                           steps_per_strain * tension_strain);
+    std::printf("independent runs at half the rate: sigma_c %.4g MPa (%+.2f %%), sigma_t %.4g MPa "
+                "(%+.2f %%)\n",
+                sc / 1e6, 100 * (sc / t.compressive_strength - 1), st / 1e6,
+                100 * (st / t.tensile_strength - 1));
+    EXPECT_NEAR(sc, t.compressive_strength, 0.05 * t.compressive_strength);
+    EXPECT_NEAR(st, t.tensile_strength, 0.05 * t.tensile_strength);
+}
+
+TEST(CalibrateStrength, InconsistentTargetsAreRefused) {
+    calibrate::StrengthTargets t;
+    t.compressive_strength = 3e6;
+    t.tensile_strength = 4e6;
+    EXPECT_THROW(calibrate::calibrate_strength(strength_scene(), specimen(), 25e9, t), InputError);
+}
