@@ -1,6 +1,8 @@
 // calibrate: the paper's identification of the micro-parameters (§3.3) on a packing, automated.
-// This version runs its first step: E_micro and K_S/K_N from target E and ν (lib/calibrate).
+// Runs the steps whose targets are given: E_micro and K_S/K_N from E and ν, then T and C0 from
+// the uniaxial compressive and tensile strengths (lib/calibrate).
 #include "calibrate/elastic.hpp"
+#include "calibrate/strength.hpp"
 #include "cli/atomic_output.hpp"
 #include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
@@ -24,23 +26,44 @@ int main(int argc, char** argv) {
         "material file: the body of a scene's [materials.mortar] or [materials.aggregate] table "
         "(docs/calibration.md). The scene gives the packing, the model (cohesive_radius_factor: "
         "the result holds for that λ_coh), the numerics, the platens and the gauges, and its "
-        "[materials.mortar] the values that are not calibrated. Step run: E_micro and K_S/K_N "
-        "from E and ν (a root search on the link network's exact static response, corrected by "
-        "quasi-static uniaxial compression runs of elastic, unbreakable links). Targets the "
-        "packing cannot give are refused with the range it gives (exit 2).");
+        "[materials.mortar] the values that are not calibrated and the start of the searches; its "
+        "loading is replaced by the calibration's. Steps run, each when its targets are given, "
+        "in the paper's order: (1) E_micro and K_S/K_N from E and ν (a root search on the link "
+        "network's exact static response, corrected by quasi-static uniaxial compression runs "
+        "of elastic, unbreakable links); (2) T and C0 from the uniaxial compressive and tensile "
+        "strengths (a search on C0/T with T scaled to the tensile strength, each evaluation a "
+        "compression and a tension run to their peaks). Targets the packing cannot give are "
+        "refused with the range it gives (exit 2).");
     std::string scene_path, output, packing_override;
     double young = 0, poisson = 0, young_tolerance = 0.01, poisson_tolerance = 0.01;
+    double compressive = 0, tensile = 0, strength_tolerance = 0.02, steps_per_strain = 1e7;
     std::int64_t run_steps = 5000;
     int max_runs = 5, threads = -1;
     auto& app = tool.app();
     app.add_option("scene", scene_path, "Scene file (TOML) of the specimen")->required();
     app.add_option("-o,--output", output, "Material file to write (.toml)")->required();
-    app.add_option("--young-modulus", young, "Target Young's modulus E, Pa")
-        ->required()
+    auto* young_opt = app.add_option("--young-modulus", young, "Target Young's modulus E, Pa")
+                          ->check(cli::positive());
+    auto* poisson_opt = app.add_option("--poisson-ratio", poisson, "Target Poisson's ratio ν")
+                            ->check(cli::in_range(0, 0.5));
+    young_opt->needs(poisson_opt);
+    poisson_opt->needs(young_opt);
+    auto* compressive_opt = app.add_option("--compressive-strength", compressive,
+                                           "Target uniaxial compressive strength σ_c, Pa")
+                                ->check(cli::positive());
+    auto* tensile_opt =
+        app.add_option("--tensile-strength", tensile, "Target uniaxial tensile strength σ_t, Pa")
+            ->check(cli::positive());
+    compressive_opt->needs(tensile_opt);
+    tensile_opt->needs(compressive_opt);
+    app.add_option("--strength-tolerance", strength_tolerance,
+                   "Relative tolerance on each strength")
+        ->capture_default_str()
+        ->check(cli::in_range(1e-3, 0.5));
+    app.add_option("--strength-steps-per-strain", steps_per_strain,
+                   "Time steps per unit axial strain of the strength runs")
+        ->capture_default_str()
         ->check(cli::positive());
-    app.add_option("--poisson-ratio", poisson, "Target Poisson's ratio ν")
-        ->required()
-        ->check(cli::in_range(0, 0.5));
     app.add_option("--young-tolerance", young_tolerance,
                    "Relative tolerance on E of the quasi-static run")
         ->capture_default_str()
@@ -75,74 +98,132 @@ int main(int argc, char** argv) {
         if (n_threads > 0)
             omp_set_num_threads(n_threads);
 
-        calibrate::ElasticTargets targets;
-        targets.young_modulus = young;
-        targets.poisson_ratio = poisson;
-        targets.young_tolerance = young_tolerance;
-        targets.poisson_tolerance = poisson_tolerance;
-        targets.run_steps = run_steps;
-        targets.max_runs = max_runs;
-        const auto c = calibrate::calibrate_elastic(sf.scene, packing, targets,
-                                                    [&](const std::string& l) { run.info(l); });
+        if (young_opt->count() == 0 && compressive_opt->count() == 0)
+            throw InputError("no targets: give --young-modulus and --poisson-ratio, or "
+                             "--compressive-strength and --tensile-strength, or both");
+        dem::Scene scene = sf.scene;
+        auto& material = scene.parameters.pair[dem::model::mortar_mortar];
+        auto say = [&](const std::string& l) { run.info(l); };
+        std::vector<std::string> calibrated, achieved;
+        auto& r = run.report();
+        r["spheres"] = packing.size();
 
-        auto material = sf.scene.parameters.pair[dem::model::mortar_mortar];
-        material.micro_young_modulus = c.result.micro_young_modulus;
-        material.shear_normal_stiffness_ratio = c.result.shear_normal_stiffness_ratio;
-        const std::string header = fmt::format(
+        std::optional<calibrate::ElasticCalibration> elastic;
+        if (young_opt->count() > 0) {
+            calibrate::ElasticTargets targets;
+            targets.young_modulus = young;
+            targets.poisson_ratio = poisson;
+            targets.young_tolerance = young_tolerance;
+            targets.poisson_tolerance = poisson_tolerance;
+            targets.run_steps = run_steps;
+            targets.max_runs = max_runs;
+            elastic = calibrate::calibrate_elastic(scene, packing, targets, say);
+            const auto& c = *elastic;
+            material.micro_young_modulus = c.result.micro_young_modulus;
+            material.shear_normal_stiffness_ratio = c.result.shear_normal_stiffness_ratio;
+            calibrated.insert(calibrated.end(),
+                              {"micro_young_modulus", "shear_normal_stiffness_ratio"});
+            achieved.push_back(fmt::format("E {} Pa ({:+.2f} %), nu {:.4f} ({:+.4f})",
+                                           c.young_modulus, 100 * (c.young_modulus / young - 1),
+                                           c.poisson_ratio, c.poisson_ratio - poisson));
+            auto& e = r["elastic"];
+            e["target_young_modulus_pa"] = young;
+            e["target_poisson_ratio"] = poisson;
+            e["start_micro_young_modulus_pa"] = c.start.micro_young_modulus;
+            e["start_shear_normal_stiffness_ratio"] = c.start.shear_normal_stiffness_ratio;
+            e["micro_young_modulus_pa"] = c.result.micro_young_modulus;
+            e["shear_normal_stiffness_ratio"] = c.result.shear_normal_stiffness_ratio;
+            e["young_modulus_pa"] = c.young_modulus;
+            e["poisson_ratio"] = c.poisson_ratio;
+            e["young_modulus_relative_error"] = c.young_modulus / young - 1;
+            e["poisson_ratio_error"] = c.poisson_ratio - poisson;
+            e["largest_poisson_ratio"] = c.largest_poisson_ratio;
+            e["smallest_poisson_ratio"] = c.smallest_poisson_ratio;
+            e["static_solves"] = c.static_solves;
+            e["runs"] = c.runs;
+            e["wall_time_s"] = c.wall_time_s;
+            run.info(fmt::format("E_micro {:.6g} GPa, K_S/K_N {:.5f} in {} runs and {} static "
+                                 "solves ({:.1f} s): E {:.5g} GPa, nu {:.4f}",
+                                 c.result.micro_young_modulus / 1e9,
+                                 c.result.shear_normal_stiffness_ratio, c.runs, c.static_solves,
+                                 c.wall_time_s, c.young_modulus / 1e9, c.poisson_ratio));
+            auto& evaluations = e["evaluations"] = nlohmann::json::array();
+            for (const auto& v : c.evaluations) {
+                const bool is_run = v.kind == calibrate::ElasticEvaluation::Kind::run;
+                evaluations.push_back(
+                    {{"kind", is_run ? "run" : "static"},
+                     {"micro_young_modulus_pa", v.micro.micro_young_modulus},
+                     {"shear_normal_stiffness_ratio", v.micro.shear_normal_stiffness_ratio},
+                     {is_run ? "young_modulus_pa" : "young_modulus_per_micro", v.young_modulus},
+                     {"poisson_ratio", v.poisson_ratio},
+                     {"wall_time_s", v.wall_time_s}});
+            }
+        }
+        if (compressive_opt->count() > 0) {
+            calibrate::StrengthTargets targets;
+            targets.compressive_strength = compressive;
+            targets.tensile_strength = tensile;
+            targets.tolerance = strength_tolerance;
+            targets.steps_per_strain = steps_per_strain;
+            const double specimen_young =
+                elastic ? elastic->young_modulus
+                        : calibrate::static_elastic_constants(scene, packing).young_modulus;
+            const auto c =
+                calibrate::calibrate_strength(scene, packing, specimen_young, targets, say);
+            material.tensile_strength = c.tensile_link_strength;
+            material.cohesion = c.cohesion;
+            calibrated.insert(calibrated.end(), {"tensile_strength", "cohesion"});
+            achieved.push_back(fmt::format(
+                "sigma_c {} Pa ({:+.2f} %), sigma_t {} Pa ({:+.2f} %)", c.compressive_strength,
+                100 * (c.compressive_strength / compressive - 1), c.tensile_strength,
+                100 * (c.tensile_strength / tensile - 1)));
+            auto& e = r["strength"];
+            e["target_compressive_strength_pa"] = compressive;
+            e["target_tensile_strength_pa"] = tensile;
+            e["tensile_link_strength_pa"] = c.tensile_link_strength;
+            e["cohesion_pa"] = c.cohesion;
+            e["compressive_strength_pa"] = c.compressive_strength;
+            e["tensile_strength_pa"] = c.tensile_strength;
+            e["compressive_strength_relative_error"] = c.compressive_strength / compressive - 1;
+            e["tensile_strength_relative_error"] = c.tensile_strength / tensile - 1;
+            e["run_pairs"] = c.evaluations.size();
+            e["wall_time_s"] = c.wall_time_s;
+            auto& evaluations = e["evaluations"] = nlohmann::json::array();
+            for (const auto& v : c.evaluations)
+                evaluations.push_back({{"tensile_link_strength_pa", v.tensile_link_strength},
+                                       {"cohesion_pa", v.cohesion},
+                                       {"compressive_strength_pa", v.compressive_strength},
+                                       {"compressive_peak_found", v.compressive_peak_found},
+                                       {"tensile_strength_pa", v.tensile_strength},
+                                       {"wall_time_s", v.wall_time_s}});
+            run.info(fmt::format("T {:.5g} MPa, C0 {:.5g} MPa in {} pairs of runs ({:.1f} s): "
+                                 "sigma_c {:.4g} MPa, sigma_t {:.4g} MPa",
+                                 c.tensile_link_strength / 1e6, c.cohesion / 1e6,
+                                 c.evaluations.size(), c.wall_time_s, c.compressive_strength / 1e6,
+                                 c.tensile_strength / 1e6));
+        }
+
+        // The links the calibration ran on: λ_coh as the scene gives it, or as "auto" found it.
+        const auto links = dem::prepare(scene, packing).links;
+        std::string header = fmt::format(
             "# Micro-parameters found by calibrate (docs/calibration.md) on {} spheres, for\n"
             "# cohesive_radius_factor = {} ({:.2f} links per sphere): use them with that factor.\n"
-            "# Targets E {} Pa, nu {}; measured by a quasi-static uniaxial compression: E {} Pa "
-            "({:+.2f} %), nu {:.4f}.\n"
-            "# Calibrated: micro_young_modulus, shear_normal_stiffness_ratio; the others are the "
-            "scene's.\n"
-            "# provenance: {}\n",
-            packing.size(), c.cohesive_radius_factor, c.links_per_sphere, young, poisson,
-            c.young_modulus, 100 * (c.young_modulus / young - 1), c.poisson_ratio,
-            run.provenance().to_json_string());
+            "# Calibrated: {}; the others are the scene's.\n",
+            packing.size(), links.cohesive_radius_factor, links.links_per_sphere,
+            fmt::join(calibrated, ", "));
+        for (const auto& a : achieved)
+            header += "# Measured: " + a + "\n";
+        header += "# provenance: " + run.provenance().to_json_string() + "\n";
         {
             std::ofstream f(out.temp_path());
             f << dem::io::material_file_text(
-                material, sf.scene.parameters.density[static_cast<std::size_t>(Phase::mortar)],
+                material, scene.parameters.density[static_cast<std::size_t>(Phase::mortar)],
                 header);
             finish_output(f, out.temp_path());
         }
         out.commit();
-
-        auto& r = run.report();
-        r["spheres"] = packing.size();
-        r["cohesive_radius_factor"] = c.cohesive_radius_factor;
-        r["links_per_sphere"] = c.links_per_sphere;
-        r["target_young_modulus_pa"] = young;
-        r["target_poisson_ratio"] = poisson;
-        r["start_micro_young_modulus_pa"] = c.start.micro_young_modulus;
-        r["start_shear_normal_stiffness_ratio"] = c.start.shear_normal_stiffness_ratio;
-        r["micro_young_modulus_pa"] = c.result.micro_young_modulus;
-        r["shear_normal_stiffness_ratio"] = c.result.shear_normal_stiffness_ratio;
-        r["young_modulus_pa"] = c.young_modulus;
-        r["poisson_ratio"] = c.poisson_ratio;
-        r["young_modulus_relative_error"] = c.young_modulus / young - 1;
-        r["poisson_ratio_error"] = c.poisson_ratio - poisson;
-        r["largest_poisson_ratio"] = c.largest_poisson_ratio;
-        r["smallest_poisson_ratio"] = c.smallest_poisson_ratio;
-        r["static_solves"] = c.static_solves;
-        r["runs"] = c.runs;
-        r["wall_time_s"] = c.wall_time_s;
-        auto& evaluations = r["evaluations"] = nlohmann::json::array();
-        for (const auto& e : c.evaluations)
-            evaluations.push_back(
-                {{"kind", e.kind == calibrate::ElasticEvaluation::Kind::run ? "run" : "static"},
-                 {"micro_young_modulus_pa", e.micro.micro_young_modulus},
-                 {"shear_normal_stiffness_ratio", e.micro.shear_normal_stiffness_ratio},
-                 {e.kind == calibrate::ElasticEvaluation::Kind::run ? "young_modulus_pa"
-                                                                    : "young_modulus_per_micro",
-                  e.young_modulus},
-                 {"poisson_ratio", e.poisson_ratio},
-                 {"wall_time_s", e.wall_time_s}});
-        run.info(fmt::format(
-            "E_micro {:.6g} GPa, K_S/K_N {:.5f} in {} runs and {} static solves "
-            "({:.1f} s): E {:.5g} GPa ({:+.2f} %), nu {:.4f} ({:+.4f})",
-            c.result.micro_young_modulus / 1e9, c.result.shear_normal_stiffness_ratio, c.runs,
-            c.static_solves, c.wall_time_s, c.young_modulus / 1e9,
-            100 * (c.young_modulus / young - 1), c.poisson_ratio, c.poisson_ratio - poisson));
+        r["cohesive_radius_factor"] = links.cohesive_radius_factor;
+        r["links_per_sphere"] = links.links_per_sphere;
+        r["calibrated"] = calibrated;
     });
 }

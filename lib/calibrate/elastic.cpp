@@ -73,6 +73,16 @@ double shear_ratio_for(StaticNetwork& network, double poisson, double nu_max, do
 
 } // namespace
 
+dem::ElasticConstants static_elastic_constants(const dem::Scene& scene,
+                                               const packing::Packing& packing) {
+    const auto& m = scene.parameters.pair[dem::model::mortar_mortar];
+    const ElasticMicro micro{m.micro_young_modulus, m.shear_normal_stiffness_ratio};
+    StaticNetwork network(homogeneous(scene, elastic_material(m, micro)), packing, micro);
+    auto c = network.at(micro.shear_normal_stiffness_ratio);
+    c.young_modulus *= micro.micro_young_modulus;
+    return c;
+}
+
 InteractionMaterial elastic_material(InteractionMaterial m, const ElasticMicro& micro) {
     m.micro_young_modulus = micro.micro_young_modulus;
     m.shear_normal_stiffness_ratio = micro.shear_normal_stiffness_ratio;

@@ -15,6 +15,7 @@
 // constants of the model are those of its intact network.
 #include "calibrate/hentz.hpp"
 #include "dem/scene.hpp"
+#include "dem/simulation.hpp"
 #include "packing/packing.hpp"
 
 #include <cstdint>
@@ -65,6 +66,11 @@ inline constexpr double largest_shear_ratio = 1.0;
 ElasticCalibration calibrate_elastic(const dem::Scene& scene, const packing::Packing& packing,
                                      const ElasticTargets& targets,
                                      const std::function<void(const std::string&)>& log = {});
+
+/// E (Pa) and ν of the exact static response of the packing's link network with the scene's
+/// mortar stiffnesses, made homogeneous: an estimate of the specimen's elastic constants.
+dem::ElasticConstants static_elastic_constants(const dem::Scene& scene,
+                                               const packing::Packing& packing);
 
 /// The material elastic and unbreakable, with `micro`'s stiffnesses.
 dem::model::InteractionMaterial elastic_material(dem::model::InteractionMaterial m,

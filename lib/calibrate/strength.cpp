@@ -3,10 +3,12 @@
 #include "calibrate/measure.hpp"
 #include "core/error.hpp"
 
+#include <algorithm>
 #include <boost/math/tools/roots.hpp>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <vector>
 
 namespace tomodem::calibrate {
 
@@ -39,6 +41,30 @@ Peak peak_strength(dem::Scene s, const packing::Packing& packing, LoadingType ty
     return {m.states.limit_kind == curves::LimitKind::peak ? std::abs(m.states.limit.sigma_a)
                                                            : m.summary.peak_stress,
             m.states.limit_kind == curves::LimitKind::peak};
+}
+
+/// The search ran out of evaluations. When two of them closer than twice the tolerance in C0/T
+/// straddle the target ratio, σ_c/σ_t jumps there (a few links' failure order changes): the
+/// packing is too small for the tolerance.
+[[noreturn]] void throw_not_converged(std::vector<StrengthEvaluation> e,
+                                      const StrengthTargets& targets) {
+    auto k = [](const StrengthEvaluation& v) { return v.cohesion / v.tensile_link_strength; };
+    auto r = [](const StrengthEvaluation& v) {
+        return v.compressive_strength / v.tensile_strength;
+    };
+    std::sort(e.begin(), e.end(), [&](const auto& a, const auto& b) { return k(a) < k(b); });
+    const double target = targets.compressive_strength / targets.tensile_strength;
+    for (std::size_t i = 1; i < e.size(); ++i)
+        if (k(e[i]) < (1 + 2 * targets.tolerance) * k(e[i - 1]) &&
+            (r(e[i - 1]) - target) * (r(e[i]) - target) < 0)
+            throw InputError(fmt::format(
+                "the packing is too small for a strength tolerance of {:.3g} %: sigma_c/sigma_t "
+                "jumps from {:.4g} to {:.4g} between C0/T = {:.4g} and {:.4g}, across the target "
+                "{:.4g} (use more spheres or a looser tolerance)",
+                100 * targets.tolerance, r(e[i - 1]), r(e[i]), k(e[i - 1]), k(e[i]), target));
+    throw std::runtime_error(
+        fmt::format("the strength calibration did not match its targets in {} pairs of runs",
+                    targets.max_evaluations));
 }
 
 } // namespace
@@ -75,13 +101,14 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
         if (!tension.found)
             throw std::runtime_error(fmt::format("the tension run of T {:.4g} MPa, C0 {:.4g} MPa "
                                                  "reached no peak within {:.3g} axial strain",
-                                                 t / 1e6, c0 / 1e6, strain_cap * st / young_modulus));
+                                                 t / 1e6, c0 / 1e6,
+                                                 strain_cap * st / young_modulus));
         e.compressive_strength = compression.stress;
         e.tensile_strength = tension.stress;
         // Without a peak the compressive strength is a lower bound: it still tells the search
         // the ratio is too high once that bound is.
-        if (!compression.found &&
-            compression.stress / tension.stress < targets.compressive_strength / targets.tensile_strength)
+        if (!compression.found && compression.stress / tension.stress <
+                                      targets.compressive_strength / targets.tensile_strength)
             throw std::runtime_error(fmt::format(
                 "the compression run of T {:.4g} MPa, C0 {:.4g} MPa reached no peak within {:.3g} "
                 "axial strain, below the target ratio{}",
@@ -95,18 +122,16 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
         if (log)
             log(fmt::format("evaluation {}: T {:.4g} MPa, C0 {:.4g} MPa: sigma_c {:.4g} MPa "
                             "({:+.2f} %), sigma_t {:.4g} MPa ({:+.2f} %), {:.1f} s",
-                            out.evaluations.size(), t / 1e6, c0 / 1e6,
-                            e.compressive_strength / 1e6, 100 * (e.compressive_strength / sc - 1),
-                            e.tensile_strength / 1e6, 100 * (e.tensile_strength / st - 1),
-                            e.wall_time_s));
+                            out.evaluations.size(), t / 1e6, c0 / 1e6, e.compressive_strength / 1e6,
+                            100 * (e.compressive_strength / sc - 1), e.tensile_strength / 1e6,
+                            100 * (e.tensile_strength / st - 1), e.wall_time_s));
         if (static_cast<int>(out.evaluations.size()) > targets.max_evaluations)
-            throw std::runtime_error(fmt::format(
-                "the strength calibration did not match its targets in {} pairs of runs",
-                targets.max_evaluations));
+            throw_not_converged(out.evaluations, targets);
         return e;
     };
     auto within = [&](const StrengthEvaluation& e) {
-        return e.compressive_peak_found && std::abs(e.compressive_strength / sc - 1) <= targets.tolerance &&
+        return e.compressive_peak_found &&
+               std::abs(e.compressive_strength / sc - 1) <= targets.tolerance &&
                std::abs(e.tensile_strength / st - 1) <= targets.tolerance;
     };
 

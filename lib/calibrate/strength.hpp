@@ -38,7 +38,7 @@ struct StrengthEvaluation {
 };
 
 struct StrengthCalibration {
-    double tensile_link_strength = 0, cohesion = 0; // found, Pa
+    double tensile_link_strength = 0, cohesion = 0;        // found, Pa
     double compressive_strength = 0, tensile_strength = 0; // of the last pair of runs
     std::vector<StrengthEvaluation> evaluations;
     double wall_time_s = 0;

@@ -1,6 +1,7 @@
 // calibrate as a user runs it: a material file that a scene takes as its [materials.mortar]
 // and that carries the targets, the measured values and its provenance; a report of every
-// evaluation; unreachable targets and bad scenes refused in one line with status 2 and no output.
+// evaluation; unreachable targets (a Poisson's ratio, a strength ratio), a packing too small for
+// the tolerance and bad scenes refused in one line with status 2 and no output.
 #include "dem/io/scene_file.hpp"
 #include "packing/packing.hpp"
 #include "test_packings.hpp"
@@ -52,10 +53,11 @@ std::string slurp(const fs::path& p) {
 TEST(CalibrateTool, WritesAMaterialFileAScenePastesIn) {
     const auto dir = test::scratch_dir();
     const auto scene = write_scene(dir);
-    const auto r =
-        test::run_tool("calibrate", {scene.string(), "-o", (dir / "mortar.toml").string(),
-                                     "--young-modulus", "25e9", "--poisson-ratio", "0.18",
-                                     "--report", (dir / "r.json").string(), "--threads", "2"});
+    const auto r = test::run_tool(
+        "calibrate",
+        {scene.string(), "-o", (dir / "mortar.toml").string(), "--young-modulus", "25e9",
+         "--poisson-ratio", "0.18", "--compressive-strength", "20e6", "--tensile-strength", "6e6",
+         "--strength-tolerance", "0.05", "--report", (dir / "r.json").string(), "--threads", "2"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string material = slurp(dir / "mortar.toml");
     EXPECT_NE(material.find("# provenance: {"), std::string::npos);
@@ -67,17 +69,25 @@ TEST(CalibrateTool, WritesAMaterialFileAScenePastesIn) {
     const auto& m = sf.scene.parameters.pair[0];
     std::ifstream in(dir / "r.json");
     const auto j = nlohmann::json::parse(in);
-    EXPECT_DOUBLE_EQ(m.micro_young_modulus, j["micro_young_modulus_pa"].get<double>());
+    const auto& e = j["elastic"];
+    EXPECT_DOUBLE_EQ(m.micro_young_modulus, e["micro_young_modulus_pa"].get<double>());
     EXPECT_DOUBLE_EQ(m.shear_normal_stiffness_ratio,
-                     j["shear_normal_stiffness_ratio"].get<double>());
-    // What was not calibrated is the scene's.
-    EXPECT_DOUBLE_EQ(m.tensile_strength, 3.5e6);
-    EXPECT_DOUBLE_EQ(m.cohesion, 10e6);
-    EXPECT_LE(std::abs(j["young_modulus_relative_error"].get<double>()), 0.01);
-    EXPECT_LE(std::abs(j["poisson_ratio_error"].get<double>()), 0.01);
-    EXPECT_GE(j["runs"].get<int>(), 1);
+                     e["shear_normal_stiffness_ratio"].get<double>());
+    EXPECT_LE(std::abs(e["young_modulus_relative_error"].get<double>()), 0.01);
+    EXPECT_LE(std::abs(e["poisson_ratio_error"].get<double>()), 0.01);
     // The two ends of the static range, then a static solve and a run per iteration.
-    EXPECT_EQ(j["evaluations"].size(), 2 + 2 * j["runs"].get<std::size_t>());
+    EXPECT_EQ(e["evaluations"].size(), 2 + 2 * e["runs"].get<std::size_t>());
+    const auto& s = j["strength"];
+    EXPECT_DOUBLE_EQ(m.tensile_strength, s["tensile_link_strength_pa"].get<double>());
+    EXPECT_DOUBLE_EQ(m.cohesion, s["cohesion_pa"].get<double>());
+    // 500 spheres: the compressive peak scatters by ±4 % between nearby C0/T.
+    EXPECT_LE(std::abs(s["compressive_strength_relative_error"].get<double>()), 0.05);
+    EXPECT_LE(std::abs(s["tensile_strength_relative_error"].get<double>()), 0.05);
+    EXPECT_EQ(s["evaluations"].size(), s["run_pairs"].get<std::size_t>());
+    // What was not calibrated is the scene's.
+    EXPECT_DOUBLE_EQ(m.softening, 2);
+    EXPECT_NEAR(m.link_friction_angle * 180 / 3.141592653589793, 30, 1e-12);
+    EXPECT_EQ(j["calibrated"].size(), 4u);
 }
 
 TEST(CalibrateTool, UnreachableTargetsAndBadScenesAreOneLineWithStatus2AndNoOutput) {
@@ -90,6 +100,24 @@ TEST(CalibrateTool, UnreachableTargetsAndBadScenesAreOneLineWithStatus2AndNoOutp
     EXPECT_EQ(high.exit_code, 2);
     EXPECT_EQ(std::count(high.err.begin(), high.err.end(), '\n'), 1) << high.err;
     EXPECT_NE(high.err.find("above what cohesive links give"), std::string::npos) << high.err;
+    // With K_S/K_N about 0.12 (ν 0.18) the compressive strength of this packing stops
+    // following C0 near 4 σ_t: a ratio of 6 is out of reach, whatever C0/T.
+    const auto ratio =
+        test::run_tool("calibrate", {scene.string(), "-o", out.string(), "--young-modulus", "25e9",
+                                     "--poisson-ratio", "0.18", "--compressive-strength", "30e6",
+                                     "--tensile-strength", "5e6", "--threads", "2", "-q"});
+    EXPECT_EQ(ratio.exit_code, 2);
+    EXPECT_EQ(std::count(ratio.err.begin(), ratio.err.end(), '\n'), 1) << ratio.err;
+    EXPECT_NE(ratio.err.find("is beyond what this packing"), std::string::npos) << ratio.err;
+    // At the default 2 % the search pins the target ratio between two C0/T 1 % apart whose
+    // strength ratios differ by 8 %: a packing too small for the tolerance.
+    const auto small =
+        test::run_tool("calibrate", {scene.string(), "-o", out.string(), "--young-modulus", "25e9",
+                                     "--poisson-ratio", "0.18", "--compressive-strength", "20e6",
+                                     "--tensile-strength", "6e6", "--threads", "2", "-q"});
+    EXPECT_EQ(small.exit_code, 2);
+    EXPECT_EQ(std::count(small.err.begin(), small.err.end(), '\n'), 1) << small.err;
+    EXPECT_NE(small.err.find("too small for a strength tolerance"), std::string::npos) << small.err;
     std::ofstream(dir / "bad.toml") << "[packing]\nfile = \"packing.h5\"\n";
     const auto bad =
         test::run_tool("calibrate", {(dir / "bad.toml").string(), "-o", out.string(),
