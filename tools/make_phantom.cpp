@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
                    "Write a synthetic CT scan of a cylindrical concrete specimen (air, mortar, "
                    "aggregates, pores) and its ground-truth phase volume.");
     phantom::PhantomOptions o;
-    std::string output, truth;
+    std::string output, truth, truth_objects;
     std::int64_t size = 128;
     std::int64_t slices = 0;
     int bit_depth = 16;
@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
                    "Ground-truth label volume: .vdb (Int32Grid 'phases'), or 8-bit .tif/.tiff "
                    "(multipage) or .mhd (+ .raw)")
         ->required();
+    app.add_option("--truth-objects", truth_objects,
+                   "Object truth, for object scores: .vdb with Int32Grids 'aggregate_ids' "
+                   "(1..aggregates) and 'pore_ids' (1..pores), 0 elsewhere");
     app.add_option("--size", size, "Voxels along x and y (and z unless --slices)")
         ->capture_default_str()
         ->check(cli::positive());
@@ -58,6 +61,9 @@ int main(int argc, char** argv) {
     app.add_option("--pore-max-diameter", o.pore_max_diameter_m, "m")
         ->capture_default_str()
         ->check(cli::positive());
+    app.add_flag("--touching-aggregates", o.touching_aggregates,
+                 "Let aggregates touch (no one-voxel gap between them): one connected "
+                 "aggregate mask that only an object segmentation splits");
     app.add_option("--noise", o.noise_std, "Std of the additive Gaussian noise, gray levels")
         ->capture_default_str()
         ->check(cli::non_negative());
@@ -91,6 +97,15 @@ int main(int argc, char** argv) {
             raw_out.emplace(std::filesystem::path(output).parent_path() / raw_name);
         }
         segment::LabelOutput truth_out(truth);
+        std::optional<segment::LabelOutput> objects_out;
+        if (!truth_objects.empty()) {
+            objects_out.emplace(truth_objects);
+            // Object ids outgrow 8-bit TIFF and MetaImage labels.
+            if (objects_out->form() != segment::LabelOutput::Form::vdb)
+                throw InputError(
+                    fmt::format("--truth-objects '{}' must be a .vdb file", truth_objects));
+        }
+        o.object_ids = objects_out.has_value();
 
         auto progress = run.progress("building phantom", 100);
         auto ph = phantom::make_phantom(
@@ -121,10 +136,22 @@ int main(int argc, char** argv) {
             truth_out.write(ph.labels, prov);
         }
 
+        if (objects_out) {
+            volume::GridMetadata objects_meta;
+            objects_meta.numbers["aggregate_count"] = static_cast<double>(ph.stats.aggregate_count);
+            objects_meta.numbers["pore_count"] = static_cast<double>(ph.stats.pore_count);
+            volume::VdbWriter vdb(prov);
+            vdb.add_ids("aggregate_ids", ph.aggregate_ids, objects_meta);
+            vdb.add_ids("pore_ids", ph.pore_ids, objects_meta);
+            vdb.write(objects_out->temp_path());
+        }
+
         if (raw_out)
             raw_out->commit();
         scan_out.commit();
         truth_out.commit();
+        if (objects_out)
+            objects_out->commit();
 
         const auto& s = ph.stats;
         auto& r = run.report();
@@ -132,6 +159,7 @@ int main(int argc, char** argv) {
         r["voxel_size_m"] = o.voxel_size_m;
         r["bit_depth"] = bit_depth;
         r["seed"] = o.seed;
+        r["touching_aggregates"] = o.touching_aggregates;
         r["specimen_voxels"] = s.specimen_voxels;
         r["requested_fractions"] = {{"mortar", o.mortar_fraction},
                                     {"aggregate", o.aggregate_fraction},

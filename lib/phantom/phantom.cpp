@@ -86,8 +86,10 @@ struct Cylinder {
 };
 
 /// Places inclusions of one phase by random sequential addition, largest first, until the
-/// voxel count reaches the target. Inclusions stay apart by a one-voxel gap so each one is a
-/// separate object, and may only replace `host` voxels.
+/// voxel count reaches the target. Inclusions stay apart by a gap (about one voxel, so each one
+/// is a separate connected object but for a rare shared face: the ellipsoid inflated by a voxel
+/// only approximates its parallel surface; zero lets them touch but not overlap), and may only
+/// replace `host` voxels.
 class Placer {
 public:
     Placer(Vol8& labels, const Cylinder& cyl, std::mt19937_64& rng)
@@ -99,7 +101,8 @@ public:
 
     template <class OnVoxel>
     Result fill(std::size_t target_voxels, double d_min, double d_max, double exponent,
-                double min_aspect, Phase phase, Phase host, OnVoxel on_placed) {
+                double min_aspect, double gap, Phase phase, Phase host, OnVoxel on_placed) {
+        gap_ = gap;
         Result res;
         const double min_volume = pi / 6 * d_min * d_min * d_min;
         auto place = [&](double d) {
@@ -185,7 +188,7 @@ private:
         // A voxel that touches another inclusion of this phase, or lies inside and off the host.
         auto rejects = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
             const Eigen::Vector3d p(x + 0.5, y + 0.5, z + 0.5);
-            if (!e.contains(p, 1.0))
+            if (!e.contains(p, gap_))
                 return false;
             const auto label = labels_(x, y, z);
             return label == phase || (label != host && e.contains(p, 0.0));
@@ -218,6 +221,7 @@ private:
     Vol8& labels_;
     Cylinder cyl_;
     std::mt19937_64& rng_;
+    double gap_ = 1;
     std::vector<std::size_t> cells_;
 };
 
@@ -308,29 +312,45 @@ Phantom make_phantom(const PhantomOptions& o, const std::function<void(double)>&
     if (specimen == 0)
         throw InputError("the specimen cylinder holds no voxel");
 
-    // Gray levels are written as inclusions are placed, so no per-voxel object index is kept.
+    // Gray levels are written as inclusions are placed, so no per-voxel object index is needed
+    // but on request (object_ids).
     VolF gray(d, vs, static_cast<float>(o.air_level));
     std::mt19937_64 rng(o.seed);
     std::normal_distribution<double> standard(0, 1);
     Placer placer(labels, cyl, rng);
     const double to_voxels = 1 / o.voxel_size_m;
 
+    if (o.object_ids) {
+        ph.aggregate_ids = volume::Volume<std::int32_t>(d, vs, 0);
+        ph.pore_ids = volume::Volume<std::int32_t>(d, vs, 0);
+    }
+    // Ids follow the placement order, the count of objects placed so far.
+    auto mark = [&](volume::Volume<std::int32_t>& ids, std::int32_t& last,
+                    const std::vector<std::size_t>& cells) {
+        ++last;
+        if (o.object_ids)
+            for (auto i : cells)
+                ids.values[i] = last;
+    };
+    std::int32_t last_aggregate = 0, last_pore = 0;
     const auto aggregates =
         placer.fill(static_cast<std::size_t>(
                         std::llround(o.aggregate_fraction * static_cast<double>(specimen))),
                     o.aggregate_min_diameter_m * to_voxels, o.aggregate_max_diameter_m * to_voxels,
-                    2.5, o.aggregate_min_aspect, Phase::aggregate, Phase::mortar,
-                    [&](const std::vector<std::size_t>& cells) {
+                    2.5, o.aggregate_min_aspect, o.touching_aggregates ? 0.0 : 1.0,
+                    Phase::aggregate, Phase::mortar, [&](const std::vector<std::size_t>& cells) {
                         const auto level = static_cast<float>(
                             o.aggregate_level + o.aggregate_level_spread * standard(rng));
                         for (auto i : cells)
                             gray.values[i] = level;
+                        mark(ph.aggregate_ids, last_aggregate, cells);
                     });
     report(0.4);
     const auto pores = placer.fill(
         static_cast<std::size_t>(std::llround(o.pore_fraction * static_cast<double>(specimen))),
-        o.pore_min_diameter_m * to_voxels, o.pore_max_diameter_m * to_voxels, 2.5, 0.7, Phase::pore,
-        Phase::mortar, [](const std::vector<std::size_t>&) {});
+        o.pore_min_diameter_m * to_voxels, o.pore_max_diameter_m * to_voxels, 2.5, 0.7, 1.0,
+        Phase::pore, Phase::mortar,
+        [&](const std::vector<std::size_t>& cells) { mark(ph.pore_ids, last_pore, cells); });
     report(0.6);
 
     // Mortar texture: white noise blurred to grain size, rescaled to the requested std.

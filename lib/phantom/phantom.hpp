@@ -22,6 +22,8 @@ struct PhantomOptions {
     double aggregate_min_diameter_m = 2e-3;
     double aggregate_max_diameter_m = 8e-3;
     double aggregate_min_aspect = 0.5; // shortest / longest semi-axis
+    // Aggregates stay a voxel apart unless they may touch, the harder case for separating them.
+    bool touching_aggregates = false;
     double pore_min_diameter_m = 1e-3;
     double pore_max_diameter_m = 3e-3;
     // Gray levels (16-bit units).
@@ -34,6 +36,7 @@ struct PhantomOptions {
     double blur_sigma_voxels = 0.6;      // partial-volume blur
     double cupping = 0.06;               // relative darkening at the axis
     std::uint64_t seed = 1;
+    bool object_ids = false; // also fill Phantom::aggregate_ids and pore_ids
 };
 
 struct PhantomStats {
@@ -47,6 +50,9 @@ struct PhantomStats {
 struct Phantom {
     volume::Volume<std::uint16_t> gray;
     volume::Volume<std::uint8_t> labels; // volume::Phase codes
+    // With PhantomOptions::object_ids: each aggregate's voxels hold its id (1..aggregate_count,
+    // in the order placed), each pore's its id (1..pore_count); 0 elsewhere. Empty otherwise.
+    volume::Volume<std::int32_t> aggregate_ids, pore_ids;
     PhantomStats stats;
 };
 

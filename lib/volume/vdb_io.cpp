@@ -288,6 +288,13 @@ void VdbWriter::add_labels(const std::string& name, const Volume<std::uint8_t>& 
     impl_->grids.push_back(grid);
 }
 
+void VdbWriter::add_ids(const std::string& name, const Volume<std::int32_t>& ids,
+                        const GridMetadata& meta) {
+    auto grid = dense_to_grid<openvdb::Int32Grid>(ids, 0);
+    decorate(*grid, name, ids.dims, ids.voxel_size_m, impl_->provenance, meta);
+    impl_->grids.push_back(grid);
+}
+
 namespace {
 
 // openvdb::io::File::write never checks its stream after writing, so a full disk would pass
@@ -366,6 +373,14 @@ Volume<std::uint8_t> read_vdb_labels(const fs::path& path, const std::string& na
         v.values[i] = static_cast<std::uint8_t>(x);
     }
     return v;
+}
+
+Volume<std::int32_t> read_vdb_ids(const fs::path& path, const std::string& name) {
+    auto ids = grid_to_dense<std::int32_t, openvdb::Int32Grid>(path, name, "int32");
+    for (const auto x : ids.values)
+        if (x < 0)
+            bad(path, fmt::format("grid '{}' holds object id {}, ids are >= 0", name, x));
+    return ids;
 }
 
 } // namespace tomodem::volume

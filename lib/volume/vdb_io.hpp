@@ -44,6 +44,9 @@ public:
                   const GridMetadata& meta = {});
     void add_labels(const std::string& name, const Volume<std::uint8_t>& labels,
                     const GridMetadata& meta = {});
+    /// Object ids (0 = no object), as an Int32Grid like the labels.
+    void add_ids(const std::string& name, const Volume<std::int32_t>& ids,
+                 const GridMetadata& meta = {});
     void write(const std::filesystem::path& path);
 
 private:
@@ -58,5 +61,7 @@ std::vector<VdbGridInfo> list_vdb_grids(const std::filesystem::path& path);
 Volume<float> read_vdb_gray(const std::filesystem::path& path, const std::string& name);
 Volume<std::uint8_t> read_vdb_mask(const std::filesystem::path& path, const std::string& name);
 Volume<std::uint8_t> read_vdb_labels(const std::filesystem::path& path, const std::string& name);
+/// Object ids of an Int32Grid; throws InputError for a negative id.
+Volume<std::int32_t> read_vdb_ids(const std::filesystem::path& path, const std::string& name);
 
 } // namespace tomodem::volume

@@ -50,8 +50,10 @@ std::vector<std::string> names_on_line(const std::string& heading, const std::st
 // Each test makes its own files in its own scratch directory: ctest runs them in parallel.
 fs::path make_phantom_files() {
     const auto dir = test::scratch_dir();
-    const auto r = test::run_tool("make-phantom", {"--size", "32", "-o", (dir / "scan").string(),
-                                                   "-t", (dir / "truth.vdb").string(), "-q"});
+    const auto r =
+        test::run_tool("make-phantom", {"--size", "32", "-o", (dir / "scan").string(), "-t",
+                                        (dir / "truth.vdb").string(), "--truth-objects",
+                                        (dir / "objects.vdb").string(), "-q"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return dir;
 }
@@ -107,6 +109,7 @@ TEST(FormatsDoc, VdbGridsOfEveryProducerArePresent) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::map<std::string, fs::path> producers = {
         {"make-phantom truth", dir / "truth.vdb"},
+        {"make-phantom object truth", dir / "objects.vdb"},
         {"segment-pores output", dir / "pores.vdb"},
         {"segment-aggregates output", dir / "aggregates.vdb"}};
     const std::map<std::string, std::string> types = {

@@ -118,3 +118,69 @@ TEST(Phantom, InconsistentOptionsAreInputErrors) {
     o.dims = {4, 4, 4};
     EXPECT_THROW(make_phantom(o), InputError);
 }
+
+namespace {
+
+/// Face-neighbour voxel pairs whose ids are two different objects.
+std::size_t touching_pairs(const volume::Volume<std::int32_t>& ids) {
+    const auto& d = ids.dims;
+    std::size_t n = 0;
+    for (std::int64_t z = 0; z < d.nz; ++z)
+        for (std::int64_t y = 0; y < d.ny; ++y)
+            for (std::int64_t x = 0; x < d.nx; ++x) {
+                const auto a = ids(x, y, z);
+                if (a == 0)
+                    continue;
+                for (const auto b :
+                     {x + 1 < d.nx ? ids(x + 1, y, z) : 0, y + 1 < d.ny ? ids(x, y + 1, z) : 0,
+                      z + 1 < d.nz ? ids(x, y, z + 1) : 0})
+                    n += b != 0 && b != a;
+            }
+    return n;
+}
+
+} // namespace
+
+TEST(Phantom, ObjectIdsNumberEachAggregateAndPoreOfTheLabels) {
+    PhantomOptions o;
+    o.dims = {64, 64, 48};
+    o.object_ids = true;
+    const auto ph = make_phantom(o);
+    const auto plain = make_phantom([&] {
+        auto p = o;
+        p.object_ids = false;
+        return p;
+    }());
+    // Keeping ids changes nothing else, and costs nothing without them.
+    EXPECT_EQ(ph.gray.values, plain.gray.values);
+    EXPECT_EQ(ph.labels.values, plain.labels.values);
+    EXPECT_TRUE(plain.aggregate_ids.values.empty());
+    const auto& s = ph.stats;
+    std::vector<std::size_t> aggregate_voxels(s.aggregate_count + 1), pore_voxels(s.pore_count + 1);
+    for (std::size_t i = 0; i < ph.labels.size(); ++i) {
+        const auto a = ph.aggregate_ids.values[i], p = ph.pore_ids.values[i];
+        ASSERT_EQ(a != 0, ph.labels.values[i] == Phase::aggregate) << i;
+        ASSERT_EQ(p != 0, ph.labels.values[i] == Phase::pore) << i;
+        ASSERT_LE(a, static_cast<std::int32_t>(s.aggregate_count));
+        ASSERT_LE(p, static_cast<std::int32_t>(s.pore_count));
+        ++aggregate_voxels[static_cast<std::size_t>(a)];
+        ++pore_voxels[static_cast<std::size_t>(p)];
+    }
+    for (std::size_t k = 1; k < aggregate_voxels.size(); ++k)
+        EXPECT_GT(aggregate_voxels[k], 0u) << "aggregate " << k;
+    for (std::size_t k = 1; k < pore_voxels.size(); ++k)
+        EXPECT_GT(pore_voxels[k], 0u) << "pore " << k;
+    // The one-voxel gap, which the inflated ellipsoid only approximates: hardly a shared face
+    // (2 here, against 352 when aggregates may touch, below).
+    EXPECT_LT(touching_pairs(ph.aggregate_ids), 20u);
+}
+
+TEST(Phantom, TouchingAggregatesShareFacesButKeepTheirFraction) {
+    PhantomOptions o;
+    o.dims = {64, 64, 48};
+    o.object_ids = true;
+    o.touching_aggregates = true;
+    const auto ph = make_phantom(o);
+    EXPECT_GT(touching_pairs(ph.aggregate_ids), 100u);
+    EXPECT_NEAR(ph.stats.aggregate_fraction, o.aggregate_fraction, 0.01);
+}

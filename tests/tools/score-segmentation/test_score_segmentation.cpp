@@ -1,6 +1,9 @@
 // score-segmentation from the command line.
 #include "segment_test_helpers.hpp"
 
+#include <set>
+#include <tuple>
+
 using namespace tomodem;
 
 TEST(ScoreSegmentationTool, TruthAgainstItselfAndAgainstAnotherPhantom) {
@@ -52,4 +55,38 @@ TEST(ScoreSegmentationTool, MismatchedOrMissingVolumes) {
     test::expect_one_line_error(
         test::run_tool("score-segmentation", {(dir / "none.vdb").string(), "-t", truth}),
         "score-segmentation", "does not exist");
+}
+
+TEST(MakePhantomTool, ObjectTruthHoldsOneIdPerAggregateAndPore) {
+    const auto dir = test::scratch_dir();
+    test::make_phantom(dir, 48, 47,
+                       {"--truth-objects", (dir / "objects.vdb").string(), "--report",
+                        (dir / "phantom.json").string(), "--touching-aggregates"});
+    const auto rep = test::read_json(dir / "phantom.json");
+    EXPECT_TRUE(rep.at("touching_aggregates").get<bool>());
+    const auto phases = volume::read_vdb_labels(dir / "truth.vdb", "phases");
+    for (const auto& [grid, phase, count] :
+         {std::tuple{"aggregate_ids", volume::Phase::aggregate, "aggregate_count"},
+          std::tuple{"pore_ids", volume::Phase::pore, "pore_count"}}) {
+        const auto ids = volume::read_vdb_ids(dir / "objects.vdb", grid);
+        ASSERT_EQ(ids.dims, phases.dims);
+        std::set<std::int32_t> seen;
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+            ASSERT_EQ(ids.values[i] != 0, phases.values[i] == phase) << grid << " at " << i;
+            if (ids.values[i])
+                seen.insert(ids.values[i]);
+        }
+        const auto n = rep.at(count).get<std::int32_t>();
+        ASSERT_GT(n, 2);
+        EXPECT_EQ(seen.size(), static_cast<std::size_t>(n)) << grid;
+        EXPECT_EQ(*seen.rbegin(), n) << grid;
+    }
+    // 32-bit ids have no 8-bit TIFF form: one line, nothing written.
+    test::expect_one_line_error(
+        test::run_tool("make-phantom", {"--size", "16", "-o", (dir / "s2").string(), "-t",
+                                        (dir / "t2.vdb").string(), "--truth-objects",
+                                        (dir / "objects.tif").string()}),
+        "make-phantom", "must be a .vdb file");
+    EXPECT_FALSE(std::filesystem::exists(dir / "s2"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "objects.tif"));
 }
