@@ -28,7 +28,8 @@ void unite(std::vector<std::uint32_t>& parent, std::uint32_t a, std::uint32_t b)
 
 } // namespace
 
-Components::Components(const volume::Volume<std::uint8_t>& mask) : dims_(mask.dims) {
+Components::Components(const volume::Volume<std::uint8_t>& mask)
+    : dims_(mask.dims), voxel_size_m_(mask.voxel_size_m) {
     const std::int64_t nx = dims_.nx, ny = dims_.ny;
     const auto rows = static_cast<std::int64_t>(ny * dims_.nz);
     row_start_.assign(static_cast<std::size_t>(rows + 1), 0);
@@ -125,6 +126,21 @@ void Components::paint(volume::Volume<std::uint8_t>& out, const std::vector<bool
             if (select[label_[i]])
                 std::fill(row + runs_[i].x0, row + runs_[i].x1, value);
     }
+}
+
+volume::Volume<std::int32_t> Components::ids() const {
+    volume::Volume<std::int32_t> out(dims_, voxel_size_m_, 0);
+    const std::int64_t nx = dims_.nx;
+    const auto rows = static_cast<std::int64_t>(dims_.ny * dims_.nz);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t r = 0; r < rows; ++r) {
+        std::int32_t* row = out.values.data() + r * nx;
+        for (auto i = row_start_[static_cast<std::size_t>(r)];
+             i < row_start_[static_cast<std::size_t>(r + 1)]; ++i)
+            std::fill(row + runs_[i].x0, row + runs_[i].x1,
+                      static_cast<std::int32_t>(label_[i] + 1));
+    }
+    return out;
 }
 
 } // namespace tomodem::segment

@@ -27,12 +27,15 @@ public:
     /// Sets to `value` every voxel of `out` that belongs to a component c with select[c] true.
     void paint(volume::Volume<std::uint8_t>& out, const std::vector<bool>& select,
                std::uint8_t value) const;
+    /// Component c + 1 at each of its voxels, 0 elsewhere.
+    volume::Volume<std::int32_t> ids() const;
 
 private:
     struct Run {
         std::int32_t x0, x1; // [x0, x1)
     };
     volume::Dims dims_;
+    std::array<double, 3> voxel_size_m_;
     std::vector<std::uint64_t>
         row_start_; // runs of row (y, z) are [row_start_[r], row_start_[r+1])
     std::vector<Run> runs_;

@@ -118,4 +118,85 @@ volume::Volume<std::uint8_t> within_distance(const volume::Volume<std::uint8_t>&
     return out;
 }
 
+namespace {
+
+/// In place along one line: f[i] <- min_j f[j] + (w (i - j))^2, over n values (far stays far
+/// where every value is far). v and z are the caller's scratch of n and n + 1 values.
+void lower_envelope(double* f, std::int64_t n, double w2, std::vector<std::int64_t>& v,
+                    std::vector<double>& z, std::vector<double>& out) {
+    const double inf = std::numeric_limits<double>::infinity();
+    std::int64_t k = -1;
+    for (std::int64_t q = 0; q < n; ++q) {
+        if (f[q] == inf)
+            continue;
+        // Intersection of the parabolas rooted at q and at v[k].
+        auto meet = [&](std::int64_t p) {
+            return ((f[q] + w2 * static_cast<double>(q * q)) -
+                    (f[p] + w2 * static_cast<double>(p * p))) /
+                   (2 * w2 * static_cast<double>(q - p));
+        };
+        double s = -inf;
+        while (k >= 0 &&
+               (s = meet(v[static_cast<std::size_t>(k)])) <= z[static_cast<std::size_t>(k)])
+            --k;
+        ++k;
+        v[static_cast<std::size_t>(k)] = q;
+        z[static_cast<std::size_t>(k)] = k == 0 ? -inf : s;
+        z[static_cast<std::size_t>(k + 1)] = inf;
+    }
+    if (k < 0)
+        return;
+    std::int64_t j = 0;
+    for (std::int64_t q = 0; q < n; ++q) {
+        while (z[static_cast<std::size_t>(j + 1)] < static_cast<double>(q))
+            ++j;
+        const auto p = v[static_cast<std::size_t>(j)];
+        out[static_cast<std::size_t>(q)] = f[p] + w2 * static_cast<double>((q - p) * (q - p));
+    }
+    std::copy(out.begin(), out.begin() + n, f);
+}
+
+} // namespace
+
+volume::Volume<float> distance_to_unset(const volume::Volume<std::uint8_t>& set) {
+    const auto& d = set.dims;
+    const double inf = std::numeric_limits<double>::infinity();
+    // Squared distances in x voxel units, as doubles: exact for any scan size.
+    std::vector<double> sq(set.size());
+    for (std::size_t i = 0; i < sq.size(); ++i)
+        sq[i] = set.values[i] ? inf : 0.0;
+    const std::int64_t n[3] = {d.nx, d.ny, d.nz};
+    const std::int64_t stride[3] = {1, d.nx, d.nx * d.ny};
+    for (int axis = 0; axis < 3; ++axis) {
+        const double w = set.voxel_size_m[static_cast<std::size_t>(axis)] / set.voxel_size_m[0];
+        const std::int64_t len = n[axis];
+        if (len == 0)
+            continue;
+        const std::int64_t lines = static_cast<std::int64_t>(sq.size()) / len;
+        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+#pragma omp parallel
+        {
+            const auto m = static_cast<std::size_t>(len);
+            std::vector<double> line(m), out(m), z(m + 1);
+            std::vector<std::int64_t> v(m);
+#pragma omp for schedule(static)
+            for (std::int64_t l = 0; l < lines; ++l) {
+                const std::int64_t base = (l % n[a1]) * stride[a1] + (l / n[a1]) * stride[a2];
+                for (std::int64_t i = 0; i < len; ++i)
+                    line[static_cast<std::size_t>(i)] =
+                        sq[static_cast<std::size_t>(base + i * stride[axis])];
+                lower_envelope(line.data(), len, w * w, v, z, out);
+                for (std::int64_t i = 0; i < len; ++i)
+                    sq[static_cast<std::size_t>(base + i * stride[axis])] =
+                        line[static_cast<std::size_t>(i)];
+            }
+        }
+    }
+    volume::Volume<float> dist(d, set.voxel_size_m, 0.0f);
+    const double to_m = set.voxel_size_m[0];
+    for (std::size_t i = 0; i < sq.size(); ++i)
+        dist.values[i] = static_cast<float>(std::sqrt(sq[i]) * to_m);
+    return dist;
+}
+
 } // namespace tomodem::segment

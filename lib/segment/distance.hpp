@@ -1,6 +1,6 @@
 #pragma once
-// Euclidean dilation of a mask: the voxels whose centre lies within a distance of a set voxel's
-// centre.
+// Euclidean distances on masks: a dilation (the voxels whose centre lies within a distance of a
+// set voxel's centre), and the full distance transform.
 //
 // The squared Euclidean distance is separable (min over q of the sum over axes of (p - q)^2),
 // and distances beyond the radius do not matter, so each axis pass is a min-plus over the few
@@ -16,5 +16,12 @@ namespace tomodem::segment {
 /// x voxel size (other axes weighted by their voxel sizes). Does not depend on the thread count.
 volume::Volume<std::uint8_t> within_distance(const volume::Volume<std::uint8_t>& set,
                                              double radius);
+
+/// Distance, m, from each voxel with set != 0 to the centre of the nearest voxel with set == 0
+/// (0 on those). Voxels beyond the scan's faces are not taken as unset, so an object cut by a
+/// face is not thinned there; a mask without unset voxels gets +inf. Exact (Felzenszwalb and
+/// Huttenlocher's lower envelope of parabolas, one axis after the other), with anisotropic
+/// voxels; does not depend on the thread count.
+volume::Volume<float> distance_to_unset(const volume::Volume<std::uint8_t>& set);
 
 } // namespace tomodem::segment
