@@ -1,32 +1,107 @@
 // score-segmentation: a three-phase segmentation against a ground-truth label volume (e.g.
 // make-phantom's truth): Dice per phase, phase-fraction errors, confusion matrix.
+#include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
+#include "core/error.hpp"
+#include "segment/components.hpp"
 #include "segment/scoring.hpp"
 #include "volume/vdb_io.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <iostream>
+#include <optional>
 
 using namespace tomodem;
 using volume::Phase;
+
+namespace {
+
+/// Face-connected components of one phase as ids.
+volume::Volume<std::int32_t> components_of(const volume::Volume<std::uint8_t>& phases, int phase) {
+    volume::Volume<std::uint8_t> mask(phases.dims, phases.voxel_size_m, 0);
+    for (std::size_t i = 0; i < mask.size(); ++i)
+        mask.values[i] = phases.values[i] == phase;
+    return segment::Components(mask).ids();
+}
+
+bool has_grid(const std::string& path, const std::string& name) {
+    const auto grids = volume::list_vdb_grids(path);
+    return std::any_of(grids.begin(), grids.end(),
+                       [&](const volume::VdbGridInfo& g) { return g.name == name; });
+}
+
+/// (segmented - truth) / truth count.
+double count_error(const segment::ObjectScore& s) {
+    if (s.truth_count == 0)
+        return 0;
+    return (static_cast<double>(s.segmented_count) - static_cast<double>(s.truth_count)) /
+           static_cast<double>(s.truth_count);
+}
+
+nlohmann::json object_report(const segment::ObjectScore& s, double min_diameter_m) {
+    auto matches = nlohmann::json::array();
+    for (const auto& m : s.matches)
+        matches.push_back({m.truth_id, m.truth_diameter_m, m.segmented_id, m.dice});
+    return {{"truth_count", s.truth_count},
+            {"segmented_count", s.segmented_count},
+            {"count_error", count_error(s)},
+            {"size_class_m", s.truth_grading.bin_width_m},
+            {"min_diameter_m", min_diameter_m},
+            {"truth_grading", s.truth_grading.volume_fraction},
+            {"segmented_grading", s.segmented_grading.volume_fraction},
+            {"grading_max_error", s.grading_max_error},
+            {"matched_dice_mean", s.matched_dice_mean},
+            {"matched_dice_median", s.matched_dice_median},
+            {"matches",
+             {{"columns", {"truth_id", "truth_equivalent_diameter_m", "segmented_id", "dice"}},
+              {"rows", matches}}}};
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
     cli::Tool tool("score-segmentation",
                    "Score a phase volume (0 background, 1 mortar, 2 aggregate, 3 pore) against a "
                    "ground truth: Dice per phase, phase fractions of the specimen and their "
-                   "errors, confusion matrix. Prints a table; --report writes the figures.");
-    std::string segmented, truth, grid = "phases", truth_grid = "phases";
+                   "errors, confusion matrix; with --truth-objects, the aggregates and pores as "
+                   "objects too. Prints a table; --report writes the figures.");
+    std::string segmented, truth, truth_objects, grid = "phases", truth_grid = "phases";
+    double size_class_mm = 1, min_size_mm = 0;
     auto& app = tool.app();
     app.add_option("segmented", segmented, "Segmentation (.vdb, Int32Grid)")->required();
     app.add_option("-t,--truth", truth, "Ground truth (.vdb, Int32Grid)")->required();
     app.add_option("--grid", grid, "Grid of the segmentation")->capture_default_str();
     app.add_option("--truth-grid", truth_grid, "Grid of the truth")->capture_default_str();
+    app.add_option("--truth-objects", truth_objects,
+                   "Object truth (.vdb, Int32Grids 'aggregate_ids' and 'pore_ids', as make-phantom "
+                   "--truth-objects writes): adds object counts, grading curves (volume fraction "
+                   "per class of equivalent diameter) and each truth object's Dice with the "
+                   "segmented object it overlaps most. Segmented aggregates are the "
+                   "segmentation's 'aggregate_ids' grid (segment-aggregates), or the "
+                   "face-connected components of its aggregate phase without one; segmented "
+                   "pores are the components of its pore phase");
+    app.add_option("--size-class", size_class_mm, "Width of the grading's size classes, mm")
+        ->capture_default_str()
+        ->check(cli::positive());
+    app.add_option("--min-aggregate-size", min_size_mm,
+                   "Aggregates of smaller equivalent diameter, truth or segmented, are left out "
+                   "of the object scores, mm (set it to segment-aggregates' "
+                   "--min-aggregate-size, 1.5 by default: else the truth's aggregates cut to "
+                   "fragments by the scan's faces count as misses)")
+        ->capture_default_str()
+        ->check(cli::non_negative());
 
     return tool.run(argc, argv, [&](cli::Run& run) {
         run.add_input(segmented);
         run.add_input(truth);
-        const auto s = segment::score_segmentation(volume::read_vdb_labels(truth, truth_grid),
-                                                   volume::read_vdb_labels(segmented, grid));
+        if (!(size_class_mm > 0))
+            throw InputError("--size-class must be positive");
+        if (!(min_size_mm >= 0))
+            throw InputError("--min-aggregate-size must be >= 0");
+        const auto phases = volume::read_vdb_labels(segmented, grid);
+        const auto s =
+            segment::score_segmentation(volume::read_vdb_labels(truth, truth_grid), phases);
         std::cout << fmt::format("{:<11}{:>8}{:>14}{:>14}{:>14}\n", "phase", "Dice", "truth frac",
                                  "segm. frac", "error");
         for (int p = Phase::background; p < phase_count; ++p) {
@@ -53,7 +128,36 @@ int main(int argc, char** argv) {
             std::cout << '\n';
         }
 
+        std::optional<segment::ObjectScore> objects[2]; // aggregates, pores
+        if (!truth_objects.empty()) {
+            run.add_input(truth_objects);
+            const double size_class_m = size_class_mm * 1e-3, min_m = min_size_mm * 1e-3;
+            objects[0] =
+                segment::score_objects(volume::read_vdb_ids(truth_objects, "aggregate_ids"),
+                                       has_grid(segmented, "aggregate_ids")
+                                           ? volume::read_vdb_ids(segmented, "aggregate_ids")
+                                           : components_of(phases, Phase::aggregate),
+                                       size_class_m, min_m);
+            objects[1] = segment::score_objects(volume::read_vdb_ids(truth_objects, "pore_ids"),
+                                                components_of(phases, Phase::pore), size_class_m);
+            std::cout << fmt::format("objects ({:g} mm size classes; aggregates from {:g} mm)\n",
+                                     size_class_mm, min_size_mm);
+            std::cout << fmt::format("{:<11}{:>8}{:>11}{:>13}{:>13}{:>15}\n", "phase", "truth",
+                                     "segmented", "count error", "grading err", "matched Dice");
+            for (int k = 0; k < 2; ++k) {
+                const auto& o = *objects[k];
+                std::cout << fmt::format("{:<11}{:>8}{:>11}{:>+12.1f}%{:>12.2f}%{:>15.4f}\n",
+                                         k == 0 ? "aggregate" : "pore", o.truth_count,
+                                         o.segmented_count, 100 * count_error(o),
+                                         100 * o.grading_max_error, o.matched_dice_mean);
+            }
+        }
+
         auto& r = run.report();
+        if (objects[0]) {
+            r["objects"]["aggregate"] = object_report(*objects[0], min_size_mm * 1e-3);
+            r["objects"]["pore"] = object_report(*objects[1], 0);
+        }
         for (int p = Phase::background; p < phase_count; ++p) {
             const auto u = static_cast<std::size_t>(p);
             auto& e = r["phases"][volume::phase_name(p)];

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
     std::optional<double> threshold;
     std::string boundary = "restore";
     double min_size_mm = 1.5;
+    double grain_h_mm = 0.25;
     std::optional<std::int64_t> slice;
     std::vector<double> voxel_size;
     auto& app = tool.app();
@@ -50,8 +51,9 @@ int main(int argc, char** argv) {
     app.add_option("--pores", pores_path, "Output of segment-pores (.vdb: 'pores', 'specimen')")
         ->required();
     app.add_option("-o,--output", output,
-                   "Volumes to write: .vdb (BoolGrid 'aggregates', Int32Grid 'phases'), or the "
-                   "8-bit phases alone as .tif/.tiff (multipage) or .mhd (+ .raw)")
+                   "Volumes to write: .vdb (BoolGrid 'aggregates', Int32Grid 'phases', Int32Grid "
+                   "'aggregate_ids'), or the 8-bit phases alone as .tif/.tiff (multipage) or .mhd "
+                   "(+ .raw)")
         ->required();
     app.add_option("--window", window,
                    "Side of the cubic standard-deviation window, voxels along x (odd; cubic in "
@@ -71,6 +73,15 @@ int main(int argc, char** argv) {
                    "Aggregates of smaller equivalent diameter are removed, mm")
         ->capture_default_str()
         ->check(cli::non_negative());
+    app.add_option("--grain-h", grain_h_mm,
+                   "Touching aggregates are split by a watershed of the distance map of the "
+                   "aggregate mask, seeded by its h-maxima: a hill of the map needs this height "
+                   "above its saddle to be an aggregate of its own, mm (0: each connected "
+                   "component is one aggregate). The default, tuned on phantoms of 0.25 mm "
+                   "voxels, is about a voxel: below a voxel the map's staircase seeds grains of "
+                   "its own, so raise it to about one voxel on coarser scans")
+        ->capture_default_str()
+        ->check(cli::non_negative());
     app.add_option("--slice-png", slice_png, "PNG of a slice: gray levels beside the phases");
     app.add_option("--slice", slice, "Slice (z index) of --slice-png (default: the middle one)")
         ->check(cli::non_negative());
@@ -85,6 +96,8 @@ int main(int argc, char** argv) {
             throw InputError(fmt::format("--window must be an odd number >= 3, not {}", window));
         if (!(min_size_mm >= 0))
             throw InputError("--min-aggregate-size must be >= 0");
+        if (!(grain_h_mm >= 0))
+            throw InputError("--grain-h must be >= 0");
         if (threshold && !(*threshold >= 0))
             throw InputError("--threshold must be >= 0");
         volume::ScanReadOptions read = segment::scan_read_options(voxel_size);
@@ -139,6 +152,7 @@ int main(int argc, char** argv) {
         o.boundary = boundary == "restore" ? segment::AggregateBoundary::restore
                                            : segment::AggregateBoundary::window;
         o.min_diameter_m = min_size_mm * 1e-3;
+        o.grain_h_m = grain_h_mm * 1e-3;
         segment::AggregateSegmentation a = segment::segment_aggregates(gray, material, o);
         progress.update(2, "segmented");
 
@@ -181,6 +195,9 @@ int main(int argc, char** argv) {
         meta.numbers["window_voxels"] = window;
         meta.numbers["min_aggregate_diameter_m"] = o.min_diameter_m;
         meta.strings["boundary"] = boundary;
+        volume::GridMetadata id_meta = meta;
+        id_meta.numbers["grain_h_m"] = o.grain_h_m;
+        id_meta.numbers["aggregate_count"] = static_cast<double>(a.grains.size());
         volume::GridMetadata phase_meta = meta;
         phase_meta.strings["codes"] = "0 background, 1 mortar, 2 aggregate, 3 pore";
         for (int p = Phase::mortar; p < phase_count; ++p)
@@ -191,6 +208,7 @@ int main(int argc, char** argv) {
             volume::VdbWriter vdb(provenance);
             vdb.add_mask("aggregates", a.aggregates, meta);
             vdb.add_labels("phases", phases, phase_meta);
+            vdb.add_ids("aggregate_ids", a.aggregate_ids, id_meta);
             vdb.write(out.temp_path());
         } else {
             out.write(phases, provenance);
@@ -231,6 +249,15 @@ int main(int argc, char** argv) {
         r["min_aggregate_diameter_m"] = o.min_diameter_m;
         r["removed_aggregate_count"] = a.removed_count;
         r["removed_aggregate_voxels"] = a.removed_voxels;
+        r["grain_h_m"] = o.grain_h_m;
+        auto table = nlohmann::json::array();
+        for (std::size_t k = 0; k < a.grains.size(); ++k) {
+            const auto& g = a.grains[k];
+            table.push_back({k + 1, g.voxels, g.volume_m3, g.equivalent_diameter_m, g.sphericity});
+        }
+        r["aggregates"] = {
+            {"columns", {"id", "voxels", "volume_m3", "equivalent_diameter_m", "sphericity"}},
+            {"rows", table}};
         const auto sizes = segment::size_distribution(a.diameters_m, size_bin_m);
         r["size_distribution"] = {{"bin_width_m", sizes.bin_width_m},
                                   {"count", sizes.count},

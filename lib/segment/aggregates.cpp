@@ -154,20 +154,25 @@ AggregateSegmentation segment_aggregates(const Gray& gray, const Mask& material,
         r.aggregates = std::move(cores);
     }
 
-    const Components parts(r.aggregates);
-    std::vector<bool> small(parts.count());
-    for (std::size_t c = 0; c < parts.count(); ++c) {
-        const double d = equivalent_diameter_m(parts.voxels(c), gray.voxel_size_m);
-        small[c] = d < o.min_diameter_m;
-        if (small[c]) {
-            ++r.removed_count;
-            r.removed_voxels += parts.voxels(c);
-        } else {
-            r.diameters_m.push_back(d);
+    // Small components are debris, removed before the split so that no grain disappears.
+    {
+        const Components parts(r.aggregates);
+        std::vector<bool> small(parts.count());
+        for (std::size_t c = 0; c < parts.count(); ++c) {
+            small[c] = equivalent_diameter_m(parts.voxels(c), gray.voxel_size_m) < o.min_diameter_m;
+            if (small[c]) {
+                ++r.removed_count;
+                r.removed_voxels += parts.voxels(c);
+            }
         }
+        parts.paint(r.aggregates, small, 0);
     }
-    parts.paint(r.aggregates, small, 0);
     r.aggregate_voxels = count_set(r.aggregates);
+    r.aggregate_ids = o.grain_h_m > 0 ? separate_grains(r.aggregates, o.grain_h_m, o.min_diameter_m)
+                                      : Components(r.aggregates).ids();
+    r.grains = measure_objects(r.aggregate_ids);
+    for (const auto& g : r.grains)
+        r.diameters_m.push_back(g.equivalent_diameter_m);
     return r;
 }
 

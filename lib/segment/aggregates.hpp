@@ -15,6 +15,7 @@
 // corner-on). t_core's two constants were calibrated on four 256^3 phantoms (noise std 600, 900
 // and 1200) and checked on seeds never used for it; `make segmentation-report` measures the
 // result for several windows, both rules and twice the noise.
+#include "segment/grains.hpp"
 #include "segment/histogram.hpp"
 #include "segment/local_std.hpp"
 #include "volume/volume.hpp"
@@ -35,6 +36,13 @@ struct AggregateOptions {
     std::optional<double> threshold_std; // overrides the valley, gray levels
     AggregateBoundary boundary = AggregateBoundary::restore;
     double min_diameter_m = 1.5e-3; // smaller aggregates (equivalent diameter) dropped
+    // Dynamic of the distance map that seeds a grain (segment::separate_grains); 0 keeps each
+    // connected component as one aggregate. 0.25 mm was tuned on 160^3 make-phantom scans of
+    // 0.25 mm voxels (seeds 1 and 2, and 3 with touching aggregates; held-out checks in
+    // segment-aggregates' docs): 0.1 mm split grains at the distance map's one-voxel
+    // staircase (counts 7-11 % high), 0.5 mm and more merged touching grains (12-24 % low).
+    // Below a voxel it seeds at that staircase, so coarser scans want about one voxel.
+    double grain_h_m = 0.25e-3;
     std::size_t histogram_bins = 256;
     double histogram_quantile = 0.995; // upper end of the histogram range
 };
@@ -50,7 +58,9 @@ struct AggregateSegmentation {
     std::uint64_t material_voxels = 0, aggregate_voxels = 0;
     std::size_t removed_count = 0; // aggregates below min_diameter_m
     std::uint64_t removed_voxels = 0;
-    std::vector<double> diameters_m; // equivalent diameters of the kept aggregates
+    volume::Volume<std::int32_t> aggregate_ids; // 1..n per aggregate, 0 elsewhere
+    std::vector<ObjectMeasures> grains;         // of aggregate id k + 1 at k
+    std::vector<double> diameters_m;            // equivalent diameters of the aggregates
 };
 
 /// `material` is the specimen without its pores (volume::Phase mortar-or-aggregate voxels).

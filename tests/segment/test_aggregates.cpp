@@ -110,6 +110,7 @@ TEST(Aggregates, SmallAggregatesAreRemovedByEquivalentDiameter) {
     const auto c = phantom_case(64, 34);
     segment::AggregateOptions o;
     o.min_diameter_m = 0;
+    o.grain_h_m = 0; // the size filter removes components, not grains
     const auto all = segment::segment_aggregates(c.ph.gray, c.material, o);
     ASSERT_FALSE(all.diameters_m.empty());
     const double largest = *std::max_element(all.diameters_m.begin(), all.diameters_m.end());

@@ -55,6 +55,10 @@ TEST(ScoreSegmentationTool, MismatchedOrMissingVolumes) {
     test::expect_one_line_error(
         test::run_tool("score-segmentation", {(dir / "none.vdb").string(), "-t", truth}),
         "score-segmentation", "does not exist");
+    // A phase truth is no object truth.
+    test::expect_one_line_error(
+        test::run_tool("score-segmentation", {truth, "-t", truth, "--truth-objects", truth}),
+        "score-segmentation", "no grid named 'aggregate_ids'");
 }
 
 TEST(MakePhantomTool, ObjectTruthHoldsOneIdPerAggregateAndPore) {

@@ -97,12 +97,20 @@ TEST(SegmentAggregatesTool, OutputsReportAndFigures) {
     EXPECT_EQ(counted, rep.at("aggregate_count").get<int>());
     EXPECT_GE(rep.at("equivalent_diameter_m").at("min").get<double>(),
               rep.at("min_aggregate_diameter_m").get<double>());
+    const auto& table = rep.at("aggregates");
+    EXPECT_EQ(table.at("columns").at(4), "sphericity");
+    ASSERT_EQ(table.at("rows").size(), rep.at("aggregate_count").get<std::size_t>());
+    for (const auto& row : table.at("rows")) {
+        EXPECT_GT(row.at(4).get<double>(), 0.5);
+        EXPECT_LT(row.at(4).get<double>(), 1.1);
+    }
 
     const auto grids = volume::list_vdb_grids(dir / "phases.vdb");
-    ASSERT_EQ(grids.size(), 2u);
+    ASSERT_EQ(grids.size(), 3u);
     for (const auto& g : grids) {
-        EXPECT_EQ(g.type, g.name == "phases" ? "int32" : "bool") << g.name;
-        EXPECT_TRUE(g.name == "phases" || g.name == "aggregates") << g.name;
+        EXPECT_EQ(g.type, g.name == "aggregates" ? "bool" : "int32") << g.name;
+        EXPECT_TRUE(g.name == "phases" || g.name == "aggregates" || g.name == "aggregate_ids")
+            << g.name;
         EXPECT_TRUE(g.metadata.strings.count("provenance"));
         for (const char* key : {"threshold_std", "window_voxels", "min_aggregate_diameter_m"})
             EXPECT_TRUE(g.metadata.numbers.count(key)) << key;
@@ -115,13 +123,48 @@ TEST(SegmentAggregatesTool, OutputsReportAndFigures) {
     }
     const auto phases = volume::read_vdb_labels(dir / "phases.vdb", "phases");
     const auto aggregates = volume::read_vdb_mask(dir / "phases.vdb", "aggregates");
-    for (std::size_t i = 0; i < phases.size(); ++i)
+    const auto ids = volume::read_vdb_ids(dir / "phases.vdb", "aggregate_ids");
+    std::vector<std::uint64_t> voxels(table.at("rows").size() + 1, 0);
+    for (std::size_t i = 0; i < phases.size(); ++i) {
         ASSERT_EQ(aggregates.values[i] != 0, phases.values[i] == volume::Phase::aggregate) << i;
+        ASSERT_EQ(ids.values[i] != 0, aggregates.values[i] != 0) << i;
+        ASSERT_LT(static_cast<std::size_t>(ids.values[i]), voxels.size());
+        ++voxels[static_cast<std::size_t>(ids.values[i])];
+    }
+    for (std::size_t k = 1; k < voxels.size(); ++k)
+        EXPECT_EQ(voxels[k], table.at("rows").at(k - 1).at(1).get<std::uint64_t>()) << k;
 
     const cv::Mat slice = cv::imread((dir / "slice.png").string());
     EXPECT_EQ(slice.cols, 2 * 128 * 4 + 10); // 128 pixels scaled by 4, two panels
     const cv::Mat hist = cv::imread((dir / "hist.png").string());
     EXPECT_EQ(hist.cols, 900);
+}
+
+// Touching aggregates (no gap, blurred) are one connected mask; the watershed gives them back
+// as grains. Seed 5104 was not used in tuning --grain-h (seeds 1-3 at 160^3 were).
+TEST(SegmentAggregatesTool, TouchingAggregatesAreCountedAsGrains) {
+    const auto dir = test::scratch_dir();
+    test::make_phantom(
+        dir, 128, 5104,
+        {"--touching-aggregates", "--truth-objects", (dir / "objects.vdb").string()});
+    auto objects = [&](const std::vector<std::string>& options) {
+        segment_and_score(dir, options);
+        const auto r = test::run_tool("score-segmentation",
+                                      {(dir / "phases.vdb").string(), "-t",
+                                       (dir / "truth.vdb").string(), "--truth-objects",
+                                       (dir / "objects.vdb").string(), "--min-aggregate-size",
+                                       "1.5", "-q", "--report", (dir / "objects.json").string()});
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return test::read_json(dir / "objects.json").at("objects").at("aggregate");
+    };
+    // Measured: 291 grains for 313 (-7 %), grading within 7.3 %, matched Dice 0.82.
+    const auto split = objects({});
+    EXPECT_LT(std::abs(split.at("count_error").get<double>()), 0.15);
+    EXPECT_LT(split.at("grading_max_error").get<double>(), 0.10);
+    EXPECT_GT(split.at("matched_dice_mean").get<double>(), 0.75);
+    // Connected components instead: 115 (-63 %).
+    const auto merged = objects({"--grain-h", "0"});
+    EXPECT_LT(merged.at("count_error").get<double>(), -0.4);
 }
 
 TEST(SegmentAggregatesTool, EightBitScan) {
