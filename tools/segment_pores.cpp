@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
                    "Gray level at or below which a voxel is air (default: Otsu's split)")
         ->check(cli::finite());
     app.add_option("--min-pore-voxels", o.min_pore_voxels,
-                   "Face-connected pores with fewer voxels are discarded")
+                   "Face-connected pores with fewer voxels are discarded, before the porosity "
+                   "is matched (so noise speckles take none of it)")
         ->capture_default_str()
         ->check(cli::non_negative());
     app.add_option("--voxel-size", voxel_size, segment::voxel_size_help)

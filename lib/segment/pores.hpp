@@ -18,7 +18,12 @@ struct PoreOptions {
     bool remove_background = true;     // false: the whole scan is specimen (a cube cut inside it)
     BackgroundMode mode = BackgroundMode::slice;
     std::optional<int> air_threshold_gray; // air is gray <= it; default from Otsu's split
-    std::uint64_t min_pore_voxels = 1;     // face-connected pores with fewer voxels are dropped
+    // Face-connected pores with fewer voxels are dropped, inside the porosity match. Noise
+    // below the matched threshold makes speckles of 1-2 voxels that took part of the porosity
+    // budget (160^3 make-phantom scans: 1278 pores found for 587 at noise 2500, 1999 for 629 at
+    // noise 900 and blur 0.8; with 8, 580 and 602); 8 voxels, a 2-voxel cube, stays well below
+    // any pore a DEM model resolves.
+    std::uint64_t min_pore_voxels = 8;
 };
 
 struct PoreSegmentation {

@@ -83,6 +83,7 @@ TEST(Pores, SmallPoresAreRemovedAndThePorosityStillMatched) {
     const auto s = pores_in_cylinder(true);
     segment::PoreOptions o;
     o.porosity = static_cast<double>(s.pore_voxels) / static_cast<double>(s.specimen);
+    o.min_pore_voxels = 1;
     const auto plain = segment::segment_pores(s.gray, o);
     EXPECT_GT(plain.pore_count, 100u); // the speckle counts as pores
     o.min_pore_voxels = 8;

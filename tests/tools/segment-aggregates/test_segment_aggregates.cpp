@@ -15,9 +15,12 @@ const fs::path sample_scan = test::source_dir() / "sample_data" / "scan";
 
 /// segment-pores then segment-aggregates on dir/scan, then score-segmentation against
 /// dir/truth.vdb; returns the score report.
-nlohmann::json segment_and_score(const fs::path& dir, std::vector<std::string> extra = {}) {
-    auto r = test::run_tool("segment-pores",
-                            {(dir / "scan").string(), "-o", (dir / "pores.vdb").string(), "-q"});
+nlohmann::json segment_and_score(const fs::path& dir, std::vector<std::string> extra = {},
+                                 std::vector<std::string> pore_options = {}) {
+    std::vector<std::string> pore_args = {(dir / "scan").string(), "-o",
+                                          (dir / "pores.vdb").string(), "-q"};
+    pore_args.insert(pore_args.end(), pore_options.begin(), pore_options.end());
+    auto r = test::run_tool("segment-pores", pore_args);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     std::vector<std::string> args = {(dir / "scan").string(),
                                      "--pores",
@@ -165,6 +168,29 @@ TEST(SegmentAggregatesTool, TouchingAggregatesAreCountedAsGrains) {
     // Connected components instead: 115 (-63 %).
     const auto merged = objects({"--grain-h", "0"});
     EXPECT_LT(merged.at("count_error").get<double>(), -0.4);
+}
+
+// Noise below the porosity-matched threshold makes speckles of a voxel or two; the size filter
+// inside the match keeps them out of the pores. Seed 5105 at noise 2000 and blur 0.8 was not
+// used in choosing segment-pores' default.
+TEST(SegmentAggregatesTool, NoiseSpecklesAreNoPores) {
+    const auto dir = test::scratch_dir();
+    test::make_phantom(
+        dir, 128, 5105,
+        {"--noise", "2000", "--blur", "0.8", "--truth-objects", (dir / "objects.vdb").string()});
+    auto pores = [&](const std::vector<std::string>& options) {
+        const auto score = segment_and_score(dir, {}, options);
+        const auto r = test::run_tool(
+            "score-segmentation",
+            {(dir / "phases.vdb").string(), "-t", (dir / "truth.vdb").string(), "--truth-objects",
+             (dir / "objects.vdb").string(), "-q", "--report", (dir / "objects.json").string()});
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_LT(std::abs(score.at("phases").at("pore").at("fraction_error").get<double>()), 1e-3);
+        return test::read_json(dir / "objects.json").at("objects").at("pore");
+    };
+    // Measured: 279 pores for 287 (-2.8 %); without the filter 1504 (+424 %).
+    EXPECT_LT(std::abs(pores({}).at("count_error").get<double>()), 0.15);
+    EXPECT_GT(pores({"--min-pore-voxels", "1"}).at("count_error").get<double>(), 1.0);
 }
 
 TEST(SegmentAggregatesTool, EightBitScan) {
