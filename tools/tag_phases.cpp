@@ -10,6 +10,7 @@
 #include "tag/overlay.hpp"
 #include "volume/vdb_io.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <numeric>
 #include <optional>
@@ -54,7 +55,9 @@ int main(int argc, char** argv) {
         ->required();
     app.add_option("-l,--labels", labels_path,
                    "Phase-label volume (.vdb, Int32Grid: 0 background, 1 mortar, 2 aggregate, 3 "
-                   "pore; from segment-aggregates or make-phantom --truth)")
+                   "pore; from segment-aggregates or make-phantom --truth); its Int32Grid "
+                   "'aggregate_ids', if any (segment-aggregates), numbers the aggregates, else "
+                   "each connected component of aggregate voxels is one")
         ->required();
     app.add_option("--grid", grid, "Name of the label grid")->capture_default_str();
     app.add_option("-o,--output", output, "Tagged packing to write (.h5, scan frame)")->required();
@@ -84,6 +87,14 @@ int main(int argc, char** argv) {
         const auto labels = volume::read_vdb_labels(labels_path, grid);
         tag::validate_labels(labels, labels_path);
         tag::TagOptions o;
+        const auto grids = volume::list_vdb_grids(labels_path);
+        std::optional<volume::Volume<std::int32_t>> aggregate_ids;
+        if (std::any_of(grids.begin(), grids.end(),
+                        [](const volume::VdbGridInfo& g) { return g.name == "aggregate_ids"; })) {
+            aggregate_ids = volume::read_vdb_ids(labels_path, "aggregate_ids");
+            o.aggregate_ids = &*aggregate_ids;
+            o.aggregate_ids_source = labels_path;
+        }
         o.rule = rule == "volume"     ? tag::Rule::volume
                  : rule == "balanced" ? tag::Rule::balanced
                                       : tag::Rule::centre;
@@ -172,6 +183,7 @@ int main(int argc, char** argv) {
         r["pores_surviving_as_holes"] = surviving;
         r["assembly_holes"] = holes;
         r["aggregate_ids"] = t.aggregates;
+        r["aggregate_id_source"] = aggregate_ids ? "aggregate_ids grid" : "connected components";
         run.info(fmt::format("wrote {}: {} of {} spheres kept ({} in pores removed), {} aggregates",
                              output, t.tagged.size(), n, n - t.tagged.size(), t.aggregates));
         run.info(fmt::format("              segmented cube   assembly (cells)"));

@@ -100,6 +100,33 @@ std::int32_t Components::at(std::int64_t x, std::int64_t y, std::int64_t z) cons
                                           nx * ((y - range.lo[1]) + ny * (z - range.lo[2])))];
 }
 
+Components components_from_ids(const Labels& l, const volume::Volume<std::int32_t>& ids,
+                               std::uint8_t phase, const VoxelRange& range,
+                               const std::string& source) {
+    if (ids.dims != l.dims)
+        throw InputError(fmt::format("'{}': the ids are {}x{}x{} voxels but the labels {}x{}x{}",
+                                     source, ids.dims.nx, ids.dims.ny, ids.dims.nz, l.dims.nx,
+                                     l.dims.ny, l.dims.nz));
+    Components c;
+    c.range = range;
+    c.label.assign(range.count(), -1);
+    std::size_t k = 0;
+    for (std::int64_t z = range.lo[2]; z < range.hi[2]; ++z)
+        for (std::int64_t y = range.lo[1]; y < range.hi[1]; ++y)
+            for (std::int64_t x = range.lo[0]; x < range.hi[0]; ++x, ++k) {
+                if (l(x, y, z) != phase)
+                    continue;
+                const std::int32_t id = ids(x, y, z);
+                if (id <= 0)
+                    throw InputError(fmt::format("'{}': voxel ({}, {}, {}) is of phase {} but has "
+                                                 "no id",
+                                                 source, x, y, z, int{phase}));
+                c.label[k] = id - 1;
+                c.count = std::max(c.count, id);
+            }
+    return c;
+}
+
 Components connected_components(const Labels& l, std::uint8_t phase, const VoxelRange& range) {
     Components c;
     c.range = range;
@@ -304,7 +331,10 @@ TagResult tag_packing(const packing::Packing& p, const Labels& l, const TagOptio
     check_inside_specimen(l, placed);
 
     const VoxelRange range = voxels_overlapping(l, placed);
-    const Components aggregates = connected_components(l, Phase::aggregate, range);
+    const Components aggregates = o.aggregate_ids
+                                      ? components_from_ids(l, *o.aggregate_ids, Phase::aggregate,
+                                                            range, o.aggregate_ids_source)
+                                      : connected_components(l, Phase::aggregate, range);
     t.pores = connected_components(l, Phase::pore, range);
 
     const std::size_t n = p.size();

@@ -1,7 +1,8 @@
 #pragma once
 // Overlay of a sphere packing on a segmented (phase-label) volume, paper section 2.3: the
 // packing's box is placed in the scan frame, each sphere takes a phase, spheres in pores are
-// removed, and each aggregate sphere records its aggregate (connected component).
+// removed, and each aggregate sphere records its aggregate: the segmentation's aggregate id
+// (segment-aggregates splits touching aggregates), or else its connected component.
 #include "packing/packing.hpp"
 #include "tag/laguerre.hpp"
 #include "volume/volume.hpp"
@@ -52,6 +53,12 @@ struct Components {
     std::int32_t at(std::int64_t x, std::int64_t y, std::int64_t z) const;
 };
 Components connected_components(const Labels& labels, std::uint8_t phase, const VoxelRange& range);
+/// The same from object ids (1..n, 0 for none) of the voxels of `phase`: label id - 1, count the
+/// largest id. Throws InputError naming `source` if the ids differ in size from the labels or
+/// a voxel of `phase` has no id.
+Components components_from_ids(const Labels& labels, const volume::Volume<std::int32_t>& ids,
+                               std::uint8_t phase, const VoxelRange& range,
+                               const std::string& source);
 
 struct PhaseFractions {
     double mortar = 0, aggregate = 0, pore = 0;
@@ -65,6 +72,10 @@ struct TagOptions {
     std::optional<Vec3> centre_m; // where the box centre goes; default the specimen centroid
     bool keep_cells = false;      // keep the Laguerre polyhedra (for write_laguerre_vtu)
     int threads = 0;              // 0 for OpenMP's default
+    // Aggregate ids of the labels' voxels (segment-aggregates' aggregate_ids), so that touching
+    // aggregates stay apart; without them, an aggregate is a connected component.
+    const volume::Volume<std::int32_t>* aggregate_ids = nullptr;
+    std::string aggregate_ids_source; // named in errors
 };
 
 struct TagResult {

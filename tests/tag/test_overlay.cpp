@@ -233,8 +233,10 @@ TEST(Overlay, BalancedRuleMatchesTheCubeFractionsByChangingInterfaceSpheresOnly)
             x /= total;
         return f;
     };
-    const auto centre = tag::tag_packing(p, l, {tag::Rule::centre, std::nullopt, false, 0});
-    const auto balanced = tag::tag_packing(p, l, {tag::Rule::balanced, std::nullopt, false, 0});
+    tag::TagOptions o;
+    const auto centre = tag::tag_packing(p, l, o);
+    o.rule = tag::Rule::balanced;
+    const auto balanced = tag::tag_packing(p, l, o);
     const auto cube = tag::voxel_fractions(l, balanced.tagged.box);
     const double want[4] = {0, cube.mortar, cube.aggregate, cube.pore};
     const auto fc = fractions(centre), fb = fractions(balanced);
@@ -258,4 +260,32 @@ TEST(Overlay, BalancedRuleMatchesTheCubeFractionsByChangingInterfaceSpheresOnly)
     for (std::size_t k = 0; k < balanced.tagged.size(); ++k)
         EXPECT_EQ(balanced.tagged.aggregate_id[k] >= 0,
                   balanced.tagged.phase[k] == Phase::aggregate);
+}
+
+TEST(Overlay, AggregateIdsKeepTouchingAggregatesApart) {
+    // Block A split in two grains at y = 10 by the segmentation's ids; block B one grain.
+    const auto l = labels();
+    volume::Volume<std::int32_t> ids(l.dims, l.voxel_size_m, 0);
+    for (std::int64_t z = 0; z < 20; ++z)
+        for (std::int64_t y = 0; y < 20; ++y)
+            for (std::int64_t x = 0; x < 20; ++x)
+                if (l(x, y, z) == Phase::aggregate)
+                    ids(x, y, z) = x >= 12 ? 7 : y < 10 ? 3 : 5;
+    tag::TagOptions o;
+    o.centre_m = Vec3{0.010, 0.010, 0.010};
+    // Packing frame (offset 2 mm): A below y = 10, A above, B.
+    const auto p =
+        probe_packing({{0.003, 0.004, 0.008}, {0.003, 0.012, 0.008}, {0.012, 0.008, 0.008}});
+    EXPECT_EQ(tag::tag_packing(p, l, o).aggregates, 2); // connected components: A is one
+    o.aggregate_ids = &ids;
+    o.aggregate_ids_source = "ids.vdb";
+    const auto t = tag::tag_packing(p, l, o);
+    EXPECT_EQ(t.aggregates, 3);
+    EXPECT_EQ(t.tagged.aggregate_id, (std::vector<std::int32_t>{0, 1, 2}));
+    // An aggregate voxel without an id is an inconsistent input.
+    ids(3, 12, 8) = 0;
+    const auto message = error_of(p, l, o);
+    EXPECT_NE(message.find("'ids.vdb': voxel (3, 12, 8) is of phase 2 but has no id"),
+              std::string::npos)
+        << message;
 }

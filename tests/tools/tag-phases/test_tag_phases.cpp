@@ -45,6 +45,7 @@ TEST(TagPhasesTool, ThePapersSpecimenKeepsThePhaseFractionsOfTheSegmentedCube) {
     test::run_ok("tag-phases", {"-q", "-p", specimen.string(), "-l", truth.string(), "-o",
                                 (dir / "c.h5").string(), "--report", (dir / "c.json").string()});
     const auto centre = test::read_json(dir / "c.json");
+    EXPECT_EQ(centre["aggregate_id_source"], "connected components"); // a truth has no ids
     for (const char* phase : {"mortar", "aggregate", "pore"})
         EXPECT_LT(std::abs(centre["table1"][phase]["difference"].get<double>()), 0.01)
             << phase << ": " << centre["table1"][phase].dump();
