@@ -1,4 +1,4 @@
 # Numeric options of every tool: NaN, infinities, negatives and zero counts are refused.
 tomodem_test(test_tool_options SOURCES test_numeric_options.cpp LABELS tools)
 add_dependencies(test_tool_options convert-scan dem-run extract-curves import-packing
-  make-phantom mesh-cube pack-spheres segment-aggregates segment-pores tag-phases)
+  make-phantom mesh-cube pack-spheres score-segmentation segment-aggregates segment-pores tag-phases)

@@ -54,6 +54,8 @@ std::vector<std::string> required_args(const std::string& tool, const fs::path& 
         return {d + "/scan", "--pores", d + "/p.vdb", "-o", d + "/a.vdb"};
     if (tool == "segment-pores")
         return {d + "/scan", "-o", d + "/p.vdb"};
+    if (tool == "score-segmentation")
+        return {existing, "-t", existing};
     return {"-p", d + "/p.h5", "-l", d + "/l.vdb", "-o", d + "/t.h5"}; // tag-phases
 }
 
@@ -95,10 +97,13 @@ const std::vector<Case> cases = {
     {"segment-aggregates", "--window", Kind::positive},
     {"segment-aggregates", "--threshold", Kind::finite},
     {"segment-aggregates", "--min-aggregate-size", Kind::non_negative},
+    {"segment-aggregates", "--grain-h", Kind::non_negative},
     {"segment-aggregates", "--slice", Kind::non_negative},
     {"segment-aggregates", "--voxel-size", Kind::positive},
     {"segment-pores", "--min-pore-voxels", Kind::non_negative},
     {"segment-pores", "--voxel-size", Kind::positive},
+    {"score-segmentation", "--size-class", Kind::positive},
+    {"score-segmentation", "--min-aggregate-size", Kind::non_negative},
     {"tag-phases", "--centre", Kind::finite, {"0", "0"}},
     {"tag-phases", "--threads", Kind::non_negative},
 };
