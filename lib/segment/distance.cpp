@@ -160,11 +160,12 @@ void lower_envelope(double* f, std::int64_t n, double w2, std::vector<std::int64
 
 volume::Volume<float> distance_to_unset(const volume::Volume<std::uint8_t>& set) {
     const auto& d = set.dims;
-    const double inf = std::numeric_limits<double>::infinity();
-    // Squared distances in x voxel units, as doubles: exact for any scan size.
-    std::vector<double> sq(set.size());
+    // Squared distances in x voxel units, in place: single precision between the passes keeps
+    // a 1024^3 scan's transform at 4 GiB; each line is worked in double.
+    volume::Volume<float> dist(d, set.voxel_size_m, 0.0f);
+    auto& sq = dist.values;
     for (std::size_t i = 0; i < sq.size(); ++i)
-        sq[i] = set.values[i] ? inf : 0.0;
+        sq[i] = set.values[i] ? far : 0.0f;
     const std::int64_t n[3] = {d.nx, d.ny, d.nz};
     const std::int64_t stride[3] = {1, d.nx, d.nx * d.ny};
     for (int axis = 0; axis < 3; ++axis) {
@@ -188,14 +189,13 @@ volume::Volume<float> distance_to_unset(const volume::Volume<std::uint8_t>& set)
                 lower_envelope(line.data(), len, w * w, v, z, out);
                 for (std::int64_t i = 0; i < len; ++i)
                     sq[static_cast<std::size_t>(base + i * stride[axis])] =
-                        line[static_cast<std::size_t>(i)];
+                        static_cast<float>(line[static_cast<std::size_t>(i)]);
             }
         }
     }
-    volume::Volume<float> dist(d, set.voxel_size_m, 0.0f);
     const double to_m = set.voxel_size_m[0];
-    for (std::size_t i = 0; i < sq.size(); ++i)
-        dist.values[i] = static_cast<float>(std::sqrt(sq[i]) * to_m);
+    for (auto& v : sq)
+        v = static_cast<float>(std::sqrt(static_cast<double>(v)) * to_m);
     return dist;
 }
 

@@ -19,9 +19,9 @@ volume::Volume<std::uint8_t> within_distance(const volume::Volume<std::uint8_t>&
 
 /// Distance, m, from each voxel with set != 0 to the centre of the nearest voxel with set == 0
 /// (0 on those). Voxels beyond the scan's faces are not taken as unset, so an object cut by a
-/// face is not thinned there; a mask without unset voxels gets +inf. Exact (Felzenszwalb and
-/// Huttenlocher's lower envelope of parabolas, one axis after the other), with anisotropic
-/// voxels; does not depend on the thread count.
+/// face is not thinned there; a mask without unset voxels gets +inf. Exact up to single
+/// precision (Felzenszwalb and Huttenlocher's lower envelope of parabolas, one axis after the
+/// other), with anisotropic voxels; does not depend on the thread count.
 volume::Volume<float> distance_to_unset(const volume::Volume<std::uint8_t>& set);
 
 } // namespace tomodem::segment

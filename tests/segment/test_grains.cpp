@@ -58,7 +58,8 @@ TEST(DistanceToUnset, MatchesBruteForceWithAnisotropicVoxels) {
                                              dz = 2.5e-3 * double(z - k);
                                 best = std::min(best, dx * dx + dy * dy + dz * dz);
                             }
-                ASSERT_NEAR(dist(x, y, z), std::sqrt(best), 1e-9) << x << " " << y << " " << z;
+                ASSERT_NEAR(dist(x, y, z), std::sqrt(best), 1e-6 * std::sqrt(best))
+                    << x << " " << y << " " << z;
             }
     // Nothing unset: no distance is finite.
     const Mask full({4, 4, 4}, {1, 1, 1}, 1);
