@@ -62,8 +62,8 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(cli::positive());
     app.add_flag("--touching-aggregates", o.touching_aggregates,
-                 "Let aggregates touch (no one-voxel gap between them): one connected "
-                 "aggregate mask that only an object segmentation splits");
+                 "Let aggregates touch (no one-voxel gap between them): they form connected "
+                 "clusters that only an object segmentation splits");
     app.add_option("--noise", o.noise_std, "Std of the additive Gaussian noise, gray levels")
         ->capture_default_str()
         ->check(cli::non_negative());
