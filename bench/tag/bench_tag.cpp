@@ -67,7 +67,9 @@ int main(int argc, char** argv) {
             double pores = 0, surviving = 0;
             for (const auto& labels : scans) {
                 t0 = std::chrono::steady_clock::now();
-                const auto t = tag::tag_packing(p, labels, {rule, std::nullopt, false, 0});
+                tag::TagOptions options;
+                options.rule = rule;
+                const auto t = tag::tag_packing(p, labels, options);
                 tag_s += seconds_since(t0) / static_cast<double>(scans.size());
                 const auto& cells = t.cells;
                 double by_phase[4] = {0, 0, 0, 0}, total = 0;
