@@ -81,7 +81,7 @@ Scene elastic_scene() {
 } // namespace
 
 TEST(CalibrateElastic, TheMaterialItWritesGivesTheTargetsInAnIndependentSlowerRun) {
-    omp_set_num_threads(2);
+    omp_set_num_threads(1); // ctest runs two tests at once on two cores
     const Scene scene = elastic_scene();
     for (const auto& [young, poisson] : {std::pair{30e9, 0.20}, std::pair{12e9, 0.12}}) {
         SCOPED_TRACE("E " + std::to_string(young) + " nu " + std::to_string(poisson));

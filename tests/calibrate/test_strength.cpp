@@ -47,15 +47,14 @@ double peak(Scene s, loading::LoadingType type, double strain, double steps) {
 } // namespace
 
 TEST(CalibrateStrength, TheStrengthsItFindsHoldInIndependentSlowerRuns) {
-    omp_set_num_threads(2);
+    omp_set_num_threads(1); // ctest runs two tests at once on two cores
     const Scene scene = strength_scene();
     calibrate::StrengthTargets t;
     t.compressive_strength = 30e6;
     t.tensile_strength = 5e6;
     const double young = 25e9;
-    const auto c = calibrate::calibrate_strength(scene, specimen(), young, t, [](const auto& l) {
-        std::printf("  %s\n", l.c_str());
-    });
+    const auto c = calibrate::calibrate_strength(
+        scene, specimen(), young, t, [](const auto& l) { std::printf("  %s\n", l.c_str()); });
     std::printf("found T %.4g MPa C0 %.4g MPa in %zu pairs of runs, %.1f s\n",
                 c.tensile_link_strength / 1e6, c.cohesion / 1e6, c.evaluations.size(),
                 c.wall_time_s);

@@ -25,13 +25,6 @@ PlotSeries series(const std::string& label, double sc, bool experimental, std::s
     return s;
 }
 
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 } // namespace
 
 TEST(Plot, DecimationKeepsTheEndsAndBoundsTheSize) {
@@ -75,10 +68,10 @@ TEST(Plot, GnuplotDrawsAPngAndAnSvg) {
     fig.series = {series("uniaxial compression", 0, false), series("measured", 0, true)};
     std::ofstream(dir / "fig.gnu") << gnuplot_script(fig, "fig.png", "fig.svg");
     run_gnuplot(dir / "fig.gnu", dir / "out.png", dir / "out.svg");
-    const std::string png = slurp(dir / "out.png");
+    const std::string png = test::read_file(dir / "out.png");
     ASSERT_GT(png.size(), 1000u);
     EXPECT_EQ(png.substr(1, 3), "PNG");
-    EXPECT_NE(slurp(dir / "out.svg").find("<svg"), std::string::npos);
+    EXPECT_NE(test::read_file(dir / "out.svg").find("<svg"), std::string::npos);
     EXPECT_EQ(test::xml_error(dir / "out.svg"), "");
 }
 
@@ -166,6 +159,6 @@ TEST(Plot, StressPathsMarkLimitStatesAndLowerBoundsApart) {
     const auto dir = test::scratch_dir();
     std::ofstream(dir / "p.gnu") << reached;
     run_gnuplot(dir / "p.gnu", dir / "p.png", dir / "p.svg");
-    EXPECT_EQ(slurp(dir / "p.png").substr(1, 3), "PNG");
+    EXPECT_EQ(test::read_file(dir / "p.png").substr(1, 3), "PNG");
     EXPECT_EQ(test::xml_error(dir / "p.svg"), "");
 }

@@ -25,13 +25,6 @@ std::vector<std::string> tools() {
     return out;
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 std::vector<std::string> lines_of(const std::string& text) {
     std::vector<std::string> out;
     std::stringstream s(text);
@@ -75,14 +68,14 @@ TEST(Packaging, ProvenanceRecordsTheReleaseAndTheCommit) {
         test::run_tool("import-packing", {(dir / "p.txt").string(), (dir / "p.h5").string(),
                                           "--report", (dir / "r.json").string(), "-q"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const auto j = nlohmann::json::parse(slurp(dir / "r.json"))["provenance"];
+    const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"))["provenance"];
     EXPECT_EQ(j["version"], version);
     const auto git = lines_of(test::run_tool("import-packing", {"--version"}).out)[1];
     EXPECT_EQ("git " + j["git"].get<std::string>(), git);
 }
 
 TEST(Packaging, CitationAndLicenceNameThisRelease) {
-    const auto cff = slurp(test::source_dir() / "CITATION.cff");
+    const auto cff = test::read_file(test::source_dir() / "CITATION.cff");
     EXPECT_NE(cff.find("cff-version: 1.2.0\n"), std::string::npos);
     EXPECT_NE(cff.find("\nversion: " + version + "\n"), std::string::npos)
         << "CITATION.cff's version must be CMakeLists.txt's project VERSION";
@@ -90,7 +83,7 @@ TEST(Packaging, CitationAndLicenceNameThisRelease) {
     EXPECT_NE(cff.find("title: From tomographic images to mesoscopic modelling of triaxial "
                        "behaviour of concrete\n"),
               std::string::npos);
-    const auto licence = slurp(test::source_dir() / "LICENSE");
+    const auto licence = test::read_file(test::source_dir() / "LICENSE");
     EXPECT_NE(licence.find("GNU GENERAL PUBLIC LICENSE\n                       Version 3"),
               std::string::npos);
 }
@@ -108,7 +101,7 @@ TEST(Packaging, InstalledToolsAndPipelinesRunFromTheirPrefix) {
         EXPECT_EQ(r.exit_code, 0) << exe;
         EXPECT_EQ(lines_of(r.out).at(0), t + " (tomodem) " + version);
         if (TOMODEM_MAN_PAGES) {
-            const auto page = slurp(prefix / "share" / "man" / "man1" / (t + ".1"));
+            const auto page = test::read_file(prefix / "share" / "man" / "man1" / (t + ".1"));
             EXPECT_NE(page.find(".TH "), std::string::npos) << t;
             EXPECT_NE(page.find("version"), std::string::npos) << t;
         }
@@ -127,7 +120,7 @@ TEST(Packaging, InstalledToolsAndPipelinesRunFromTheirPrefix) {
         " OUT=" + test::shell_quote(out.string()) + " SPHERES=300 CUBE_EDGE=0.012 " +
         test::shell_quote((out / "04-packing" / "packing.h5").string()));
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-    const auto provenance = slurp(out / "04-packing" / "report.json");
+    const auto provenance = test::read_file(out / "04-packing" / "report.json");
     EXPECT_NE(provenance.find((prefix / "bin" / "pack-spheres").string()), std::string::npos)
         << "the pipeline ran another pack-spheres than the installed one";
 }
@@ -142,7 +135,7 @@ TEST(Packaging, APortableBuildWithoutTestsNeedsNoGoogleTest) {
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
     EXPECT_FALSE(fs::exists(dir / "build" / "tests"));
     const auto flags =
-        slurp(dir / "build" / "lib" / "dem" / "CMakeFiles" / "tomodem_dem.dir" / "flags.make");
+        test::read_file(dir / "build" / "lib" / "dem" / "CMakeFiles" / "tomodem_dem.dir" / "flags.make");
     EXPECT_FALSE(flags.empty());
     EXPECT_EQ(flags.find("-march=native"), std::string::npos) << "TOMODEM_NATIVE=OFF is portable";
 }
@@ -164,17 +157,17 @@ TEST(Packaging, SpdxScriptChecksAndAddsTheLicenceLine) {
     r = test::run_shell(script + " --add " + tree);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(test::run_shell(script + " --check " + tree).exit_code, 0);
-    const auto header = lines_of(slurp(dir / "tree" / "lib" / "text.hpp"));
+    const auto header = lines_of(test::read_file(dir / "tree" / "lib" / "text.hpp"));
     EXPECT_EQ(header.at(0), "// SPDX-License-Identifier: GPL-3.0-or-later");
     EXPECT_EQ(header.at(1), "#pragma once");
-    const auto script_lines = lines_of(slurp(dir / "tree" / "fake-dem-run"));
+    const auto script_lines = lines_of(test::read_file(dir / "tree" / "fake-dem-run"));
     EXPECT_EQ(script_lines.at(0), "#!/usr/bin/env bash");
     EXPECT_EQ(script_lines.at(1), "# SPDX-License-Identifier: GPL-3.0-or-later");
     EXPECT_NE(fs::status(dir / "tree" / "fake-dem-run").permissions() & fs::perms::owner_exec,
               fs::perms::none);
-    EXPECT_EQ(slurp(dir / "tree" / "README.md"), slurp(src / "README.md"));
-    const auto before = slurp(dir / "tree" / "common.mk");
+    EXPECT_EQ(test::read_file(dir / "tree" / "README.md"), test::read_file(src / "README.md"));
+    const auto before = test::read_file(dir / "tree" / "common.mk");
     r = test::run_shell(script + " --add " + tree);
     EXPECT_TRUE(r.out.empty()) << r.out;
-    EXPECT_EQ(slurp(dir / "tree" / "common.mk"), before);
+    EXPECT_EQ(test::read_file(dir / "tree" / "common.mk"), before);
 }

@@ -29,13 +29,6 @@ std::string error_of(const fs::path& file, TextImportOptions o = {}) {
     return "";
 }
 
-std::string slurp(const fs::path& file) {
-    std::ifstream in(file);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 /// A tagged specimen as tag-phases leaves it: ids with gaps (pore spheres removed), both
 /// phases, several aggregates, coordinates that need all 17 digits.
 Packing tagged_packing() {
@@ -229,7 +222,7 @@ TEST(TextPacking, LammpsFilesNumberFromOne) {
     o.format = TextFormat::lammps_data;
     o.density_kg_m3 = 2650;
     write_text_packing(dir / "p.data", tagged_packing(), "{}", o);
-    const auto data = slurp(dir / "p.data");
+    const auto data = test::read_file(dir / "p.data");
     EXPECT_NE(data.find("\n7 atoms\n3 atom types\n"), std::string::npos) << data;
     EXPECT_NE(data.find("Atoms # sphere"), std::string::npos);
     // id 3, aggregate (phase 2) -> atom ID 4, type 3, diameter, density, then the aggregate.
@@ -238,7 +231,7 @@ TEST(TextPacking, LammpsFilesNumberFromOne) {
     EXPECT_NE(data.find("# aggregate 12\n"), std::string::npos);
     o.format = TextFormat::lammps_dump;
     write_text_packing(dir / "p.dump", tagged_packing(), "{}", o);
-    const auto dump = slurp(dir / "p.dump");
+    const auto dump = test::read_file(dir / "p.dump");
     EXPECT_NE(dump.find("ITEM: ATOMS id type x y z radius mol\n1 2 "), std::string::npos) << dump;
     o.density_kg_m3 = 0;
     o.format = TextFormat::lammps_data;

@@ -39,13 +39,6 @@ std::size_t count(const std::string& text, const std::string& what) {
     return n;
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 const std::string synthetic = std::string(TOMODEM_TEST_BIN_DIR) + "/synthetic-result";
 
 /// Synthetic results of a uniaxial, a hydrostatic and two triaxial tests.
@@ -95,9 +88,9 @@ TEST(CurvesPipeline, DrawsEveryTestAndOneFigurePerTypeThenHasNothingLeftToDo) {
         }
     EXPECT_FALSE(fs::exists(out / "08-figures" / "uniaxial_tension.png")); // no such test
     // Triaxial curves in order of confinement, whatever the folder order.
-    const std::string gnu = slurp(out / "08-figures" / "triaxial.gnu");
+    const std::string gnu = test::read_file(out / "08-figures" / "triaxial.gnu");
     EXPECT_LT(gnu.find("σc = 50 MPa"), gnu.find("σc = 200 MPa"));
-    const std::string summary = slurp(out / "08-figures" / "limit-states.csv");
+    const std::string summary = test::read_file(out / "08-figures" / "limit-states.csv");
     EXPECT_LT(summary.find("\nuc,"), summary.find("\nhydro,"));
     EXPECT_LT(summary.find("\ntx50,"), summary.find("\ntx200,"));
 
@@ -154,7 +147,7 @@ TEST(CurvesPipeline, TheLimitStatesPlotTellsLowerBoundsFromLimitStates) {
                test::shell_quote((test::source_dir() / "pipelines" / "limit-states.gnu").string()));
         EXPECT_EQ(r.exit_code, 0) << r.out;
         EXPECT_EQ(test::xml_error(dir / "l.svg"), "");
-        return slurp(dir / "l.svg");
+        return test::read_file(dir / "l.svg");
     };
     const std::string reached = "limit state (peak or plateau)",
                       lower = "lower bound (test ended before its limit state)";
@@ -258,7 +251,7 @@ struct ConcreteBin {
 
     /// Calls logged since the last take(), then the log is cleared.
     std::string take() const {
-        const std::string calls = slurp(log);
+        const std::string calls = test::read_file(log);
         fs::remove(log);
         return calls;
     }
@@ -294,8 +287,8 @@ TEST(ConcretePipeline, RunsEveryStageOnceInDependencyOrderThenHasNothingLeftToDo
                           "08-figures/uniaxial_tension.svg", "08-figures/limit-states.csv"})
         EXPECT_TRUE(fs::exists(out / f)) << f;
     // Every stage records its parameters.
-    EXPECT_NE(slurp(out / "04-packing" / "params").find("--spheres\n300\n"), std::string::npos);
-    const std::string scene = slurp(out / "06-tests" / "tx650" / "scene.toml");
+    EXPECT_NE(test::read_file(out / "04-packing" / "params").find("--spheres\n300\n"), std::string::npos);
+    const std::string scene = test::read_file(out / "06-tests" / "tx650" / "scene.toml");
     EXPECT_NE(scene.find("type = \"triaxial\"\n"), std::string::npos) << scene;
     EXPECT_NE(scene.find("confining_pressure = 650e6\n"), std::string::npos) << scene;
     EXPECT_NE(scene.find("[materials.aggregate]\n"), std::string::npos) << scene;
@@ -384,7 +377,7 @@ TEST(DemoPipeline, ExpectedWarningsAreOneLineAndEveryOtherStandsOut) {
     }
     EXPECT_EQ(summary, 1u) << r.out;
     EXPECT_EQ(unexpected, 1u) << r.out;
-    const std::string kept = slurp(out / "warnings.txt");
+    const std::string kept = test::read_file(out / "warnings.txt");
     EXPECT_NE(kept.find("simulated warning (tx50)"), std::string::npos) << kept;
     EXPECT_NE(kept.find("simulated warning (uc)"), std::string::npos) << kept;
 }
@@ -418,8 +411,8 @@ TEST(HomogeneousPipelines, MortarAndRockLoadTheUntaggedPackingWithOneMaterial) {
     std::string log = bin.take();
     EXPECT_EQ(calls_of(log, "tag-phases"), 0u) << log;
     EXPECT_EQ(calls_of(log, "dem-run"), 3u) << log; // uc, hydro, tx50
-    const std::string scene = slurp(dir / "rock" / "06-tests" / "tx50" / "scene.toml");
-    const std::string rock = slurp(test::source_dir() / "pipelines" / "materials" / "rock.toml");
+    const std::string scene = test::read_file(dir / "rock" / "06-tests" / "tx50" / "scene.toml");
+    const std::string rock = test::read_file(test::source_dir() / "pipelines" / "materials" / "rock.toml");
     EXPECT_NE(scene.find("[materials.mortar]\n" + rock), std::string::npos) << scene;
     EXPECT_EQ(scene.find("\n[materials.aggregate]\n"), std::string::npos);
     EXPECT_EQ(scene.find("\n[interface]\n"), std::string::npos);
@@ -447,7 +440,7 @@ TEST(ConcretePipeline, SegmentsTheScanWhenNoLabelsAreGiven) {
     EXPECT_NE(log.find("-l " + (out / "02-aggregates" / "phases.vdb").string()), std::string::npos)
         << log;
     EXPECT_TRUE(fs::exists(out / "02-aggregates" / "slice.png"));
-    EXPECT_NE(slurp(out / "01-pores" / "params").find("--porosity\n0.035\n"), std::string::npos);
+    EXPECT_NE(test::read_file(out / "01-pores" / "params").find("--porosity\n0.035\n"), std::string::npos);
 
     // The porosity: both segmentations, the tags and the test; not the mesh or the packing.
     r = sh(bin.make(out, "TESTS=uc POROSITY=0.04", true));
@@ -474,7 +467,7 @@ TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
     EXPECT_EQ(calls_of(log, "dem-run"), 11u) << log;
     // The model: q = 30 MPa (1 + 0.02 rate)(1 + 50/N)(1 + 0.01 s)(1 + 0.002 (turn - 1)),
     // 1000/(rate s) steps.
-    const std::string errors = slurp(out / "errors.csv");
+    const std::string errors = test::read_file(out / "errors.csv");
     const auto error_of = [&](const std::string& prefix) {
         const auto p = errors.find("\n" + prefix + ",");
         EXPECT_NE(p, std::string::npos) << prefix << "\n" << errors;
@@ -495,7 +488,7 @@ TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
     // Errors add: (2000, 2, 0.8) gives 1.4 + 2.0 + 0.6 = 4.0 % at 2000 x 625 sphere-steps,
     // 1.25 s at 1e6 per second, the cheapest within 5 %; nothing that avoids the references
     // reaches 2 %.
-    const std::string md = slurp(out / "report.md");
+    const std::string md = test::read_file(out / "report.md");
     EXPECT_NE(md.find("| 5 % | uc | 2000 | 2 | 0.8 | 1 |"), std::string::npos) << md;
     EXPECT_NE(md.find("| 2 % | uc | not reached"), std::string::npos) << md;
     EXPECT_NE(md.find("make segmentation-report"), std::string::npos);

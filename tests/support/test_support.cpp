@@ -77,16 +77,12 @@ std::string xml_error(const fs::path& file) {
     return r.exit_code == 0 ? "" : "not well-formed XML: " + r.out;
 }
 
-namespace {
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
+std::string read_file(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
     std::stringstream ss;
     ss << in.rdbuf();
     return ss.str();
 }
-
-} // namespace
 
 std::string tool_command(const std::string& tool, const std::vector<std::string>& args) {
     std::string cmd = shell_quote(std::string(TOMODEM_BIN_DIR) + "/" + tool);
@@ -163,7 +159,7 @@ void expect_directory_output_keeps_what_is_there(
     fs::create_directories(mine);
     std::ofstream(mine / "notes.txt") << "keep";
     refused(run_tool(tool, args(mine.string())), not_empty);
-    EXPECT_EQ(slurp(mine / "notes.txt"), "keep");
+    EXPECT_EQ(read_file(mine / "notes.txt"), "keep");
     EXPECT_EQ(std::distance(fs::directory_iterator(mine), fs::directory_iterator()), 1);
 
     if (name_suffix.empty()) {
@@ -174,8 +170,8 @@ void expect_directory_output_keeps_what_is_there(
             const auto r = run_shell("cd " + shell_quote((dir / "cwd" / "sub").string()) + " && " +
                                      tool_command(tool, args(out)));
             refused(r, not_empty);
-            EXPECT_EQ(slurp(dir / "cwd" / "b.txt"), "b") << out;
-            EXPECT_EQ(slurp(dir / "cwd" / "sub" / "a.txt"), "a") << out;
+            EXPECT_EQ(read_file(dir / "cwd" / "b.txt"), "b") << out;
+            EXPECT_EQ(read_file(dir / "cwd" / "sub" / "a.txt"), "a") << out;
             no_temporaries(dir / "cwd");
             no_temporaries(dir / "cwd" / "sub");
         }
@@ -185,7 +181,7 @@ void expect_directory_output_keeps_what_is_there(
     fs::create_directory_symlink(mine.filename(), link);
     refused(run_tool(tool, args(link.string())), not_empty);
     EXPECT_TRUE(fs::is_symlink(link));
-    EXPECT_EQ(slurp(mine / "notes.txt"), "keep");
+    EXPECT_EQ(read_file(mine / "notes.txt"), "keep");
 
     const fs::path file = dir / ("file" + name_suffix);
     std::ofstream(file) << "keep";
@@ -194,14 +190,14 @@ void expect_directory_output_keeps_what_is_there(
         if (force)
             a.push_back("--force");
         refused(run_tool(tool, a), "a file of that name exists");
-        EXPECT_EQ(slurp(file), "keep");
+        EXPECT_EQ(read_file(file), "keep");
     }
 
     auto a = args(mine.string());
     a.push_back("--force");
     const auto r = run_tool(tool, a);
     EXPECT_EQ(r.exit_code, 0) << tool << ": " << r.err;
-    EXPECT_EQ(slurp(mine / "notes.txt"), "keep");
+    EXPECT_EQ(read_file(mine / "notes.txt"), "keep");
     EXPECT_GT(std::distance(fs::directory_iterator(mine), fs::directory_iterator()), 1);
     no_temporaries(dir);
     no_temporaries(mine);
@@ -216,8 +212,8 @@ CommandResult run_shell(const std::string& command) {
     const int status = std::system(cmd.c_str());
     CommandResult r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(base.string() + ".out");
-    r.err = slurp(base.string() + ".err");
+    r.out = read_file(base.string() + ".out");
+    r.err = read_file(base.string() + ".err");
     fs::remove(base.string() + ".out");
     fs::remove(base.string() + ".err");
     return r;

@@ -15,6 +15,9 @@ struct CommandResult {
     std::string out, err;
 };
 
+/// The whole content of a file, its bytes as they are ("" if it cannot be read).
+std::string read_file(const std::filesystem::path& path);
+
 /// Runs build/bin/<tool> with the given arguments, capturing stdout, stderr and the exit code.
 CommandResult run_tool(const std::string& tool, const std::vector<std::string>& args);
 

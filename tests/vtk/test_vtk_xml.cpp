@@ -11,13 +11,6 @@ using namespace tomodem;
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 /// Decodes the appended block of a file we wrote: (UInt64 size, bytes) per array, in order.
 std::vector<std::string> appended_arrays(const std::string& file) {
     const auto start = file.find("<AppendedData encoding=\"raw\">");
@@ -45,7 +38,7 @@ TEST(VtkXml, PolyDataOffsetsMatchTheAppendedBlock) {
     d.point_data.push_back({"phase", 1, std::vector<std::uint8_t>{1, 2, 1}});
     const auto path = test::scratch_dir() / "s.vtp";
     vtk::write_vtp(path, d, R"({"a":"x--y"})");
-    const auto file = slurp(path);
+    const auto file = test::read_file(path);
     EXPECT_NE(file.find("NumberOfPoints=\"3\" NumberOfVerts=\"3\""), std::string::npos);
     EXPECT_NE(file.find("Name=\"radius\""), std::string::npos);
     EXPECT_EQ(file.find("x--y"), std::string::npos) << "'--' must not appear in a comment";
@@ -66,7 +59,7 @@ TEST(VtkXml, LinesCarryCellData) {
     d.cell_data.push_back({"force", 1, std::vector<float>{1.f, 2.f}});
     const auto path = test::scratch_dir() / "l.vtp";
     vtk::write_vtp(path, d);
-    const auto file = slurp(path);
+    const auto file = test::read_file(path);
     EXPECT_NE(file.find("NumberOfVerts=\"0\" NumberOfLines=\"2\""), std::string::npos);
     EXPECT_NE(file.find("<CellData>"), std::string::npos);
 }
@@ -80,9 +73,9 @@ TEST(VtkXml, UnstructuredGridAndCollection) {
     g.cell_data.push_back({"quality", 1, std::vector<double>{0.8}});
     const auto dir = test::scratch_dir();
     vtk::write_vtu(dir / "m.vtu", g);
-    EXPECT_NE(slurp(dir / "m.vtu").find("NumberOfCells=\"1\""), std::string::npos);
+    EXPECT_NE(test::read_file(dir / "m.vtu").find("NumberOfCells=\"1\""), std::string::npos);
     vtk::write_pvd(dir / "s.pvd", {{0.0, "a.vtp"}, {0.5, "b.vtp"}, {0.5, "w.vtp", 1}});
-    const auto pvd = slurp(dir / "s.pvd");
+    const auto pvd = test::read_file(dir / "s.pvd");
     EXPECT_NE(pvd.find("timestep=\"0.5\" part=\"0\" file=\"b.vtp\""), std::string::npos);
     EXPECT_NE(pvd.find("timestep=\"0.5\" part=\"1\" file=\"w.vtp\""), std::string::npos);
     EXPECT_EQ(test::xml_error(dir / "s.pvd"), "");
@@ -95,7 +88,7 @@ TEST(VtkXml, QuadsArePolysWithTheirCellData) {
     d.cell_data.push_back({"wall", 1, std::vector<std::uint8_t>{4, 5}});
     const auto path = test::scratch_dir() / "q.vtp";
     vtk::write_vtp(path, d);
-    const auto file = slurp(path);
+    const auto file = test::read_file(path);
     EXPECT_NE(file.find("NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfPolys=\"2\""),
               std::string::npos);
     const auto polys = file.find("<Polys>");
@@ -133,7 +126,7 @@ TEST(VtkXml, ProvenanceCommentGivesBackTheCommandLineExactly) {
                 vtk::write_vtu(path, vtk::UnstructuredGrid{}, provenance.dump());
             else
                 vtk::write_pvd(path, {{0.0, "p.vtp"}}, provenance.dump());
-            const auto file = slurp(path);
+            const auto file = test::read_file(path);
             const std::string open = "<!-- provenance: ";
             const auto start = file.find(open);
             ASSERT_NE(start, std::string::npos) << path;

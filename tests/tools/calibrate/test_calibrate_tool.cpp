@@ -41,13 +41,6 @@ axial_strain = 0.01
     return dir / "scene.toml";
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 } // namespace
 
 TEST(CalibrateTool, WritesAMaterialFileAScenePastesIn) {
@@ -57,9 +50,9 @@ TEST(CalibrateTool, WritesAMaterialFileAScenePastesIn) {
         "calibrate",
         {scene.string(), "-o", (dir / "mortar.toml").string(), "--young-modulus", "25e9",
          "--poisson-ratio", "0.18", "--compressive-strength", "20e6", "--tensile-strength", "6e6",
-         "--strength-tolerance", "0.05", "--report", (dir / "r.json").string(), "--threads", "2"});
+         "--strength-tolerance", "0.05", "--report", (dir / "r.json").string(), "--threads", "1"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const std::string material = slurp(dir / "mortar.toml");
+    const std::string material = test::read_file(dir / "mortar.toml");
     EXPECT_NE(material.find("# provenance: {"), std::string::npos);
     EXPECT_NE(material.find("cohesive_radius_factor = 1.5"), std::string::npos) << material;
     const auto sf = dem::io::parse_scene("[materials.mortar]\n" + material +
@@ -105,7 +98,7 @@ TEST(CalibrateTool, UnreachableTargetsAndBadScenesAreOneLineWithStatus2AndNoOutp
     const auto ratio =
         test::run_tool("calibrate", {scene.string(), "-o", out.string(), "--young-modulus", "25e9",
                                      "--poisson-ratio", "0.18", "--compressive-strength", "30e6",
-                                     "--tensile-strength", "5e6", "--threads", "2", "-q"});
+                                     "--tensile-strength", "5e6", "--threads", "1", "-q"});
     EXPECT_EQ(ratio.exit_code, 2);
     EXPECT_EQ(std::count(ratio.err.begin(), ratio.err.end(), '\n'), 1) << ratio.err;
     EXPECT_NE(ratio.err.find("is beyond what this packing"), std::string::npos) << ratio.err;
@@ -114,7 +107,7 @@ TEST(CalibrateTool, UnreachableTargetsAndBadScenesAreOneLineWithStatus2AndNoOutp
     const auto small =
         test::run_tool("calibrate", {scene.string(), "-o", out.string(), "--young-modulus", "25e9",
                                      "--poisson-ratio", "0.18", "--compressive-strength", "20e6",
-                                     "--tensile-strength", "6e6", "--threads", "2", "-q"});
+                                     "--tensile-strength", "6e6", "--threads", "1", "-q"});
     EXPECT_EQ(small.exit_code, 2);
     EXPECT_EQ(std::count(small.err.begin(), small.err.end(), '\n'), 1) << small.err;
     EXPECT_NE(small.err.find("too small for a strength tolerance"), std::string::npos) << small.err;

@@ -59,13 +59,6 @@ axial_strain = 2e-4
 history_interval = 20
 )";
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 /// Names in the `name` column of the first table after `marker` in docs/formats.md.
 std::vector<std::string> documented_names(const std::string& marker) {
     std::vector<std::string> names;
@@ -201,12 +194,12 @@ TEST(DemRunTool, ResultCarriesEveryDocumentedNameAndSnapshotsOpenInParaView) {
     EXPECT_LT(std::abs(j.at("energy_balance_error_relative").get<double>()), 0.01);
 
     // result.pvd names two snapshots that exist in result_vtp/.
-    const auto pvd = slurp(dir / "result.pvd");
+    const auto pvd = test::read_file(dir / "result.pvd");
     const std::regex entry("file=\"(result_vtp/step_[0-9]+\\.vtp)\"");
     int count = 0;
     for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), entry);
          it != std::sregex_iterator(); ++it, ++count) {
-        const auto vtp = slurp(dir / (*it)[1].str());
+        const auto vtp = test::read_file(dir / (*it)[1].str());
         EXPECT_NE(vtp.find("<VTKFile type=\"PolyData\""), std::string::npos);
         for (const char* array : {"radius", "displacement", "state", "normal_force"})
             EXPECT_NE(vtp.find(std::string("Name=\"") + array + "\""), std::string::npos) << array;
@@ -247,7 +240,7 @@ snapshot_interval = 150
     ASSERT_GE(steps.back(), 300);
 
     // Every 150th step and none other, each with its spheres and its walls in the collection.
-    const auto pvd = slurp(dir / "result.pvd");
+    const auto pvd = test::read_file(dir / "result.pvd");
     const std::regex entry("part=\"([01])\" file=\"(result_vtp/(step|walls)_([0-9]+)\\.vtp)\"");
     std::vector<std::int64_t> sphere_steps, wall_steps;
     for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), entry);
@@ -270,7 +263,7 @@ snapshot_interval = 150
             static_cast<std::size_t>(std::find(steps.begin(), steps.end(), step) - steps.begin());
         ASSERT_LT(row, steps.size()) << "no history row at step " << step;
         const std::string name = fmt::format("{:09d}.vtp", step);
-        const auto wall_file = slurp(dir / "result_vtp" / ("walls_" + name));
+        const auto wall_file = test::read_file(dir / "result_vtp" / ("walls_" + name));
         EXPECT_NE(wall_file.find("<!-- provenance: "), std::string::npos);
         EXPECT_NE(wall_file.find("NumberOfPolys=\"6\""), std::string::npos);
         // Each wall's four corners lie on its plane, at the history row's position, and span
@@ -291,7 +284,7 @@ snapshot_interval = 150
                 }
         }
 
-        const auto spheres = slurp(dir / "result_vtp" / ("step_" + name));
+        const auto spheres = test::read_file(dir / "result_vtp" / ("step_" + name));
         EXPECT_NE(spheres.find("<!-- provenance: "), std::string::npos);
         const auto ids = vtp_array<std::int64_t>(spheres, "id");
         const auto aggregates = vtp_array<std::int32_t>(spheres, "aggregate_id");
@@ -340,7 +333,7 @@ snapshot_at_end = true
     const auto r = test::run_tool(
         "dem-run", {scene.string(), "-o", (dir / "result.h5").string(), "--threads", "1"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const auto pvd = slurp(dir / "result.pvd");
+    const auto pvd = test::read_file(dir / "result.pvd");
     EXPECT_NE(pvd.find("step_"), std::string::npos);
     EXPECT_EQ(pvd.find("walls_"), std::string::npos) << pvd;
     for (const auto& e : fs::directory_iterator(dir / "result_vtp"))

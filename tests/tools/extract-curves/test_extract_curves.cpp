@@ -16,15 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 nlohmann::json json_of(const fs::path& p) {
-    return nlohmann::json::parse(slurp(p));
+    return nlohmann::json::parse(test::read_file(p));
 }
 
 fs::path result(const fs::path& dir, const std::string& name, const SyntheticTest& spec) {
@@ -100,7 +93,7 @@ TEST(ExtractCurves, OneTestGivesCsvLimitsSummaryAndFigure) {
                                    "--report", (dir / "report.json").string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(lines_with(r.err, "warning"), 0u) << r.err;
-    const std::string csv = slurp(dir / "curves.csv");
+    const std::string csv = test::read_file(dir / "curves.csv");
     EXPECT_NE(
         csv.find("\nstep,time_s,stage,eps_a,eps_t,eps_v,sigma_a_MPa,sigma_l_MPa,p_MPa,q_MPa\n"),
         std::string::npos);
@@ -114,10 +107,10 @@ TEST(ExtractCurves, OneTestGivesCsvLimitsSummaryAndFigure) {
     EXPECT_NEAR(t["elastic"]["poisson_ratio"].get<double>(), 0.2, 1e-4);
     EXPECT_TRUE(limits["provenance"].contains("inputs"));
     EXPECT_EQ(json_of(dir / "report.json")["tests"].size(), 1u);
-    EXPECT_NE(slurp(dir / "summary.csv").find("\nuc,uniaxial_compression,0,completed,30"),
+    EXPECT_NE(test::read_file(dir / "summary.csv").find("\nuc,uniaxial_compression,0,completed,30"),
               std::string::npos);
-    EXPECT_EQ(slurp(dir / "fig.png").substr(1, 3), "PNG");
-    EXPECT_NE(slurp(dir / "fig.svg").find("<svg"), std::string::npos);
+    EXPECT_EQ(test::read_file(dir / "fig.png").substr(1, 3), "PNG");
+    EXPECT_NE(test::read_file(dir / "fig.svg").find("<svg"), std::string::npos);
     EXPECT_TRUE(test::leftover_temporaries(dir).empty());
 
     // The script beside the figure redraws it on its own.
@@ -143,12 +136,12 @@ TEST(ExtractCurves, SeveralConfinementsShareOneFigureWithAMeasuredCurve) {
                  "--experimental", (dir / "exp100.csv").string()});
     const auto r = test::run_tool("extract-curves", args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const std::string gnu = slurp(dir / "triaxial.gnu");
+    const std::string gnu = test::read_file(dir / "triaxial.gnu");
     EXPECT_NE(gnu.find("σc = 50 MPa"), std::string::npos);
     EXPECT_NE(gnu.find("σc = 200 MPa"), std::string::npos);
     EXPECT_NE(gnu.find("measured, 100 MPa"), std::string::npos);
-    EXPECT_EQ(slurp(dir / "triaxial.png").substr(1, 3), "PNG");
-    const std::string summary = slurp(dir / "summary.csv");
+    EXPECT_EQ(test::read_file(dir / "triaxial.png").substr(1, 3), "PNG");
+    const std::string summary = test::read_file(dir / "summary.csv");
     EXPECT_EQ(lines_with(summary, ",triaxial,"), 3u);
     EXPECT_NE(summary.find("tx100,triaxial,100,completed,30"), std::string::npos) << summary;
 }
@@ -214,7 +207,7 @@ TEST(ExtractCurves, TheStressPathFigureMarksATestEndedBeforeItsPeakAsALowerBound
     const auto tests = json_of(dir / "l.json")["tests"];
     ASSERT_EQ(tests[0]["limit"]["kind"], "peak");
     ASSERT_EQ(tests[1]["limit"]["kind"], "end_of_history");
-    const std::string gnu = slurp(dir / "paths.gnu");
+    const std::string gnu = test::read_file(dir / "paths.gnu");
     const auto point_of = [](const nlohmann::json& t) {
         return std::vector<double>{t["limit"]["p_MPa"].get<double>(),
                                    t["limit"]["q_MPa"].get<double>()};
@@ -237,7 +230,7 @@ TEST(ExtractCurves, TheStressPathFigureMarksATestEndedBeforeItsPeakAsALowerBound
         EXPECT_NEAR(path.front()[1], 0, 1e-9) << block;
     }
     EXPECT_TRUE(near(datablock(gnu, "s1").back(), point_of(tests[1])));
-    EXPECT_EQ(slurp(dir / "paths.png").substr(1, 3), "PNG");
+    EXPECT_EQ(test::read_file(dir / "paths.png").substr(1, 3), "PNG");
     EXPECT_EQ(test::xml_error(dir / "paths.svg"), "");
     EXPECT_TRUE(test::leftover_temporaries(dir).empty());
 }
@@ -259,8 +252,8 @@ TEST(ExtractCurves, EachLoadingIsDrawnOnItsOwnAxes) {
         ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
         EXPECT_EQ(test::xml_error(dir / (name + ".svg")), "") << name;
     }
-    const std::string ut = slurp(dir / "ut.gnu"), hydro = slurp(dir / "hydro.gnu"),
-                      uc = slurp(dir / "uc.gnu");
+    const std::string ut = test::read_file(dir / "ut.gnu"), hydro = test::read_file(dir / "hydro.gnu"),
+                      uc = test::read_file(dir / "uc.gnu");
     EXPECT_NE(ut.find("axial stress σ_a, tension positive"), std::string::npos);
     EXPECT_NE(ut.find("axial strain ε_a, tension positive"), std::string::npos);
     EXPECT_NE(hydro.find("set ylabel \"mean stress p"), std::string::npos);
@@ -351,7 +344,7 @@ TEST(ExtractCurves, HydrostaticFiguresShowTheMeanStress) {
                                   {in.string(), "--plot", (dir / "h").string(), "--fit-range",
                                    "0.2:0.3", "--limits", (dir / "l.json").string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(slurp(dir / "h.gnu").find("mean stress p"), std::string::npos);
+    EXPECT_NE(test::read_file(dir / "h.gnu").find("mean stress p"), std::string::npos);
     const auto t = json_of(dir / "l.json")["tests"][0];
     EXPECT_NEAR(t["elastic"]["bulk_modulus_GPa"].get<double>(), 15, 0.02);
     EXPECT_EQ(t["elastic"]["fit_range"]["from_MPa"], 5);
@@ -368,7 +361,7 @@ namespace {
 
 /// The "Curves" section of docs/formats.md.
 std::string curves_section() {
-    const std::string doc = slurp(test::source_dir() / "docs" / "formats.md");
+    const std::string doc = test::read_file(test::source_dir() / "docs" / "formats.md");
     const auto start = doc.find("## Curves");
     const auto end = doc.find("\n## ", start + 1);
     return doc.substr(start, end - start);
@@ -407,7 +400,7 @@ TEST(ExtractCurves, FormatsDocNamesEveryColumnAndKeyItWrites) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string section = curves_section();
     const auto header_of = [&](const fs::path& p) {
-        std::istringstream csv(slurp(p));
+        std::istringstream csv(test::read_file(p));
         std::string line;
         while (std::getline(csv, line) && line.rfind("#", 0) == 0) {
         }
@@ -421,7 +414,7 @@ TEST(ExtractCurves, FormatsDocNamesEveryColumnAndKeyItWrites) {
     // Every metadata key of the curve CSV is documented.
     for (const auto& key : {"source", "provenance", "loading", "confining_pressure_MPa", "status",
                             "stress", "sign_convention", "units", "stage"})
-        EXPECT_NE(slurp(dir / "c.csv").find("# " + std::string(key) + ": "), std::string::npos)
+        EXPECT_NE(test::read_file(dir / "c.csv").find("# " + std::string(key) + ": "), std::string::npos)
             << key;
     std::string summary_columns;
     for (const auto& name : documented(section, "**Summary**"))
@@ -463,7 +456,7 @@ TEST(ExtractCurves, FolderAndFileNamesInTheFigureRunNoCommand) {
     EXPECT_FALSE(ran(fs::current_path()));
     EXPECT_FALSE(ran(dir));
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const std::string gnu = slurp(dir / "fig.gnu");
+    const std::string gnu = test::read_file(dir / "fig.gnu");
     EXPECT_NE(gnu.find("title 'uniaxial compression (b `touch ran-2` ''c'' \"d\" \\)' noenhanced"),
               std::string::npos)
         << gnu;

@@ -1,0 +1,2 @@
+tomodem_bench(bench_calibrate SOURCES bench_calibrate.cpp
+  DEPS tomodem::calibrate tomodem_dem_test_packings)
