@@ -53,7 +53,7 @@ int main() {
     std::printf("step 1, targets E 30 GPa, nu 0.20; reference: a run of 20000 steps to 2e-4\n");
     std::printf("%10s %8s %6s %12s %10s %10s %10s\n", "run steps", "wall s", "runs", "E_micro GPa",
                 "K_S/K_N", "E err %", "nu err");
-    for (std::int64_t steps : {1000, 2500, 5000, 10000}) {
+    for (std::int64_t steps : {1000, 5000}) {
         calibrate::ElasticTargets t;
         t.young_modulus = 30e9;
         t.poisson_ratio = 0.2;
@@ -73,14 +73,14 @@ int main() {
                     ref.states.elastic->poisson_ratio - t.poisson_ratio);
     }
 
-    std::printf("\nstep 2, targets sigma_c 30 MPa, sigma_t 5 MPa (tolerance 2 %%); reference: runs "
+    std::printf("\nstep 2, targets sigma_c 25 MPa, sigma_t 5 MPa (tolerance 2 %%); reference: runs "
                 "at 3e7 steps per strain\n");
     std::printf("%14s %8s %6s %8s %8s %12s %12s\n", "steps/strain", "wall s", "pairs", "T MPa",
                 "C0 MPa", "sig_c err %", "sig_t err %");
     const double young = 25e9;
     for (double rate : {1e6, 3e6, 1e7}) {
         calibrate::StrengthTargets t;
-        t.compressive_strength = 30e6;
+        t.compressive_strength = 25e6;
         t.tensile_strength = 5e6;
         t.steps_per_strain = rate;
         try {
@@ -90,12 +90,12 @@ int main() {
             m.cohesion = c.cohesion;
             const Scene s = with(scene, m);
             const double sc = reference_peak(s, pk, loading::LoadingType::uniaxial_compression,
-                                             3 * 30e6 / young, 3e7);
+                                             3 * 25e6 / young, 3e7);
             const double st =
                 reference_peak(s, pk, loading::LoadingType::uniaxial_tension, 3 * 5e6 / young, 3e7);
             std::printf("%14.3g %8.1f %6zu %8.4f %8.4f %+12.2f %+12.2f\n", rate, c.wall_time_s,
                         c.evaluations.size(), c.tensile_link_strength / 1e6, c.cohesion / 1e6,
-                        100 * (sc / 30e6 - 1), 100 * (st / 5e6 - 1));
+                        100 * (sc / 25e6 - 1), 100 * (st / 5e6 - 1));
         } catch (const std::exception& e) {
             std::printf("%14.3g  failed: %s\n", rate, e.what());
         }
