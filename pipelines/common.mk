@@ -80,6 +80,8 @@ $(foreach v,$(filter-out $(pattern_variables),$(.VARIABLES)),\
   $(if $(filter $(path_variables),$(v)),$(call check_path,$(v)),\
   $(if $(filter EXPERIMENTAL_%,$(v)),$(call check_paths,$(v)),$(call check_words,$(v))))))
 $(foreach v,$(path_variables),$(if $(filter environment%,$(origin $(v))),$(call check_path,$(v))))
+# The launcher reaches every dem-run recipe, from the environment too.
+$(if $(filter environment%,$(origin DEM_LAUNCH)),$(call check_words,DEM_LAUNCH))
 $(if $(call path_specials_in,$(PIPELINES)),$(error the pipelines are in '$(PIPELINES)', a path \
   with $(call path_specials_in,$(PIPELINES)) that Make cannot use: move or install them elsewhere))
 

@@ -106,7 +106,7 @@ $(R)/runs/$(1)/$(2)/scene.toml: FORCE $(MATERIAL_FRAGMENTS)
 	$$(call write_scene,$(1))
 $(R)/runs/$(1)/$(2)/result.h5 $(R)/runs/$(1)/$(2)/report.json &: $(R)/runs/$(1)/$(2)/scene.toml \
     $(call run_specimen,$(2)) $(DEM_RUN)
-	$(DEM_RUN) $$< -o $$(@D)/result.h5 --packing $(call run_specimen,$(2)) \
+	$(DEM_LAUNCH) $(DEM_RUN) $$< -o $$(@D)/result.h5 --packing $(call run_specimen,$(2)) \
 	  --threads $(DEM_THREADS) --report $$(@D)/report.json -q
 $(R)/runs/$(1)/$(2)/row.csv: $(R)/runs/$(1)/$(2)/result.h5 $(R)/runs/$(1)/$(2)/report.json \
     $(EXTRACT_CURVES) $(PIPELINES)/report/row.awk

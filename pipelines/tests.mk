@@ -36,6 +36,9 @@ DAMPING ?=
 HISTORY_INTERVAL ?=
 ##   SNAPSHOT_STRAINS="a b"     ParaView snapshots at these axial strains    [none]
 SNAPSHOT_STRAINS ?=
+##   DEM_LAUNCH='<command>'     prefix of every dem-run command line, to spread the runs of
+##                              make -jN over a cluster: DEM_LAUNCH='srun -n1 -c2'   [none]
+DEM_LAUNCH ?=
 ##   DEM_THREADS=<n>|auto       threads per dem-run (0: all; auto: 1 under make -jN, else all)
 ##                              (results do not depend on it)                [auto]
 DEM_THREADS ?= auto
@@ -94,8 +97,8 @@ $(TESTS_DIR)/%/scene.toml: FORCE $(MATERIAL_FRAGMENTS)
 
 $(TESTS_DIR)/%/result.h5 $(TESTS_DIR)/%/report.json: $(TESTS_DIR)/%/scene.toml $(SPECIMEN) \
     $(DEM_RUN)
-	$(DEM_RUN) $< -o $(@D)/result.h5 --packing $(SPECIMEN) --threads $(dem_threads) \
-	  --report $(@D)/report.json $(DEM_RUN_FLAGS) $(keep_warnings)
+	$(DEM_LAUNCH) $(DEM_RUN) $< -o $(@D)/result.h5 --packing $(SPECIMEN) \
+	  --threads $(dem_threads) --report $(@D)/report.json $(DEM_RUN_FLAGS) $(keep_warnings)
 DEM_RUN_FLAGS ?= -q
 
 TESTS_OUTPUTS = $(foreach t,$(TESTS),$(TESTS_DIR)/$(t)/result.h5)

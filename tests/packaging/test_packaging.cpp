@@ -134,8 +134,8 @@ TEST(Packaging, APortableBuildWithoutTestsNeedsNoGoogleTest) {
         " -DBUILD_TESTING=OFF -DTOMODEM_NATIVE=OFF -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON");
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
     EXPECT_FALSE(fs::exists(dir / "build" / "tests"));
-    const auto flags =
-        test::read_file(dir / "build" / "lib" / "dem" / "CMakeFiles" / "tomodem_dem.dir" / "flags.make");
+    const auto flags = test::read_file(dir / "build" / "lib" / "dem" / "CMakeFiles" /
+                                       "tomodem_dem.dir" / "flags.make");
     EXPECT_FALSE(flags.empty());
     EXPECT_EQ(flags.find("-march=native"), std::string::npos) << "TOMODEM_NATIVE=OFF is portable";
 }

@@ -287,7 +287,8 @@ TEST(ConcretePipeline, RunsEveryStageOnceInDependencyOrderThenHasNothingLeftToDo
                           "08-figures/uniaxial_tension.svg", "08-figures/limit-states.csv"})
         EXPECT_TRUE(fs::exists(out / f)) << f;
     // Every stage records its parameters.
-    EXPECT_NE(test::read_file(out / "04-packing" / "params").find("--spheres\n300\n"), std::string::npos);
+    EXPECT_NE(test::read_file(out / "04-packing" / "params").find("--spheres\n300\n"),
+              std::string::npos);
     const std::string scene = test::read_file(out / "06-tests" / "tx650" / "scene.toml");
     EXPECT_NE(scene.find("type = \"triaxial\"\n"), std::string::npos) << scene;
     EXPECT_NE(scene.find("confining_pressure = 650e6\n"), std::string::npos) << scene;
@@ -295,6 +296,35 @@ TEST(ConcretePipeline, RunsEveryStageOnceInDependencyOrderThenHasNothingLeftToDo
 
     ASSERT_EQ(sh(bin.make(out, "-j2")).exit_code, 0);
     EXPECT_EQ(bin.take(), "");
+}
+
+TEST(ConcretePipeline, EveryDemRunGoesThroughTheLauncherAndAHostileOneIsRefused) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    // A stand-in for srun: logs its own arguments, then runs the command it was given.
+    const auto launcher = dir / "launch";
+    std::ofstream(launcher) << "#!/usr/bin/env bash\necho \"launch $1 $2\" >> \"$PIPELINE_LOG\"\n"
+                               "shift 2\nexec \"$@\"\n";
+    fs::permissions(launcher, fs::perms::owner_all, fs::perm_options::add);
+    const auto out = dir / "out";
+    const auto r =
+        sh(bin.make(out, "-j2 CONFINEMENTS=50 DEM_LAUNCH='" + launcher.string() + " -n1 -c2'"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const std::string log = bin.take();
+    EXPECT_EQ(calls_of(log, "dem-run"), 4u) << log; // uc ut hydro tx50
+    EXPECT_EQ(calls_of(log, "launch"), 4u) << log;
+    EXPECT_EQ(count(log, "launch -n1 -c2\ndem-run "), 4u) << log;
+    EXPECT_TRUE(fs::exists(out / "06-tests" / "tx50" / "result.h5"));
+    // The launcher is not a parameter of the results: changing it reruns nothing.
+    ASSERT_EQ(sh(bin.make(out, "CONFINEMENTS=50")).exit_code, 0);
+    EXPECT_EQ(bin.take(), "");
+
+    const auto hostile =
+        sh(bin.make(dir / "out2", "DEM_LAUNCH='srun;touch " + (dir / "PWNED").string() + "'"));
+    EXPECT_NE(hostile.exit_code, 0);
+    EXPECT_NE(hostile.out.find("DEM_LAUNCH="), std::string::npos) << hostile.out;
+    EXPECT_FALSE(fs::exists(dir / "PWNED"));
+    EXPECT_FALSE(fs::exists(dir / "out2"));
 }
 
 TEST(ConcretePipeline, AChangedParameterRerunsExactlyTheStagesDownstreamOfIt) {
@@ -412,7 +442,8 @@ TEST(HomogeneousPipelines, MortarAndRockLoadTheUntaggedPackingWithOneMaterial) {
     EXPECT_EQ(calls_of(log, "tag-phases"), 0u) << log;
     EXPECT_EQ(calls_of(log, "dem-run"), 3u) << log; // uc, hydro, tx50
     const std::string scene = test::read_file(dir / "rock" / "06-tests" / "tx50" / "scene.toml");
-    const std::string rock = test::read_file(test::source_dir() / "pipelines" / "materials" / "rock.toml");
+    const std::string rock =
+        test::read_file(test::source_dir() / "pipelines" / "materials" / "rock.toml");
     EXPECT_NE(scene.find("[materials.mortar]\n" + rock), std::string::npos) << scene;
     EXPECT_EQ(scene.find("\n[materials.aggregate]\n"), std::string::npos);
     EXPECT_EQ(scene.find("\n[interface]\n"), std::string::npos);
@@ -440,7 +471,8 @@ TEST(ConcretePipeline, SegmentsTheScanWhenNoLabelsAreGiven) {
     EXPECT_NE(log.find("-l " + (out / "02-aggregates" / "phases.vdb").string()), std::string::npos)
         << log;
     EXPECT_TRUE(fs::exists(out / "02-aggregates" / "slice.png"));
-    EXPECT_NE(test::read_file(out / "01-pores" / "params").find("--porosity\n0.035\n"), std::string::npos);
+    EXPECT_NE(test::read_file(out / "01-pores" / "params").find("--porosity\n0.035\n"),
+              std::string::npos);
 
     // The porosity: both segmentations, the tags and the test; not the mesh or the packing.
     r = sh(bin.make(out, "TESTS=uc POROSITY=0.04", true));

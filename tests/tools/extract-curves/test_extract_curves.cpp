@@ -252,7 +252,8 @@ TEST(ExtractCurves, EachLoadingIsDrawnOnItsOwnAxes) {
         ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
         EXPECT_EQ(test::xml_error(dir / (name + ".svg")), "") << name;
     }
-    const std::string ut = test::read_file(dir / "ut.gnu"), hydro = test::read_file(dir / "hydro.gnu"),
+    const std::string ut = test::read_file(dir / "ut.gnu"),
+                      hydro = test::read_file(dir / "hydro.gnu"),
                       uc = test::read_file(dir / "uc.gnu");
     EXPECT_NE(ut.find("axial stress σ_a, tension positive"), std::string::npos);
     EXPECT_NE(ut.find("axial strain ε_a, tension positive"), std::string::npos);
@@ -414,7 +415,8 @@ TEST(ExtractCurves, FormatsDocNamesEveryColumnAndKeyItWrites) {
     // Every metadata key of the curve CSV is documented.
     for (const auto& key : {"source", "provenance", "loading", "confining_pressure_MPa", "status",
                             "stress", "sign_convention", "units", "stage"})
-        EXPECT_NE(test::read_file(dir / "c.csv").find("# " + std::string(key) + ": "), std::string::npos)
+        EXPECT_NE(test::read_file(dir / "c.csv").find("# " + std::string(key) + ": "),
+                  std::string::npos)
             << key;
     std::string summary_columns;
     for (const auto& name : documented(section, "**Summary**"))
