@@ -303,7 +303,9 @@ TEST(ConcretePipeline, EveryDemRunGoesThroughTheLauncherAndAHostileOneIsRefused)
     const ConcreteBin bin(dir);
     // A stand-in for srun: logs its own arguments, then runs the command it was given.
     const auto launcher = dir / "launch";
-    std::ofstream(launcher) << "#!/usr/bin/env bash\necho \"launch $1 $2\" >> \"$PIPELINE_LOG\"\n"
+    // Its line names what it launched, since the runs of make -j2 log in any order.
+    std::ofstream(launcher) << "#!/usr/bin/env bash\n"
+                               "echo \"launch $1 $2 $(basename \"$3\") $4\" >> \"$PIPELINE_LOG\"\n"
                                "shift 2\nexec \"$@\"\n";
     fs::permissions(launcher, fs::perms::owner_all, fs::perm_options::add);
     const auto out = dir / "out";
@@ -313,7 +315,12 @@ TEST(ConcretePipeline, EveryDemRunGoesThroughTheLauncherAndAHostileOneIsRefused)
     const std::string log = bin.take();
     EXPECT_EQ(calls_of(log, "dem-run"), 4u) << log; // uc ut hydro tx50
     EXPECT_EQ(calls_of(log, "launch"), 4u) << log;
-    EXPECT_EQ(count(log, "launch -n1 -c2\ndem-run "), 4u) << log;
+    for (const char* t : {"uc", "ut", "hydro", "tx50"})
+        EXPECT_EQ(count(log, "launch -n1 -c2 dem-run " +
+                                 (out / "06-tests" / t / "scene.toml").string() + "\n"),
+                  1u)
+            << t << "\n"
+            << log;
     EXPECT_TRUE(fs::exists(out / "06-tests" / "tx50" / "result.h5"));
     // The launcher is not a parameter of the results: changing it reruns nothing.
     ASSERT_EQ(sh(bin.make(out, "CONFINEMENTS=50")).exit_code, 0);
