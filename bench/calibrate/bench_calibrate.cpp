@@ -23,12 +23,6 @@ Scene mortar_scene() {
     return test::uniform_scene(m);
 }
 
-Scene with(Scene s, const model::InteractionMaterial& m) {
-    for (auto& p : s.parameters.pair)
-        p = m;
-    return s;
-}
-
 /// The peak of a uniaxial run of `s` at `steps_per_strain`, as the calibration measures it.
 double reference_peak(Scene s, const packing::Packing& pk, loading::LoadingType type, double strain,
                       double steps_per_strain) {
@@ -59,8 +53,9 @@ int main() {
         t.poisson_ratio = 0.2;
         t.run_steps = steps;
         const auto c = calibrate::calibrate_elastic(scene, pk, t);
-        Scene s = with(scene, calibrate::elastic_material(
-                                  scene.parameters.pair[model::mortar_mortar], c.result));
+        Scene s = calibrate::homogeneous(
+            scene,
+            calibrate::elastic_material(scene.parameters.pair[model::mortar_mortar], c.result));
         s.loading.type = loading::LoadingType::uniaxial_compression;
         s.loading.stop_axial_strain = 2e-4;
         curves::LimitStateOptions fit;
@@ -88,7 +83,7 @@ int main() {
             auto m = scene.parameters.pair[model::mortar_mortar];
             m.tensile_strength = c.tensile_link_strength;
             m.cohesion = c.cohesion;
-            const Scene s = with(scene, m);
+            const Scene s = calibrate::homogeneous(scene, m);
             const double sc = reference_peak(s, pk, loading::LoadingType::uniaxial_compression,
                                              3 * 25e6 / young, 3e7);
             const double st =

@@ -19,12 +19,6 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-dem::Scene homogeneous(dem::Scene scene, const InteractionMaterial& m) {
-    for (auto& pair : scene.parameters.pair)
-        pair = m;
-    return scene;
-}
-
 /// The packing's link network, solved statically for any K_S/K_N: the links and the gauges
 /// are prepared once, the springs scaled per evaluation.
 class StaticNetwork {

@@ -36,6 +36,12 @@ curves::TestHistory to_test_history(const dem::Scene& scene, const dem::loading:
 
 } // namespace
 
+dem::Scene homogeneous(dem::Scene scene, const dem::model::InteractionMaterial& m) {
+    for (auto& pair : scene.parameters.pair)
+        pair = m;
+    return scene;
+}
+
 Measurement measure_uniaxial(dem::Scene scene, const packing::Packing& packing,
                              std::int64_t steps_to_stop, const curves::LimitStateOptions& options) {
     using dem::loading::LoadingType;

@@ -19,6 +19,9 @@ struct Measurement {
     double wall_time_s = 0;
 };
 
+/// `scene` with `m` for every interaction type: the homogeneous specimen a calibration runs.
+dem::Scene homogeneous(dem::Scene scene, const dem::model::InteractionMaterial& m);
+
 /// Runs a uniaxial loading of `scene` whose axial strain rate makes its stop strain last
 /// `steps_to_stop` time steps (quasi-static when they are many wave transits), and finds its
 /// limit states with `options`. Throws InputError for a scene whose loading is not uniaxial.

@@ -86,11 +86,9 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
     // The runs end at this multiple of the strain of the target strength at the specimen's E.
     constexpr double strain_cap = 3;
     auto evaluate = [&](double t, double c0) {
-        dem::Scene s = scene;
         base.tensile_strength = t;
         base.cohesion = c0;
-        for (auto& pair : s.parameters.pair)
-            pair = base;
+        const dem::Scene s = homogeneous(scene, base);
         StrengthEvaluation e{t, c0, 0, 0, 0};
         const Peak compression =
             peak_strength(s, packing, LoadingType::uniaxial_compression,
@@ -107,8 +105,7 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
         e.tensile_strength = tension.stress;
         // Without a peak the compressive strength is a lower bound: it still tells the search
         // the ratio is too high once that bound is.
-        if (!compression.found && compression.stress / tension.stress <
-                                      targets.compressive_strength / targets.tensile_strength)
+        if (!compression.found && compression.stress / tension.stress < sc / st)
             throw std::runtime_error(fmt::format(
                 "the compression run of T {:.4g} MPa, C0 {:.4g} MPa reached no peak within {:.3g} "
                 "axial strain, below the target ratio{}",
