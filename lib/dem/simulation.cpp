@@ -18,6 +18,7 @@ Simulation prepare(const Scene& scene, const packing::Packing& packing) {
     const engine::Vec3 size = s.specimen.high - s.specimen.low;
     o.escape_low = s.specimen.low - size;
     o.escape_high = s.specimen.high + size;
+    o.wall_law_by_phase = s.specimen.wall_law_by_phase;
     s.engine = std::make_unique<engine::Engine>(std::move(p), std::move(concrete), o);
     s.protocol = std::make_unique<loading::LoadingProtocol>(*s.engine, scene.loading,
                                                             s.specimen.mean_radius);

@@ -111,9 +111,8 @@ INSTANTIATE_TEST_SUITE_P(StiffAndExtreme, Consolidation,
 // Deep past consolidation on a random packing, at the default time-step safety factor and at
 // the top of its range: K_N3 = 100 K_N on a mortar soft enough (E_micro 0.015 GPa) that 1 GPa
 // closes interactions 45 % of D_init past their consolidation (the deepest; 20 % asked). The
-// walls are as stiff as consolidated links (factor 40): walls of the default factor do not
-// consolidate, and at 1 GPa on so soft a mortar spheres pass through them at safety factors
-// above 0.5 (docs/model.md, "Loading").
+// walls have the default factor: they hold the spheres because they stiffen past ε_cons R as the
+// links do (laws/wall_contact.hpp); linear walls let spheres through at safety factors above 0.5.
 class DeepConsolidation : public ::testing::TestWithParam<double> {};
 
 TEST_P(DeepConsolidation, StaysStableAndBalancedFarPastConsolidation) {
@@ -125,7 +124,6 @@ TEST_P(DeepConsolidation, StaysStableAndBalancedFarPastConsolidation) {
     s.loading.type = LoadingType::hydrostatic;
     s.loading.confining_pressure = 1e9;
     s.loading.max_hold_fraction = 0.1;
-    s.specimen.wall_stiffness_factor = 40;
     // One loading for every safety factor: the ramp in 8000 steps of the default one.
     s.loading.pressure_rate = 1e9 / (8000 * test::first_time_step(s, pk));
     s.numerics.time_step_safety = GetParam();

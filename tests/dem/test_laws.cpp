@@ -4,6 +4,7 @@
 #include "dem/laws/normal_compression.hpp"
 #include "dem/laws/shear_mohr_coulomb.hpp"
 #include "dem/laws/tension_softening.hpp"
+#include "dem/laws/wall_contact.hpp"
 
 #include <cmath>
 #include <gtest/gtest.h>
@@ -116,6 +117,52 @@ TensionParameters tension(double zeta) {
 }
 
 } // namespace
+
+// A sphere of R = 1 mm against a wall of k_w = 1e7 N/m, K_N3/K_N = 20, ε_cons = 4 %.
+TEST(WallContactLaw, StiffensPastConsolidationContinuouslyAndElastically) {
+    const WallContactLaw law{20, 0.04};
+    const double k = 1e7, r = 1e-3, h_cons = 4e-5;
+    EXPECT_EQ(wall_contact_force(law, k, r, -1e-6).force, 0.0);
+    EXPECT_EQ(wall_contact_force(law, k, r, -1e-6).stiffness, 0.0);
+    EXPECT_DOUBLE_EQ(wall_contact_force(law, k, r, 0.5 * h_cons).force, k * 0.5 * h_cons);
+    // Continuous at h_cons, with the two slopes on either side.
+    const double d = 1e-12;
+    EXPECT_NEAR(wall_contact_force(law, k, r, h_cons + d).force,
+                wall_contact_force(law, k, r, h_cons - d).force, 1e-6 * k * h_cons);
+    for (double h : {0.3 * h_cons, 2.5 * h_cons}) {
+        const double numeric = (wall_contact_force(law, k, r, h + 1e-10).force -
+                                wall_contact_force(law, k, r, h - 1e-10).force) /
+                               2e-10;
+        EXPECT_NEAR(wall_contact_force(law, k, r, h).stiffness, numeric, 1e-5 * numeric) << h;
+    }
+    EXPECT_DOUBLE_EQ(wall_contact_force(law, k, r, 3 * h_cons).stiffness, 20 * k);
+    // Elastic: the energy is the work along the path, whichever way it went (trapezoid rule on
+    // a fine path in, out and back in).
+    std::vector<double> path;
+    for (int i = 0; i <= 3000; ++i)
+        path.push_back(3 * h_cons * i / 3000.0);
+    for (int i = 3000; i >= 1000; --i)
+        path.push_back(3 * h_cons * i / 3000.0);
+    double work = 0;
+    for (std::size_t i = 1; i < path.size(); ++i)
+        work += 0.5 *
+                (wall_contact_force(law, k, r, path[i]).force +
+                 wall_contact_force(law, k, r, path[i - 1]).force) *
+                (path[i] - path[i - 1]);
+    const double energy = wall_contact_force(law, k, r, path.back()).energy;
+    EXPECT_NEAR(work, energy, 1e-5 * energy);
+    // The time step counts the stiffened slope from the links' margin on, not only past h_cons.
+    EXPECT_EQ(wall_contact_time_step_stiffness(law, k, r, 0.85 * h_cons), k);
+    EXPECT_EQ(wall_contact_time_step_stiffness(law, k, r, 0.95 * h_cons), 20 * k);
+}
+
+TEST(WallContactLaw, WithoutConsolidationIsLinear) {
+    const WallContactLaw law;
+    EXPECT_FALSE(law.stiffens());
+    EXPECT_TRUE((WallContactLaw{20, 0.04}.stiffens()));
+    for (double h : {1e-6, 1e-4, 1e-3})
+        EXPECT_DOUBLE_EQ(wall_contact_force(law, 1e7, 1e-3, h).force, 1e7 * h);
+}
 
 TEST(TensionLaw, ElasticThenSofteningThenRupture) {
     const auto p = tension(2.0);

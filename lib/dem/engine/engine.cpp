@@ -51,6 +51,29 @@ Engine::Engine(Particles particles, std::unique_ptr<InteractionModel> model, Eng
         walls_[static_cast<std::size_t>(w)].axis = w / 2;
         walls_[static_cast<std::size_t>(w)].side = w % 2 ? 1 : -1;
     }
+    if (o_.wall_law_by_phase.empty())
+        o_.wall_law_by_phase.emplace_back();
+    for (std::size_t i = 0; i < n; ++i)
+        if (o_.wall_law_by_phase.size() > 1 && p_.phase[i] >= o_.wall_law_by_phase.size())
+            throw std::invalid_argument(fmt::format("sphere {} has phase {}, which has no wall law",
+                                                    p_.id[i], p_.phase[i]));
+}
+
+const laws::WallContactLaw& Engine::wall_law(std::size_t i) const {
+    const auto& by_phase = o_.wall_law_by_phase;
+    return by_phase.size() == 1 ? by_phase[0] : by_phase[p_.phase[i]];
+}
+
+double Engine::wall_overlap(int w, std::size_t i) const {
+    const auto& wall = walls_[static_cast<std::size_t>(w)];
+    return p_.radius[i] - wall.side * (wall.position - p_.position[i][wall.axis]);
+}
+
+std::size_t Engine::wall_contact_index(int w, std::size_t i) const {
+    const auto& spheres = wall_contacts_[static_cast<std::size_t>(w)].sphere;
+    return static_cast<std::size_t>(
+        std::lower_bound(spheres.begin(), spheres.end(), static_cast<std::int32_t>(i)) -
+        spheres.begin());
 }
 
 void Engine::measure_state(StepMeasures& out) const {
@@ -135,19 +158,21 @@ void Engine::rebuild_neighbours() {
     near_walls_.assign(n, 0);
     for (int w = 0; w < 6; ++w) {
         auto& wall = walls_[static_cast<std::size_t>(w)];
-        auto& list = wall_candidates_[static_cast<std::size_t>(w)];
-        list.clear();
         reference_wall_position_[static_cast<std::size_t>(w)] = wall.position;
-        if (!wall.active)
-            continue;
-        for (std::size_t i = 0; i < n; ++i) {
-            const double gap =
-                wall.side * (wall.position - p_.position[i][wall.axis]) - p_.radius[i];
-            if (gap < skin) {
-                list.push_back(static_cast<std::int32_t>(i));
-                near_walls_[i] |= static_cast<std::uint8_t>(1u << w);
+        WallContacts fresh;
+        if (wall.active) {
+            for (std::size_t i = 0; i < n; ++i) {
+                const double gap =
+                    wall.side * (wall.position - p_.position[i][wall.axis]) - p_.radius[i];
+                if (gap < skin) {
+                    fresh.sphere.push_back(static_cast<std::int32_t>(i));
+                    near_walls_[i] |= static_cast<std::uint8_t>(1u << w);
+                }
             }
         }
+        fresh.force.assign(fresh.sphere.size(), 0.0);
+        fresh.stiffened_counted.assign(fresh.sphere.size(), 0);
+        wall_contacts_[static_cast<std::size_t>(w)] = std::move(fresh);
     }
     for (auto& c : clamped_)
         c.clear();
@@ -191,9 +216,15 @@ void Engine::update_time_step() {
             add(static_cast<std::size_t>(k));
         for (auto j = second_start_[i]; j < second_start_[i + 1]; ++j)
             add(static_cast<std::size_t>(second_items_[static_cast<std::size_t>(j)]));
-        for (int w = 0; w < 6; ++w)
-            if ((near_walls_[i] >> w) & 1u)
-                kt[w / 2] += p_.wall_stiffness[i];
+        for (int w = 0; w < 6; ++w) {
+            if (!((near_walls_[i] >> w) & 1u))
+                continue;
+            auto& contacts = wall_contacts_[static_cast<std::size_t>(w)];
+            const double k = laws::wall_contact_time_step_stiffness(
+                wall_law(i), p_.wall_stiffness[i], p_.radius[i], wall_overlap(w, i));
+            contacts.stiffened_counted[wall_contact_index(w, i)] = k > p_.wall_stiffness[i];
+            kt[w / 2] += k;
+        }
         double local = INFINITY;
         for (int a = 0; a < 3; ++a) {
             if (kt[a] > 0)
@@ -234,21 +265,24 @@ double Engine::voigt_stiffness_moment() const {
     return sum / 3;
 }
 
-void Engine::wall_pass() {
+bool Engine::wall_pass() {
+    bool stiffened = false;
     for (int w = 0; w < 6; ++w) {
         auto& wall = walls_[static_cast<std::size_t>(w)];
         if (!wall.active)
             continue;
+        auto& contacts = wall_contacts_[static_cast<std::size_t>(w)];
         double f = 0, k = 0, e = 0;
-        for (auto i32 : wall_candidates_[static_cast<std::size_t>(w)]) {
-            const auto i = static_cast<std::size_t>(i32);
-            const double overlap =
-                p_.radius[i] - wall.side * (wall.position - p_.position[i][wall.axis]);
-            if (overlap > 0) {
-                f += p_.wall_stiffness[i] * overlap;
-                k += p_.wall_stiffness[i];
-                e += 0.5 * p_.wall_stiffness[i] * overlap * overlap;
-            }
+        for (std::size_t j = 0; j < contacts.sphere.size(); ++j) {
+            const auto i = static_cast<std::size_t>(contacts.sphere[j]);
+            const auto r = laws::wall_contact_force(wall_law(i), p_.wall_stiffness[i], p_.radius[i],
+                                                    wall_overlap(w, i));
+            contacts.force[j] = r.force;
+            f += r.force;
+            k += r.stiffness;
+            e += r.energy;
+            stiffened =
+                stiffened || (r.stiffness > p_.wall_stiffness[i] && !contacts.stiffened_counted[j]);
         }
         // Work of the wall on the spheres over the last move (trapezoid rule).
         const auto ws = static_cast<std::size_t>(w);
@@ -259,6 +293,7 @@ void Engine::wall_pass() {
         wall.stiffness = k;
         wall.energy = e;
     }
+    return stiffened;
 }
 
 void Engine::prepare() {
@@ -287,7 +322,7 @@ StepMeasures Engine::step(bool measure) {
     }
     if (gathered_version_ != model_->structure_version())
         rebuild_gather();
-    wall_pass();
+    const bool walls_stiffened = wall_pass();
     StepMeasures out;
     if (measure)
         measure_state(out);
@@ -322,10 +357,9 @@ StepMeasures Engine::step(bool measure) {
                     if (!((near_walls_[i] >> w) & 1u))
                         continue;
                     const auto& wall = walls_[static_cast<std::size_t>(w)];
-                    const double overlap =
-                        p_.radius[i] - wall.side * (wall.position - p_.position[i][wall.axis]);
-                    if (overlap > 0)
-                        f[wall.axis] -= wall.side * p_.wall_stiffness[i] * overlap;
+                    f[wall.axis] -=
+                        wall.side *
+                        wall_contacts_[static_cast<std::size_t>(w)].force[wall_contact_index(w, i)];
                 }
             }
             Vec3& v = p_.velocity[i];
@@ -451,7 +485,7 @@ StepMeasures Engine::step(bool measure) {
         rebuild_neighbours();
         rebuilt = true;
     }
-    if (events.stiffened || rebuilt || steps_ >= next_time_step_update_)
+    if (events.stiffened || walls_stiffened || rebuilt || steps_ >= next_time_step_update_)
         update_time_step();
     return out;
 }
@@ -468,13 +502,11 @@ Eigen::Matrix3d Engine::stress_moment() const {
         const auto& wall = walls_[static_cast<std::size_t>(w)];
         if (!wall.active)
             continue;
-        for (auto i32 : wall_candidates_[static_cast<std::size_t>(w)]) {
-            const auto i = static_cast<std::size_t>(i32);
-            const double overlap =
-                p_.radius[i] - wall.side * (wall.position - p_.position[i][wall.axis]);
-            if (overlap > 0)
-                s(wall.axis, wall.axis) -=
-                    p_.wall_stiffness[i] * overlap * (p_.radius[i] - overlap);
+        const auto& contacts = wall_contacts_[static_cast<std::size_t>(w)];
+        for (std::size_t j = 0; j < contacts.sphere.size(); ++j) {
+            const auto i = static_cast<std::size_t>(contacts.sphere[j]);
+            // Pushed back along −side at R − overlap from the centre.
+            s(wall.axis, wall.axis) -= contacts.force[j] * (p_.radius[i] - wall_overlap(w, i));
         }
     }
     return 0.5 * (s + s.transpose());

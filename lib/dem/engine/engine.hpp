@@ -9,6 +9,7 @@
 #include "dem/engine/interaction_model.hpp"
 #include "dem/engine/strain_fit.hpp"
 #include "dem/engine/walls.hpp"
+#include "dem/laws/wall_contact.hpp"
 
 #include <Eigen/Core>
 #include <array>
@@ -34,6 +35,18 @@ struct EngineOptions : IntegrationSettings {
     double verlet_skin = 0; // m
     int loading_axis = 2;   // axis of the clamped platens
     Vec3 escape_low = Vec3::Constant(-INFINITY), escape_high = Vec3::Constant(INFINITY);
+    /// The wall contact law of each phase code (laws/wall_contact.hpp), k_w being the sphere's
+    /// Particles::wall_stiffness. Empty: linear contacts, k_w h.
+    std::vector<laws::WallContactLaw> wall_law_by_phase;
+};
+
+/// The spheres within the skin of one wall (ascending) and the compressive force of each one's
+/// contact at the last step (0 when apart), N.
+struct WallContacts {
+    std::vector<std::int32_t> sphere;
+    std::vector<double> force;
+    // 1 where the last time-step update counted the contact's stiffened slope.
+    std::vector<std::uint8_t> stiffened_counted;
 };
 
 /// The state at the start of a step (positions x_n, forces F_n), gathered when asked.
@@ -78,6 +91,9 @@ public:
     const InteractionModel& model() const { return *model_; }
     WallSet& walls() { return walls_; }
     const WallSet& walls() const { return walls_; }
+    const WallContacts& wall_contacts(int wall) const {
+        return wall_contacts_[static_cast<std::size_t>(wall)];
+    }
     /// Axial velocities of the two clamped platens (low, high), m/s.
     std::array<double, 2>& platen_velocity() { return platen_velocity_; }
     /// Axial force the specimen exerts on each platen's clamped spheres, N (sum of the
@@ -105,7 +121,13 @@ private:
     void update_time_step();
     void rebuild_gather();
     void rebuild_neighbours();
-    void wall_pass();
+    /// The wall contact forces at the current positions; true if a contact stiffened before
+    /// the time step counted it.
+    bool wall_pass();
+    double wall_overlap(int w, std::size_t sphere) const;
+    const laws::WallContactLaw& wall_law(std::size_t sphere) const;
+    /// Index of a sphere in wall w's contacts (it must be near the wall).
+    std::size_t wall_contact_index(int w, std::size_t sphere) const;
     void measure_state(StepMeasures& out) const;
     Eigen::Matrix3d stress_moment() const;
 
@@ -130,7 +152,7 @@ private:
     std::vector<Vec3> reference_position_;
     std::array<double, 6> reference_wall_position_{};
     std::vector<std::uint8_t> near_walls_; // bit w: within the skin of wall w
-    std::array<std::vector<std::int32_t>, 6> wall_candidates_;
+    std::array<WallContacts, 6> wall_contacts_;
     std::array<std::vector<std::int32_t>, 2> clamped_;
     std::vector<double> clamp_force_; // axial net force on clamped spheres, N
     StrainFit free_spheres_, gauges_; // the fitted and the gauge strains

@@ -192,7 +192,8 @@ std::vector<SceneKey> make_keys() {
          [](const Scene& s) { return shown(s.numerics.verlet_skin); }},
         {"numerics", "wall_stiffness_factor", K::number_or_auto, "–", "", Bounds::positive(),
          "wall contact stiffness k_w = factor · E_micro · π R (a link to the sphere's mirror "
-         "image); `\"auto\"`: 1 (the gauge strains do not depend on it)",
+         "image), (K_N3/K_N) k_w past ε_cons R; `\"auto\"`: 1 (the gauge strains do not depend "
+         "on it)",
          [](const Scene&) { return std::string("`\"auto\"`"); }},
         {"numerics", "servo_transits", K::number, "–", "", Bounds::at_least(1),
          "n of the wall servo (larger: gentler and slower)",

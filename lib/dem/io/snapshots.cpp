@@ -25,16 +25,17 @@ std::vector<Eigen::Matrix3d> sphere_moments(const engine::Engine& engine) {
         m[a] -= l.force[k] * (share * branch).transpose();
         m[b] -= l.force[k] * ((1 - share) * branch).transpose();
     }
-    for (const auto& wall : engine.walls()) {
+    for (int w = 0; w < 6; ++w) {
+        const auto& wall = engine.walls()[static_cast<std::size_t>(w)];
         if (!wall.active)
             continue;
-        for (std::size_t i = 0; i < p.size(); ++i) {
+        const auto& contacts = engine.wall_contacts(w);
+        for (std::size_t j = 0; j < contacts.sphere.size(); ++j) {
+            const auto i = static_cast<std::size_t>(contacts.sphere[j]);
             const double overlap =
                 p.radius[i] - wall.side * (wall.position - p.position[i][wall.axis]);
-            // Pushed back along -side by k_w overlap, at R - overlap from the centre along side.
-            if (overlap > 0)
-                m[i](wall.axis, wall.axis) -=
-                    p.wall_stiffness[i] * overlap * (p.radius[i] - overlap);
+            // Pushed back along -side at R - overlap from the centre along side.
+            m[i](wall.axis, wall.axis) -= contacts.force[j] * (p.radius[i] - overlap);
         }
     }
     return m;

@@ -88,6 +88,10 @@ inline CompressionResult compression_force(const CompressionParameters& p, Compr
     return {std::max(f, 0.0), ku};
 }
 
+/// From this fraction of δ_cons on, the time step counts K_N3: consolidation may come between two
+/// time-step updates.
+inline constexpr double consolidation_margin = 0.9;
+
 /// Recoverable (stored) energy at force F, F² / (2 K_u), J.
 inline double compression_stored_energy(const CompressionParameters& p, const CompressionState& s,
                                         double force) {

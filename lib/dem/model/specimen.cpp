@@ -95,6 +95,16 @@ Specimen build_specimen(const packing::Packing& pk, const ModelParameters& param
             o.wall_stiffness_factor.value_or(1.0) * mat.micro_young_modulus * pi * r;
     }
     p.initial_position = p.position;
+    // Walls stiffen only where a material consolidates; otherwise one linear law serves all.
+    std::vector<laws::WallContactLaw> by_phase;
+    bool stiffens = false;
+    for (std::uint8_t phase = 0; phase <= Phase::pore; ++phase) {
+        const auto& m = own_material(params, phase);
+        by_phase.push_back({m.consolidation_stiffness_ratio, m.consolidation_strain});
+        stiffens = stiffens || by_phase.back().stiffens();
+    }
+    if (stiffens)
+        s.wall_law_by_phase = std::move(by_phase);
     return s;
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // From a sphere packing to the spheres the engine moves: masses from the phase densities, the
-// stiffness of each sphere's contact with a rigid wall, and a spatial order of the spheres that
-// keeps neighbours close in memory (results are reported by packing id, whatever the order).
+// stiffness and law of each sphere's contact with a rigid wall, and a spatial order of the spheres
+// that keeps neighbours close in memory (results are reported by packing id, whatever the order).
 #include "dem/engine/particles.hpp"
+#include "dem/laws/wall_contact.hpp"
 #include "dem/model/parameters.hpp"
 #include "packing/packing.hpp"
 
@@ -25,6 +26,9 @@ struct Specimen {
     double solid_fraction = 0; // sphere volume / box volume
     engine::Vec3 low, high;    // extent of the sphere surfaces, m
     double mean_radius = 0;    // m
+    /// The wall contact law per phase code, from the sphere's own material; empty when no
+    /// material consolidates (linear wall contacts).
+    std::vector<laws::WallContactLaw> wall_law_by_phase;
 };
 
 Specimen build_specimen(const packing::Packing& packing, const ModelParameters& parameters,
