@@ -20,3 +20,5 @@ tomodem_test(test_dem_loading_paths SOURCES test_loading_paths.cpp
   DEPS tomodem::dem tomodem_dem_test_packings LABELS dem)
 tomodem_test(test_dem_snapshots SOURCES test_snapshots.cpp
   DEPS tomodem::dem tomodem_dem_test_packings LABELS dem)
+tomodem_test(test_dem_leave_outs SOURCES test_leave_outs.cpp
+  DEPS tomodem::dem tomodem_dem_test_packings LABELS dem)

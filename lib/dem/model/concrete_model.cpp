@@ -31,9 +31,6 @@ PairLaw make_law(const InteractionMaterial& m, laws::CohesionReading reading) {
     return l;
 }
 
-/// Fraction of δ_cons from which the time step counts an interaction as consolidated.
-constexpr double consolidation_margin = 0.9;
-
 double interaction_cross_section(double ra, double rb) {
     const double r = std::min(ra, rb);
     return pi * r * r;
@@ -51,8 +48,10 @@ ConcreteModel::ConcreteModel(const ModelParameters& parameters, const engine::Pa
         compaction_ = compaction_ || std::isfinite(m.compaction_onset_strain);
         breakable_ = breakable_ || std::isfinite(m.tensile_strength);
     }
+    // A finite cohesion breaks links in shear even without a shear spring (a link pulled past
+    // −C0 S / tan φ_i).
     for (const auto& m : parameters.pair)
-        breakable_ = breakable_ || (shear_ && std::isfinite(m.cohesion));
+        breakable_ = breakable_ || std::isfinite(m.cohesion);
     for (const auto& [a, b] : links) {
         const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
         append(a, b, link, (p.position[ib] - p.position[ia]).norm(), p);
@@ -161,7 +160,7 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
         if constexpr (Compaction) {
             // The time step already counts K_N3 from 0.9 δ_cons on (tangent_stiffness); only a
             // jump across that margin within one update interval calls for an early update.
-            stiffened = stiffened || (old_delta_max <= consolidation_margin * cp.delta_cons &&
+            stiffened = stiffened || (old_delta_max <= laws::consolidation_margin * cp.delta_cons &&
                                       cs.delta_max > cp.delta_cons);
             delta_max_[k] = cs.delta_max;
         }
@@ -170,6 +169,18 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
                 st = broken_in_tension;
                 broke = true;
                 fn = 0;
+            }
+        }
+
+        if constexpr (Breakable && !Shear) {
+            // No shear force, but the envelope still applies: a link pulled past −C0 S / tan φ_i
+            // has a negative shear strength and breaks in shear, as with a shear spring.
+            if (st == link && laws::link_shear_strength(law.shear(kn, area_[k]), fn) < 0) {
+                const double before = laws::link_normal_stored_energy(cp, tp, ls, fn);
+                fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
+                rupture_release_[k] += before - laws::compression_stored_energy(cp, cs, fn);
+                st = broken_in_shear;
+                broke = true;
             }
         }
 
@@ -282,7 +293,7 @@ void ConcreteModel::tangent_stiffness(const engine::Particles& p, std::vector<do
         // branch it can follow next (K_N2 < K_N, softening unloads with K_N). Counting K_N3 a
         // little before consolidation keeps the step safe until the next update.
         const double consolidated =
-            delta_max_[k] > consolidation_margin * cp.delta_cons ? cp.kn3 : cp.kn;
+            delta_max_[k] > laws::consolidation_margin * cp.delta_cons ? cp.kn3 : cp.kn;
         normal[k] = carries ? std::max(consolidated, cp.kn) : 0.0;
         shear[k] = carries ? law.shear_ratio * kn_[k] : 0.0;
     }
