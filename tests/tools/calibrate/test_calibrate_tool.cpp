@@ -102,12 +102,15 @@ TEST(CalibrateTool, UnreachableTargetsAndBadScenesAreOneLineWithStatus2AndNoOutp
     EXPECT_EQ(ratio.exit_code, 2);
     EXPECT_EQ(std::count(ratio.err.begin(), ratio.err.end(), '\n'), 1) << ratio.err;
     EXPECT_NE(ratio.err.find("is beyond what this packing"), std::string::npos) << ratio.err;
-    // At the default 2 % the search pins the target ratio between two C0/T 1 % apart whose
-    // strength ratios differ by 8 %: a packing too small for the tolerance.
+    // On 500 spheres σ_c/σ_t jumps by 2-8 % near C0/T 0.86 as a few links change their failure
+    // order; a tolerance of 0.5 % pins the target ratio between two C0/T closer than 1 %: a
+    // packing too small for the tolerance. (Where the jumps fall moves with round-off: at the
+    // default 2 % one engine change made the search land within tolerance.)
     const auto small =
         test::run_tool("calibrate", {scene.string(), "-o", out.string(), "--young-modulus", "25e9",
                                      "--poisson-ratio", "0.18", "--compressive-strength", "20e6",
-                                     "--tensile-strength", "6e6", "--threads", "1", "-q"});
+                                     "--tensile-strength", "6e6", "--strength-tolerance", "0.005",
+                                     "--threads", "1", "-q"});
     EXPECT_EQ(small.exit_code, 2);
     EXPECT_EQ(std::count(small.err.begin(), small.err.end(), '\n'), 1) << small.err;
     EXPECT_NE(small.err.find("too small for a strength tolerance"), std::string::npos) << small.err;
