@@ -9,7 +9,9 @@
 #include "curves/history.hpp"
 #include "curves/history_csv.hpp"
 #include "curves/limit_states.hpp"
+#include "curves/path_stages.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <fstream>
 #include <optional>
@@ -33,11 +35,12 @@ void write_text(const cli::AtomicOutput& out, const std::string& what,
 int main(int argc, char** argv) {
     cli::Tool tool("extract-curves",
                    "Curves (CSV, compression positive, MPa), limit states (JSON: E, nu, peak or "
-                   "plateau, contractancy-dilatancy transition, residual strength) and figures "
-                   "(PNG + SVG in the paper's layout) from dem-run result files.");
+                   "plateau, contractancy-dilatancy transition, residual strength; a loading "
+                   "path stage by stage) and figures (PNG + SVG in the paper's layout) from "
+                   "dem-run result files.");
     std::vector<std::string> inputs, experimental, labels;
-    std::string output, limits, summary, plot, stress_paths, title,
-        stress = "walls", strain = "gauges", fit_range = "0.1:0.4";
+    std::string output, limits, summary, stages, plot, stress_paths, title,
+        stress = "walls", strain = "gauges", fit_range = "0.1:0.4", stage_fit_range = "0.1:0.4";
     // Concrete, mortar and rock stay linear under hydrostatic pressure up to about 50 MPa; past
     // that pores collapse, so a range relative to a 650 MPa maximum would miss the slope.
     std::string hydrostatic_fit_range = "5MPa:40MPa";
@@ -57,7 +60,10 @@ int main(int argc, char** argv) {
                    "Curve CSV of the (single) input: step, time, stage, eps_a, eps_t, eps_v, "
                    "sigma_a, sigma_l, p, q");
     app.add_option("--limits", limits, "Limit states of every input as JSON");
-    app.add_option("--summary", summary, "Limit states against confinement, one CSV row per input");
+    app.add_option("--summary", summary,
+                   "Limit states against confinement, one CSV row per input (not a path)");
+    app.add_option("--stages", stages,
+                   "Stages of the loading paths among the inputs, one CSV row per stage");
     app.add_option(
         "--plot", plot,
         "Figure PREFIX: writes PREFIX.png, PREFIX.svg and the gnuplot script PREFIX.gnu");
@@ -88,6 +94,10 @@ int main(int argc, char** argv) {
     app.add_option("--hydrostatic-fit-range", hydrostatic_fit_range,
                    "The same for the bulk modulus of hydrostatic tests")
         ->capture_default_str();
+    app.add_option("--stage-fit-range", stage_fit_range,
+                   "Range of each path stage's modulus fit: fractions of the stage's largest "
+                   "stress change (0.1:0.4) or stress changes from its start (5MPa:40MPa)")
+        ->capture_default_str();
     app.add_option("--smoothing", o.smoothing_window,
                    "Savitzky-Golay window in samples, odd; 0 = from the noise level, 1 = none")
         ->capture_default_str()
@@ -107,10 +117,10 @@ int main(int argc, char** argv) {
         ->check(cli::in_range(0, 1));
 
     return tool.run(argc, argv, [&](cli::Run& run) {
-        if (output.empty() && limits.empty() && summary.empty() && plot.empty() &&
+        if (output.empty() && limits.empty() && summary.empty() && stages.empty() && plot.empty() &&
             stress_paths.empty())
-            throw InputError(
-                "nothing to write: give -o, --limits, --summary, --plot or --stress-paths");
+            throw InputError("nothing to write: give -o, --limits, --summary, --stages, --plot or "
+                             "--stress-paths");
         if (!output.empty() && inputs.size() != 1)
             throw InputError(fmt::format("-o writes the curves of one result; {} were given "
                                          "(run once per result)",
@@ -123,6 +133,7 @@ int main(int argc, char** argv) {
         o.fit_range = parse_fit_range(fit_range);
         LimitStateOptions hydrostatic_options = o;
         hydrostatic_options.fit_range = parse_fit_range(hydrostatic_fit_range);
+        const FitRange stage_range = parse_fit_range(stage_fit_range);
         const auto options_for = [&](const TestHistory& h) -> const LimitStateOptions& {
             return h.loading == Loading::hydrostatic ? hydrostatic_options : o;
         };
@@ -130,14 +141,16 @@ int main(int argc, char** argv) {
             stress == "walls" ? StressSource::walls : StressSource::internal;
 
         // Every output path is checked before the work.
-        std::optional<cli::AtomicOutput> csv_out, limits_out, summary_out, png_out, svg_out,
-            gnu_out, paths_png_out, paths_svg_out, paths_gnu_out;
+        std::optional<cli::AtomicOutput> csv_out, limits_out, summary_out, stages_out, png_out,
+            svg_out, gnu_out, paths_png_out, paths_svg_out, paths_gnu_out;
         if (!output.empty())
             csv_out.emplace(output);
         if (!limits.empty())
             limits_out.emplace(limits);
         if (!summary.empty())
             summary_out.emplace(summary);
+        if (!stages.empty())
+            stages_out.emplace(stages);
         if (!plot.empty()) {
             png_out.emplace(plot + ".png");
             svg_out.emplace(plot + ".svg");
@@ -158,13 +171,26 @@ int main(int argc, char** argv) {
                              strain == "gauges" ? StrainSource::gauges : StrainSource::platens,
                              parse_history_format(input_format));
             t.curve = to_compression_positive(t.history);
-            t.states = find_limit_states(t.history, t.curve, options_for(t.history));
+            if (t.history.loading == Loading::path) {
+                if (summary_out)
+                    throw InputError(fmt::format("'{}' is a loading path: --summary tabulates "
+                                                 "fixed tests against confinement; give --stages "
+                                                 "for its stages",
+                                                 inputs[i]));
+                t.path = analyse_path(t.history, t.curve, stage_range, o);
+            } else {
+                t.states = find_limit_states(t.history, t.curve, options_for(t.history));
+            }
             for (const auto& w : t.history.warnings)
                 run.warn(w);
-            for (const auto& w : t.states.warnings)
+            for (const auto& w : t.path ? t.path->warnings : t.states.warnings)
                 run.warn(w);
             tests.push_back(std::move(t));
         }
+        const bool any_path =
+            std::any_of(tests.begin(), tests.end(), [](const AnalysedTest& t) { return t.path; });
+        if (stages_out && !any_path)
+            throw InputError("--stages tabulates the stages of loading paths, and no input is one");
         label_tests(tests, labels);
         const std::string prov = run.provenance().to_json_string();
 
@@ -181,9 +207,10 @@ int main(int argc, char** argv) {
                 {"status", t.history.status},       {"stop_reason", t.history.stop_reason},
                 {"stress", stress_dataset(source)}, {"strain", t.history.strain_dataset},
                 {"samples", t.history.size()}};
-            j.update(to_json(t.states, options_for(t.history).fit_range));
+            j.update(t.path ? to_json(*t.path, stage_range)
+                            : to_json(t.states, options_for(t.history).fit_range));
             j["warnings"] = t.history.warnings;
-            for (const auto& w : t.states.warnings)
+            for (const auto& w : t.path ? t.path->warnings : t.states.warnings)
                 j["warnings"].push_back(w);
             all.push_back(j);
         }
@@ -202,6 +229,14 @@ int main(int argc, char** argv) {
                 rows.push_back({test_name(t.history.source), &t.history, &t.states});
             write_text(*summary_out, "summary",
                        [&](std::ostream& f) { write_summary_csv(f, rows, prov); });
+        }
+        if (stages_out) {
+            std::vector<StageRows> rows;
+            for (const auto& t : tests)
+                if (t.path)
+                    rows.push_back({test_name(t.history.source), &*t.path});
+            write_text(*stages_out, "stages",
+                       [&](std::ostream& f) { write_stages_csv(f, rows, prov); });
         }
 
         if (gnu_out) {
@@ -227,8 +262,8 @@ int main(int argc, char** argv) {
                         paths_gnu_out->temp_path(), paths_png_out->temp_path(),
                         paths_svg_out->temp_path());
 
-        for (auto* out : {&csv_out, &limits_out, &summary_out, &png_out, &svg_out, &gnu_out,
-                          &paths_png_out, &paths_svg_out, &paths_gnu_out})
+        for (auto* out : {&csv_out, &limits_out, &summary_out, &stages_out, &png_out, &svg_out,
+                          &gnu_out, &paths_png_out, &paths_svg_out, &paths_gnu_out})
             if (*out)
                 (*out)->commit();
 
@@ -236,8 +271,11 @@ int main(int argc, char** argv) {
         run.info(fmt::format("{} test(s): {}", tests.size(), [&] {
             std::string s;
             for (const auto& t : tests)
-                s += fmt::format("{}{} {} {:.4g} MPa", s.empty() ? "" : "; ", t.label,
-                                 limit_kind_name(t.states.limit_kind), t.states.limit.q / 1e6);
+                s += t.path ? fmt::format("{}{} of {} stage(s)", s.empty() ? "" : "; ", t.label,
+                                          t.path->stages.size())
+                            : fmt::format("{}{} {} {:.4g} MPa", s.empty() ? "" : "; ", t.label,
+                                          limit_kind_name(t.states.limit_kind),
+                                          t.states.limit.q / 1e6);
             return s;
         }()));
     });

@@ -29,9 +29,11 @@ Curve to_compression_positive(const TestHistory& h) {
     return c;
 }
 
-Curve slice_from(const Curve& c, std::size_t start) {
+Curve slice_from(const Curve& c, std::size_t start, std::size_t end) {
+    end = std::min(end, c.size());
     const auto cut = [&](const std::vector<double>& v, bool shift) {
-        std::vector<double> out(v.begin() + static_cast<long>(start), v.end());
+        std::vector<double> out(v.begin() + static_cast<long>(start),
+                                v.begin() + static_cast<long>(end));
         if (shift)
             for (double& x : out)
                 x -= v[start];

@@ -6,6 +6,7 @@
 #include "curves/history.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace tomodem::curves {
@@ -20,10 +21,12 @@ struct Curve {
 /// the first sample.
 Curve to_compression_positive(const TestHistory& history);
 
-/// The rows from `start` on, strains shifted to start at zero there (stresses unchanged).
-Curve slice_from(const Curve& curve, std::size_t start);
+/// The rows from `start` to `end` (excluded; the last row by default), strains shifted to
+/// start at zero there (stresses unchanged).
+Curve slice_from(const Curve& curve, std::size_t start, std::size_t end = SIZE_MAX);
 
-/// Where the loading that defines the test begins: row 0 for uniaxial and hydrostatic tests;
+/// Where the loading that defines the test begins: row 0 for uniaxial and hydrostatic tests
+/// and paths (analysed stage by stage, path_stages.hpp);
 /// for a triaxial test the last row before phase 1 when the result records /history/phase, else
 /// the first row where the axial and lateral stresses both reach (1 - tolerance) x the
 /// confining pressure, the end of the hydrostatic ramp. Throws InputError if there is none.

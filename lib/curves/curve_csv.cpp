@@ -46,12 +46,26 @@ void write_curve_csv(std::ostream& out, const TestHistory& h, const Curve& c,
         << fmt::format("# axes: axial = {}, transverse = mean of {} and {}; eps_v = eps_a + 2 "
                        "eps_t; p = (sigma_a + 2 sigma_l)/3; q = sigma_a - sigma_l\n",
                        axis_name(a), axis_name((a + 1) % 3), axis_name((a + 2) % 3))
-        << "# units: strains dimensionless, measured from the first row; stresses MPa; time s\n"
-        << "# stage: 0 hydrostatic ramp, 1 axial loading (from row " << loading_start << ")\n"
-        << curve_csv_columns << '\n';
+        << "# units: strains dimensionless, measured from the first row; stresses MPa; time s\n";
+    const bool path = h.loading == Loading::path;
+    if (path) {
+        std::string kinds, ends;
+        for (const auto& st : h.stages) {
+            kinds += fmt::format("{}{}{}", kinds.empty() ? "" : "; ", stage_kind_name(st.kind),
+                                 st.unload ? " (unload)" : "");
+            ends += (ends.empty() ? "" : "; ") + one_line(st.end);
+        }
+        out << "# stage: the index of the path's stage, from 0 (stage_kinds, stage_ends)\n"
+            << "# stage_kinds: " << kinds << '\n'
+            << "# stage_ends: " << ends << '\n';
+    } else {
+        out << "# stage: 0 hydrostatic ramp, 1 axial loading (from row " << loading_start << ")\n";
+    }
+    out << curve_csv_columns << '\n';
     for (std::size_t i = 0; i < c.size(); ++i)
         out << fmt::format("{},{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
-                           h.step[i], h.time_s[i], i >= loading_start ? 1 : 0, c.eps_a[i],
+                           h.step[i], h.time_s[i],
+                           path ? h.stage[i] : std::int64_t{i >= loading_start}, c.eps_a[i],
                            c.eps_t[i], c.eps_v[i], c.sigma_a[i] / 1e6, c.sigma_l[i] / 1e6,
                            c.p[i] / 1e6, c.q[i] / 1e6);
 }
@@ -62,6 +76,11 @@ ReferenceCurve read_reference_csv(const std::filesystem::path& path) {
     r.source = t.source;
     r.label = path.stem().string();
     const std::string& src = r.source;
+    if (const auto loading = t.metadata.find("loading");
+        loading != t.metadata.end() && loading->second == loading_name(Loading::path))
+        throw InputError("'" + src +
+                         "': the curves of a loading path have no single axial "
+                         "loading to overlay");
     if (const auto label = t.metadata.find("label"); label != t.metadata.end())
         r.label = label->second;
     double v = 0;
@@ -152,6 +171,35 @@ void write_summary_csv(std::ostream& out, const std::vector<SummaryRow>& rows,
             s.residual ? (s.residual_stabilised ? "yes" : "no") : "nan",
             s.warnings.size() + row.history->warnings.size());
     }
+}
+
+void write_stages_csv(std::ostream& out, const std::vector<StageRows>& tests,
+                      const std::string& provenance) {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    out << "# tomodem stages of loading paths (extract-curves)\n"
+        << "# provenance: " << provenance << '\n'
+        << "# sign_convention: compression positive; strains from the first row of the test\n"
+        << "# units: stresses MPa, moduli GPa, strains dimensionless; nan = does not apply\n"
+        << "test,stage,kind,unload,ramp,end_reason,first_row,last_row,p_start_MPa,q_start_MPa,"
+           "p_end_MPa,q_end_MPa,eps_a_end,eps_v_end,modulus,modulus_GPa,poisson_ratio,"
+           "residual_eps_v,limit_kind,q_limit_MPa,p_limit_MPa,eps_a_limit\n";
+    for (const auto& test : tests)
+        for (const auto& s : test.path->stages) {
+            const auto* ls = s.limit_states ? &*s.limit_states : nullptr;
+            const bool hydrostatic_unload =
+                s.stage.kind == StageKind::hydrostatic && s.ramp == Ramp::unloading;
+            out << fmt::format(
+                "{},{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},"
+                "{:.6g},{:.6g},{},{:.6g},{:.6g},{:.6g}\n",
+                test.test, s.index, stage_kind_name(s.stage.kind), s.stage.unload ? "yes" : "no",
+                ramp_name(s.ramp), one_line(s.stage.end), s.first_row, s.last_row, s.start.p / 1e6,
+                s.start.q / 1e6, s.end.p / 1e6, s.end.q / 1e6, s.end.eps_a, s.end.eps_v,
+                modulus_name(s.stage.kind), s.modulus ? s.modulus->modulus_pa / 1e9 : nan,
+                s.modulus && s.modulus->poisson_ratio ? *s.modulus->poisson_ratio : nan,
+                hydrostatic_unload ? s.end.eps_v : nan,
+                ls ? limit_kind_name(ls->limit_kind) : "nan", ls ? ls->limit.q / 1e6 : nan,
+                ls ? ls->limit.p / 1e6 : nan, ls ? ls->limit.eps_a : nan);
+        }
 }
 
 } // namespace tomodem::curves

@@ -4,6 +4,7 @@
 #include "curves/curve.hpp"
 #include "curves/history.hpp"
 #include "curves/limit_states.hpp"
+#include "curves/path_stages.hpp"
 
 #include <filesystem>
 #include <optional>
@@ -17,8 +18,8 @@ namespace tomodem::curves {
 inline constexpr const char* curve_csv_columns =
     "step,time_s,stage,eps_a,eps_t,eps_v,sigma_a_MPa,sigma_l_MPa,p_MPa,q_MPa";
 
-/// Writes one test's curves; `loading_start` is the first row of the axial loading (stage 1),
-/// `provenance` the JSON of the run writing the file.
+/// Writes one test's curves; `loading_start` is the first row of the axial loading (stage 1;
+/// a path's stage column is its stage index), `provenance` the JSON of the run writing the file.
 void write_curve_csv(std::ostream& out, const TestHistory& history, const Curve& curve,
                      std::size_t loading_start, const std::string& provenance);
 
@@ -32,7 +33,8 @@ struct ReferenceCurve {
 /// Reads a CSV with '#' comments and one header row. Recognised columns (others are ignored):
 /// eps_a, eps_t, eps_v (dimensionless, or with the suffix _pct), and q, p, sigma_a, sigma_l
 /// with a stress unit suffix (_Pa, _kPa, _MPa, _GPa); q and p are derived from sigma_a and
-/// sigma_l when absent. It must give eps_a and q, or eps_v and p. Metadata lines
+/// sigma_l when absent. It must give eps_a and q, or eps_v and p; a path's curves are refused.
+/// Metadata lines
 /// "# label: ..." and "# confining_pressure_MPa: ..." set the legend and the colour match. A
 /// `stage` column (a curve CSV of ours) keeps only the axial loading, strains from its start.
 /// Missing or ambiguous columns and malformed rows are InputErrors naming the file and line.
@@ -48,5 +50,16 @@ struct SummaryRow {
 /// Limit states against confinement, one row per test, NaN where a state does not apply.
 void write_summary_csv(std::ostream& out, const std::vector<SummaryRow>& rows,
                        const std::string& provenance);
+
+/// The stages of one path.
+struct StageRows {
+    std::string test;
+    const PathAnalysis* path = nullptr;
+};
+
+/// One row per stage of each path: its kind, ramp, end, start and end states, modulus (named
+/// by modulus_name), residual volumetric strain and limit state; NaN where one does not apply.
+void write_stages_csv(std::ostream& out, const std::vector<StageRows>& tests,
+                      const std::string& provenance);
 
 } // namespace tomodem::curves

@@ -23,6 +23,8 @@ const char* loading_title(Loading loading) {
         return "Hydrostatic compression";
     case Loading::triaxial:
         return "Triaxial compression";
+    case Loading::path:
+        return "Loading path";
     }
     return "";
 }
@@ -99,7 +101,7 @@ Figure build_figure(const std::vector<AnalysedTest>& tests,
     const bool hydrostatic = fig.axes == FigureAxes::hydrostatic;
     const bool tension = fig.axes == FigureAxes::tension;
     for (const auto& t : tests) {
-        const Curve part = slice_from(t.curve, t.states.loading_start_row);
+        const Curve part = slice_from(t.curve, t.path ? 0 : t.states.loading_start_row);
         PlotSeries s{t.label,
                      part.eps_a,
                      part.eps_t,
@@ -133,6 +135,18 @@ StressPathFigure build_stress_paths(const std::vector<AnalysedTest>& tests) {
         for (std::size_t i = 0; i < t.curve.size(); ++i) {
             s.p_mpa.push_back(t.curve.p[i] / 1e6);
             s.q_mpa.push_back(t.curve.q[i] / 1e6);
+        }
+        if (t.path) {
+            for (const auto& stage : t.path->stages)
+                if (stage.limit_states) {
+                    s.mark = stage.limit_states->limit_kind == LimitKind::end_of_history
+                                 ? LimitMark::lower_bound
+                                 : LimitMark::limit_state;
+                    s.limit_p_mpa = stage.limit_states->limit.p / 1e6;
+                    s.limit_q_mpa = stage.limit_states->limit.q / 1e6;
+                }
+            fig.paths.push_back(decimate(std::move(s)));
+            continue;
         }
         switch (t.states.limit_kind) {
         case LimitKind::peak:

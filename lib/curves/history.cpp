@@ -4,7 +4,9 @@
 #include "curves/units.hpp"
 #include "h5/file.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fmt/format.h>
 
 namespace tomodem::curves {
@@ -19,21 +21,36 @@ const char* loading_name(Loading loading) {
         return "hydrostatic";
     case Loading::triaxial:
         return "triaxial";
+    case Loading::path:
+        return "path";
     }
     return "?";
 }
 
 Loading parse_loading(const std::string& name) {
     for (Loading l : {Loading::uniaxial_compression, Loading::uniaxial_tension,
-                      Loading::hydrostatic, Loading::triaxial})
+                      Loading::hydrostatic, Loading::triaxial, Loading::path})
         if (name == loading_name(l))
             return l;
-    if (name == "path")
-        throw InputError("loading 'path' (a sequence of stages) is not analysed by extract-curves, "
-                         "which knows the four fixed tests; read /history and /history/stage "
-                         "directly (docs/read_with_python.py)");
     throw InputError("loading '" + name +
-                     "' is not uniaxial_compression, uniaxial_tension, hydrostatic or triaxial");
+                     "' is not uniaxial_compression, uniaxial_tension, hydrostatic, triaxial or "
+                     "path");
+}
+
+const char* stage_kind_name(StageKind kind) {
+    switch (kind) {
+    case StageKind::hydrostatic:
+        return "hydrostatic";
+    case StageKind::triaxial_compression:
+        return "triaxial_compression";
+    case StageKind::triaxial_extension:
+        return "triaxial_extension";
+    case StageKind::oedometric:
+        return "oedometric";
+    case StageKind::proportional:
+        return "proportional";
+    }
+    return "?";
 }
 
 const char* strain_source_name(StrainSource source) {
@@ -75,6 +92,88 @@ public:
             h_.warnings.push_back(fmt::format("{}: {} is in {}, not {}; converted", file_.path(),
                                               dataset, unit, is_stress ? "Pa" : "1"));
         return *factor;
+    }
+
+    /// The `; `-separated items of an attribute of /history/stage; none if it is empty.
+    std::vector<std::string> stage_list(const char* attribute) const {
+        if (!file_.has_attribute("/history/stage", attribute))
+            bad(fmt::format("/history/stage has no '{}' attribute: the stages of a path are "
+                            "unknown",
+                            attribute));
+        const std::string text = file_.string_attribute("/history/stage", attribute);
+        std::vector<std::string> items;
+        for (std::size_t start = 0; !text.empty();) {
+            const auto sep = text.find("; ", start);
+            items.push_back(text.substr(start, sep - start));
+            if (sep == std::string::npos)
+                break;
+            start = sep + 2;
+        }
+        return items;
+    }
+
+    /// /history/stage and its `kinds` and `ends`, for a path.
+    void read_stages() {
+        if (!file_.exists("/history/stage"))
+            bad("a path result needs /history/stage (the stage of each row)");
+        h_.stage = file_.read<std::int64_t>("/history/stage");
+        const auto kinds = stage_list("kinds");
+        const auto ends = stage_list("ends");
+        if (ends.size() > kinds.size())
+            bad(fmt::format("/history/stage lists {} ends for {} kinds", ends.size(),
+                            kinds.size()));
+        for (std::size_t t = 0; t < h_.stage.size(); ++t) {
+            const std::int64_t s = h_.stage[t];
+            if (s < 0 || s >= static_cast<std::int64_t>(kinds.size()))
+                bad(fmt::format("/history/stage row {} is stage {}, but 'kinds' lists {} "
+                                "stage(s) (0 to {})",
+                                t, s, kinds.size(), static_cast<long>(kinds.size()) - 1));
+            // dem-run gives every stage a row of its own, in order.
+            if (t == 0 && s != 0)
+                bad(fmt::format("/history/stage starts with stage {} at row 0; a path starts "
+                                "with stage 0",
+                                s));
+            const std::int64_t previous = t > 0 ? h_.stage[t - 1] : 0;
+            if (s < previous || s > previous + 1)
+                bad(fmt::format("/history/stage goes from {} to {} at row {}: the stages must "
+                                "follow each other from 0, each with rows",
+                                previous, s, t));
+        }
+        const std::size_t reached =
+            h_.stage.empty() ? 0 : static_cast<std::size_t>(h_.stage.back()) + 1;
+        constexpr const char* unload = " (unload)";
+        for (std::size_t i = 0; i < reached; ++i) {
+            PathStage st;
+            std::string name = kinds[i];
+            if (name.size() > std::strlen(unload) &&
+                name.compare(name.size() - std::strlen(unload), std::string::npos, unload) == 0) {
+                st.unload = true;
+                name.resize(name.size() - std::strlen(unload));
+            }
+            const auto known = {StageKind::hydrostatic, StageKind::triaxial_compression,
+                                StageKind::triaxial_extension, StageKind::oedometric,
+                                StageKind::proportional};
+            const auto kind = std::find_if(known.begin(), known.end(),
+                                           [&](StageKind k) { return name == stage_kind_name(k); });
+            if (kind == known.end())
+                bad(fmt::format("stage {} has kind '{}', not hydrostatic, triaxial_compression, "
+                                "triaxial_extension, oedometric or proportional",
+                                i, kinds[i]));
+            st.kind = *kind;
+            // A run stopped in a stage (max_steps, a signal) records no end for it.
+            if (i < ends.size())
+                st.end = ends[i];
+            else if (i + 1 == reached && !h_.stop_reason.empty())
+                st.end = h_.stop_reason;
+            else
+                bad(fmt::format("stage {} ({}) has rows but no end in 'ends'", i, kinds[i]));
+            h_.stages.push_back(st);
+        }
+        if (reached < kinds.size())
+            h_.warnings.push_back(fmt::format(
+                "{}: the run stopped ({}) in stage {} of {}: the later stages have no rows",
+                file_.path(), h_.stop_reason.empty() ? "no reason given" : h_.stop_reason,
+                reached - 1, kinds.size()));
     }
 
     std::vector<Voigt> tensors(const std::string& dataset, bool is_stress) {
@@ -143,12 +242,15 @@ public:
         h_.stress_pa = tensors(stress_dataset(h_.stress_source), true);
         if (file_.exists("/history/phase"))
             h_.phase = file_.read<std::int64_t>("/history/phase");
+        if (h_.loading == Loading::path)
+            read_stages();
         const std::size_t n = h_.step.size();
         for (const auto& [name, size] :
              {std::pair<const char*, std::size_t>{"/history/time", h_.time_s.size()},
               {h_.strain_dataset.c_str(), h_.strain.size()},
               {stress_dataset(h_.stress_source), h_.stress_pa.size()},
-              {"/history/phase", h_.phase.empty() ? n : h_.phase.size()}})
+              {"/history/phase", h_.phase.empty() ? n : h_.phase.size()},
+              {"/history/stage", h_.stage.empty() ? n : h_.stage.size()}})
             if (size != n)
                 bad(fmt::format("{} has {} rows but /history/step has {}", name, size, n));
         if (n < 3)

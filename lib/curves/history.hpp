@@ -9,11 +9,12 @@
 
 namespace tomodem::curves {
 
-enum class Loading { uniaxial_compression, uniaxial_tension, hydrostatic, triaxial };
+/// The four fixed tests, and a path: a sequence of stages (docs/model.md, "Loading").
+enum class Loading { uniaxial_compression, uniaxial_tension, hydrostatic, triaxial, path };
 
 /// "uniaxial_compression", ... as in the result's `loading` attribute.
 const char* loading_name(Loading loading);
-/// Throws InputError for a name that is not one of the four loadings.
+/// Throws InputError for a name that is not one of the five loadings.
 Loading parse_loading(const std::string& name);
 
 /// Which stress the curves use: the walls' (force over current face area, what a press
@@ -29,6 +30,25 @@ enum class StrainSource { gauges, platens };
 const char* strain_source_name(StrainSource source);
 
 using Voigt = std::array<double, 6>;
+
+/// The kinds of a path's stages (docs/model.md, the stage table).
+enum class StageKind {
+    hydrostatic,
+    triaxial_compression,
+    triaxial_extension,
+    oedometric,
+    proportional
+};
+/// "hydrostatic", ... as dem-run names them in the `kinds` attribute.
+const char* stage_kind_name(StageKind kind);
+
+/// One stage of a path, from the attributes of /history/stage.
+struct PathStage {
+    StageKind kind = StageKind::hydrostatic;
+    bool unload = false; // an axial stage run backwards
+    /// Why it ended (`ends`); for the stage a stopped run was in, the run's stop_reason.
+    std::string end;
+};
 
 struct TestHistory {
     std::string source;     // the file it was read from
@@ -49,6 +69,10 @@ struct TestHistory {
     std::vector<Voigt> stress_pa; // tension-positive
     /// /history/phase when the result has it: 0 hydrostatic ramp and hold, 1 axial loading.
     std::vector<std::int64_t> phase;
+    /// Paths only: /history/stage, each row's index into `stages`, and the stages the rows
+    /// reach (those a stopped run did not reach are left out, with a warning).
+    std::vector<std::int64_t> stage;
+    std::vector<PathStage> stages;
 
     /// Things the reader converted or noticed (non-SI units, an interrupted run).
     std::vector<std::string> warnings;
@@ -60,7 +84,9 @@ struct TestHistory {
 /// other known units (kPa, MPa, GPa; %) are converted to SI with a warning; unknown units, a
 /// wrong format, mismatched lengths, non-finite values or fewer than 3 samples are InputErrors
 /// naming the file and dataset. Gauge strains asked of a version-1 result fall back to the
-/// platens' with a warning.
+/// platens' with a warning. A path needs /history/stage with its `kinds` and `ends`: a stage
+/// index out of the kinds, indices that decrease, or a reached stage without an end are
+/// InputErrors.
 TestHistory read_result(const std::filesystem::path& path, StressSource stress_source,
                         StrainSource strain_source = StrainSource::gauges);
 

@@ -44,6 +44,11 @@ TestHistory read_history_csv(const std::filesystem::path& path) {
                                      "uniaxial_tension, hydrostatic or triaxial)",
                                      src));
     h.loading = parse_loading(loading);
+    // A CSV carries no stage kinds and ends to analyse a path by.
+    if (h.loading == Loading::path)
+        throw InputError(fmt::format("'{}': a loading path is analysed from its dem-run result "
+                                     "(the stage kinds and ends are not in a CSV)",
+                                     src));
     h.confining_pressure_pa = meta_number(t, "confining_pressure_MPa", 0) * 1e6;
     if (h.confining_pressure_pa < 0)
         throw InputError(

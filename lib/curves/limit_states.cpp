@@ -253,9 +253,7 @@ LimitStates find_limit_states(const TestHistory& h, const Curve& c, const LimitS
     return r;
 }
 
-namespace {
-
-nlohmann::json point_json(const StatePoint& s) {
+nlohmann::json to_json(const StatePoint& s) {
     return {{"row", s.row},
             {"eps_a", s.eps_a},
             {"eps_t", s.eps_t},
@@ -265,8 +263,6 @@ nlohmann::json point_json(const StatePoint& s) {
             {"p_MPa", s.p / 1e6},
             {"q_MPa", s.q / 1e6}};
 }
-
-} // namespace
 
 nlohmann::json to_json(const LimitStates& r, const FitRange& range) {
     nlohmann::json j;
@@ -299,13 +295,13 @@ nlohmann::json to_json(const LimitStates& r, const FitRange& range) {
     } else {
         j["elastic"] = nullptr;
     }
-    j["limit"] = point_json(r.limit);
+    j["limit"] = to_json(r.limit);
     j["limit"]["kind"] = limit_kind_name(r.limit_kind);
     j["limit"][r.loading == Loading::hydrostatic ? "p_raw_max_MPa" : "q_raw_max_MPa"] =
         r.raw_maximum / 1e6;
-    j["transition"] = r.transition ? point_json(*r.transition) : nlohmann::json();
+    j["transition"] = r.transition ? to_json(*r.transition) : nlohmann::json();
     if (r.residual) {
-        j["residual"] = point_json(*r.residual);
+        j["residual"] = to_json(*r.residual);
         j["residual"]["stabilised"] = r.residual_stabilised;
     } else {
         j["residual"] = nullptr;

@@ -90,5 +90,7 @@ LimitStates find_limit_states(const TestHistory& history, const Curve& curve,
 
 /// JSON object with unit-suffixed keys (MPa, GPa, dimensionless strains).
 nlohmann::json to_json(const LimitStates& states, const FitRange& range);
+/// A point's row, strains and stresses (MPa).
+nlohmann::json to_json(const StatePoint& point);
 
 } // namespace tomodem::curves
