@@ -190,8 +190,8 @@ nlohmann::json to_json(const PathAnalysis& a, const FitRange& range) {
             if (!range.absolute) {
                 fit["from_fraction"] = range.from;
                 fit["to_fraction"] = range.to;
+                fit["fraction_of"] = "largest stress change of the stage";
             }
-            fit["of"] = "|stress change| from the stage's start";
             nlohmann::json el = {{modulus_name(s.stage.kind), m.modulus_pa / 1e9}, {"r2", m.r2}};
             if (m.poisson_ratio) {
                 el["poisson_ratio"] = *m.poisson_ratio;

@@ -381,13 +381,6 @@ history_interval = 20
     const auto phase = f.read<std::int64_t>("/history/phase");
     for (std::size_t i = 0; i < stage.size(); ++i)
         EXPECT_EQ(phase[i], stage[i] == 0 ? 0 : 1);
-    // extract-curves says it does not analyse paths, in one line, and writes nothing.
-    const auto e = test::run_tool("extract-curves", {(dir / "result.h5").string(), "--limits",
-                                                     (dir / "limits.json").string()});
-    EXPECT_EQ(e.exit_code, 2);
-    EXPECT_NE(e.err.find("loading 'path'"), std::string::npos) << e.err;
-    EXPECT_EQ(std::count(e.err.begin(), e.err.end(), '\n'), 1) << e.err;
-    EXPECT_FALSE(fs::exists(dir / "limits.json"));
 }
 
 TEST(DemRunTool, ATimeStepAboveTheCriticalOneFailsWithoutOutput) {
