@@ -8,6 +8,7 @@
 #include "test_packings.hpp"
 #include "test_support.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
