@@ -178,6 +178,10 @@ TEST(ExtractCurvesPath, EachStageIsAnalysed) {
         p = q;
     }
     EXPECT_EQ(header_of(stages), documented);
+    // So is every key of a stage in the limit states.
+    for (const auto& stage : {s[1], s[4]})
+        for (const auto& item : stage.items())
+            EXPECT_NE(doc.find("`" + item.key() + "`"), std::string::npos) << item.key();
     EXPECT_NE(stages.find(",3,triaxial_compression,yes,unloading,deviator,"), std::string::npos)
         << stages;
 }
