@@ -121,6 +121,10 @@ int main(int argc, char** argv) {
         const double dt0 = sim.engine->time_step();
         run.info(fmt::format("time step {:.4g} s (critical {:.4g} s), {} thread(s)", dt0,
                              sim.engine->critical_time_step(), omp_get_max_threads()));
+        if (scene.numerics.density_scaling)
+            run.info(fmt::format(
+                "density scaling: {} spheres heavier, the specimen's mass {:+.1f} %",
+                sim.engine->inertia_scaled_spheres(), 100 * sim.engine->mass_increase()));
 
         const std::string prov = run.provenance().to_json_string();
         std::optional<dem::io::SnapshotWriter> snap;
@@ -178,6 +182,7 @@ int main(int argc, char** argv) {
                         {"solid_fraction", sim.specimen.solid_fraction},
                         {"gauge_spheres", static_cast<double>(cell.gauge_count())},
                         {"initial_time_step", dt0},
+                        {"density_scaling_mass_increase", sim.engine->mass_increase()},
                         {"confinement_error_max", summary.guards.confinement_error},
                         {"energy_balance_error_max", summary.guards.energy_balance_error},
                         {"unbalanced_force_ratio_max", summary.guards.unbalanced_force_ratio}};
@@ -207,6 +212,8 @@ int main(int argc, char** argv) {
         r["steps"] = summary.steps;
         r["simulated_time_s"] = summary.time;
         r["initial_time_step_s"] = dt0;
+        r["density_scaling_mass_increase"] = sim.engine->mass_increase();
+        r["density_scaled_spheres"] = sim.engine->inertia_scaled_spheres();
         r["wall_time_s"] = seconds;
         r["interaction_updates_per_s"] = seconds > 0 ? updates / seconds : 0.0;
         r["peak_stress_Pa"] = summary.peak_stress;

@@ -3,7 +3,8 @@
 // error) and the numerical damping. For each: CPU time, steps, peak stress and its deviation
 // from the most careful run, and the energy-balance error. Then the safety factor on a stiff
 // case (a random packing, K_N3 = 100 K_N, hydrostatic to 1 GPa): the worst energy-balance error
-// and the links it breaks, which measure the stable range that the scene keys allow.
+// and the links it breaks, which measure the stable range that the scene keys allow. And density
+// scaling against the strain rate on a random packing.
 #include "dem/simulation.hpp"
 #include "test_materials.hpp"
 #include "test_packings.hpp"
@@ -106,6 +107,29 @@ void stiff_table(const packing::Packing& pk) {
     std::printf("\n");
 }
 
+// Density scaling against the strain rate, the two ways to spend fewer steps on a quasi-static
+// test, on a packing whose radius ratio (3) lets the smallest spheres set the step.
+void density_table(const packing::Packing& pk) {
+    std::printf("== density scaling: %zu spheres (random packing, radius ratio 3); deviations "
+                "against the first row\n%12s %10s %10s %10s %12s %14s %14s\n",
+                pk.size(), "scaling", "rate 1/s", "CPU s", "steps", "peak MPa", "peak dev. %",
+                "energy err. %");
+    double reference = 0;
+    for (const auto& [scaled, rate] : std::vector<std::pair<bool, double>>{
+             {false, 0.5}, {false, 1}, {false, 2}, {true, 0.5}, {true, 1}, {true, 2}}) {
+        Scene s = base();
+        s.numerics.density_scaling = scaled;
+        s.loading.axial_strain_rate = rate;
+        const auto r = run(s, pk);
+        if (reference == 0)
+            reference = r.peak;
+        std::printf("%12s %10g %10.2f %10lld %12.3f %14.3f %14.3f\n", scaled ? "on" : "off", rate,
+                    r.cpu, static_cast<long long>(r.steps), 1e-6 * r.peak,
+                    100 * (r.peak - reference) / reference, 100 * r.balance);
+    }
+    std::printf("\n");
+}
+
 } // namespace
 
 int main() {
@@ -123,5 +147,6 @@ int main() {
     table(
         "Cundall damping", "lambda_d", {0.1, 0.2, 0.3, 0.4, 0.6},
         [](Scene& s, double v) { s.numerics.damping = v; }, pk);
+    density_table(test::random_packing(1500, 0.010, 3));
     stiff_table(test::random_packing(600, 0.010, 3));
 }

@@ -15,9 +15,10 @@ curves::TestHistory to_test_history(const dem::Scene& scene, const dem::loading:
     using dem::loading::LoadingType;
     curves::TestHistory h;
     h.source = "calibration run";
-    h.loading = scene.loading.type == LoadingType::uniaxial_tension
-                    ? curves::Loading::uniaxial_tension
-                    : curves::Loading::uniaxial_compression;
+    h.loading =
+        scene.loading.type == LoadingType::uniaxial_tension ? curves::Loading::uniaxial_tension
+        : scene.loading.type == LoadingType::hydrostatic    ? curves::Loading::hydrostatic
+                                                            : curves::Loading::uniaxial_compression;
     h.axial_axis = scene.loading.axis;
     h.strain_rate_per_s = scene.loading.axial_strain_rate;
     h.interrupted = run.status == dem::loading::RunStatus::interrupted;
@@ -42,12 +43,13 @@ dem::Scene homogeneous(dem::Scene scene, const dem::model::InteractionMaterial& 
     return scene;
 }
 
-Measurement measure_uniaxial(dem::Scene scene, const packing::Packing& packing,
-                             std::int64_t steps_to_stop, const curves::LimitStateOptions& options) {
-    using dem::loading::LoadingType;
-    if (scene.loading.type != LoadingType::uniaxial_compression &&
-        scene.loading.type != LoadingType::uniaxial_tension)
-        throw InputError("a calibration measures uniaxial loadings only");
+namespace {
+
+/// Runs `scene` with its loading rate set by `set_rate(scene, duration)` so that the loading
+/// lasts `steps` of its first time step, samples its history 200 times, and analyses it.
+template <class SetRate>
+Measurement measure(dem::Scene scene, const packing::Packing& packing, std::int64_t steps,
+                    const curves::LimitStateOptions& options, SetRate set_rate) {
     const auto start = std::chrono::steady_clock::now();
     Measurement m;
     {
@@ -55,9 +57,8 @@ Measurement measure_uniaxial(dem::Scene scene, const packing::Packing& packing,
         probe.engine->prepare();
         m.time_step_s = probe.engine->time_step();
     }
-    scene.loading.axial_strain_rate =
-        scene.loading.stop_axial_strain / (static_cast<double>(steps_to_stop) * m.time_step_s);
-    scene.output.history_interval = std::max<std::int64_t>(1, steps_to_stop / 200);
+    set_rate(scene, static_cast<double>(steps) * m.time_step_s);
+    scene.output.history_interval = std::max<std::int64_t>(1, steps / 200);
     auto sim = dem::prepare(scene, packing);
     std::vector<dem::loading::HistoryRecord> rows;
     dem::loading::RunCallbacks callbacks;
@@ -68,6 +69,31 @@ Measurement measure_uniaxial(dem::Scene scene, const packing::Packing& packing,
         curves::find_limit_states(m.history, curves::to_compression_positive(m.history), options);
     m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return m;
+}
+
+} // namespace
+
+Measurement measure_uniaxial(dem::Scene scene, const packing::Packing& packing,
+                             std::int64_t steps_to_stop, const curves::LimitStateOptions& options) {
+    using dem::loading::LoadingType;
+    if (scene.loading.type != LoadingType::uniaxial_compression &&
+        scene.loading.type != LoadingType::uniaxial_tension)
+        throw InputError("a calibration measures uniaxial loadings only");
+    return measure(std::move(scene), packing, steps_to_stop, options,
+                   [](dem::Scene& s, double duration) {
+                       s.loading.axial_strain_rate = s.loading.stop_axial_strain / duration;
+                   });
+}
+
+Measurement measure_hydrostatic(dem::Scene scene, const packing::Packing& packing,
+                                std::int64_t steps_to_target,
+                                const curves::LimitStateOptions& options) {
+    if (scene.loading.type != dem::loading::LoadingType::hydrostatic)
+        throw InputError("measure_hydrostatic needs a hydrostatic loading");
+    return measure(std::move(scene), packing, steps_to_target, options,
+                   [](dem::Scene& s, double duration) {
+                       s.loading.pressure_rate = s.loading.confining_pressure / duration;
+                   });
 }
 
 } // namespace tomodem::calibrate

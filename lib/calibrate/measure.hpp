@@ -28,4 +28,11 @@ dem::Scene homogeneous(dem::Scene scene, const dem::model::InteractionMaterial& 
 Measurement measure_uniaxial(dem::Scene scene, const packing::Packing& packing,
                              std::int64_t steps_to_stop, const curves::LimitStateOptions& options);
 
+/// Runs a hydrostatic ramp of `scene` to its confining pressure in `steps_to_target` time steps
+/// and finds its states (bulk modulus, maximum pressure) with `options`. Throws InputError for a
+/// scene whose loading is not hydrostatic.
+Measurement measure_hydrostatic(dem::Scene scene, const packing::Packing& packing,
+                                std::int64_t steps_to_target,
+                                const curves::LimitStateOptions& options);
+
 } // namespace tomodem::calibrate

@@ -22,3 +22,5 @@ tomodem_test(test_dem_snapshots SOURCES test_snapshots.cpp
   DEPS tomodem::dem tomodem_dem_test_packings LABELS dem)
 tomodem_test(test_dem_leave_outs SOURCES test_leave_outs.cpp
   DEPS tomodem::dem tomodem_dem_test_packings LABELS dem)
+tomodem_test(test_dem_density_scaling SOURCES test_density_scaling.cpp
+  DEPS tomodem::calibrate tomodem_dem_test_packings LABELS dem)

@@ -185,57 +185,86 @@ void Engine::rebuild_neighbours() {
     max_displacement_ = 0;
 }
 
+double Engine::sphere_critical_step(std::size_t i) {
+    const auto& kn = tangent_normal_;
+    const auto& ks = tangent_shear_;
+    const auto& l = model_->list();
+    const bool rotations = p_.has_rotations();
+    Vec3 kt = Vec3::Zero(), kr = Vec3::Zero();
+    auto add = [&](std::size_t k) {
+        if (kn[k] <= 0 && ks[k] <= 0)
+            return;
+        const auto a = static_cast<std::size_t>(l.first[k]);
+        const auto b = static_cast<std::size_t>(l.second[k]);
+        const Vec3 d = p_.position[b] - p_.position[a];
+        const double D = d.norm();
+        const Vec3 n2 = (d / D).cwiseAbs2();
+        kt += (kn[k] - ks[k]) * n2 + Vec3::Constant(ks[k]);
+        if (rotations) {
+            const double arm = D * p_.radius[i] / (p_.radius[a] + p_.radius[b]);
+            kr += arm * arm * ks[k] * (Vec3::Ones() - n2);
+        }
+    };
+    for (auto k = first_start_[i]; k < first_start_[i + 1]; ++k)
+        add(static_cast<std::size_t>(k));
+    for (auto j = second_start_[i]; j < second_start_[i + 1]; ++j)
+        add(static_cast<std::size_t>(second_items_[static_cast<std::size_t>(j)]));
+    for (int w = 0; w < 6; ++w) {
+        if (!((near_walls_[i] >> w) & 1u))
+            continue;
+        auto& contacts = wall_contacts_[static_cast<std::size_t>(w)];
+        const double k = laws::wall_contact_time_step_stiffness(wall_law(i), p_.wall_stiffness[i],
+                                                                p_.radius[i], wall_overlap(w, i));
+        contacts.stiffened_counted[wall_contact_index(w, i)] = k > p_.wall_stiffness[i];
+        kt[w / 2] += k;
+    }
+    double local = INFINITY;
+    for (int a = 0; a < 3; ++a) {
+        if (kt[a] > 0)
+            local = std::min(local, std::sqrt(p_.mass[i] / kt[a]));
+        if (rotations && kr[a] > 0)
+            local = std::min(local, std::sqrt(1.0 / (p_.inverse_inertia[i] * kr[a])));
+    }
+    if (!std::isfinite(local)) // a free sphere: bound it as if it touched a wall
+        local = std::sqrt(p_.mass[i] / p_.wall_stiffness[i]);
+    return local;
+}
+
+void Engine::scale_inertia() {
+    model_->tangent_stiffness(p_, tangent_normal_, tangent_shear_);
+    const std::size_t n = p_.size();
+    std::vector<double> local(n);
+    for (std::size_t i = 0; i < n; ++i)
+        local[i] = sphere_critical_step(i);
+    std::vector<double> sorted = local;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(n / 2),
+                     sorted.end());
+    const double target = sorted[n / 2];
+    double before = 0, after = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        before += p_.mass[i];
+        if (local[i] < target) {
+            // Both inertias scale alike, so the rotational step rises with the translational.
+            const double factor = (target / local[i]) * (target / local[i]);
+            p_.mass[i] *= factor;
+            p_.inverse_mass[i] /= factor;
+            p_.inverse_inertia[i] /= factor;
+            ++inertia_scaled_;
+        }
+        after += p_.mass[i];
+    }
+    mass_increase_ = after / before - 1;
+}
+
 void Engine::update_time_step() {
     if (gathered_version_ != model_->structure_version())
         rebuild_gather();
-    auto& kn = tangent_normal_;
-    auto& ks = tangent_shear_;
-    model_->tangent_stiffness(p_, kn, ks);
-    const auto& l = model_->list();
+    model_->tangent_stiffness(p_, tangent_normal_, tangent_shear_);
     const std::size_t n = p_.size();
-    const bool rotations = p_.has_rotations();
     double smallest = INFINITY;
 #pragma omp parallel for schedule(static) reduction(min : smallest) if (n >= min_parallel_items)
-    for (std::size_t i = 0; i < n; ++i) {
-        Vec3 kt = Vec3::Zero(), kr = Vec3::Zero();
-        auto add = [&](std::size_t k) {
-            if (kn[k] <= 0 && ks[k] <= 0)
-                return;
-            const auto a = static_cast<std::size_t>(l.first[k]);
-            const auto b = static_cast<std::size_t>(l.second[k]);
-            const Vec3 d = p_.position[b] - p_.position[a];
-            const double D = d.norm();
-            const Vec3 n2 = (d / D).cwiseAbs2();
-            kt += (kn[k] - ks[k]) * n2 + Vec3::Constant(ks[k]);
-            if (rotations) {
-                const double arm = D * p_.radius[i] / (p_.radius[a] + p_.radius[b]);
-                kr += arm * arm * ks[k] * (Vec3::Ones() - n2);
-            }
-        };
-        for (auto k = first_start_[i]; k < first_start_[i + 1]; ++k)
-            add(static_cast<std::size_t>(k));
-        for (auto j = second_start_[i]; j < second_start_[i + 1]; ++j)
-            add(static_cast<std::size_t>(second_items_[static_cast<std::size_t>(j)]));
-        for (int w = 0; w < 6; ++w) {
-            if (!((near_walls_[i] >> w) & 1u))
-                continue;
-            auto& contacts = wall_contacts_[static_cast<std::size_t>(w)];
-            const double k = laws::wall_contact_time_step_stiffness(
-                wall_law(i), p_.wall_stiffness[i], p_.radius[i], wall_overlap(w, i));
-            contacts.stiffened_counted[wall_contact_index(w, i)] = k > p_.wall_stiffness[i];
-            kt[w / 2] += k;
-        }
-        double local = INFINITY;
-        for (int a = 0; a < 3; ++a) {
-            if (kt[a] > 0)
-                local = std::min(local, std::sqrt(p_.mass[i] / kt[a]));
-            if (rotations && kr[a] > 0)
-                local = std::min(local, std::sqrt(1.0 / (p_.inverse_inertia[i] * kr[a])));
-        }
-        if (!std::isfinite(local)) // a free sphere: bound it as if it touched a wall
-            local = std::sqrt(p_.mass[i] / p_.wall_stiffness[i]);
-        smallest = std::min(smallest, local);
-    }
+    for (std::size_t i = 0; i < n; ++i)
+        smallest = std::min(smallest, sphere_critical_step(i));
     dt_critical_ = std::sqrt(2.0) * smallest;
     if (o_.forced_time_step) {
         if (*o_.forced_time_step > dt_critical_)
@@ -309,6 +338,8 @@ void Engine::prepare() {
         free_spheres_ = StrainFit(p_.initial_position, std::move(free));
     rebuild_neighbours();
     rebuild_gather();
+    if (o_.density_scaling)
+        scale_inertia();
     update_time_step();
     dt_previous_ = dt_;
 }

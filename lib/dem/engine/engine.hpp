@@ -29,6 +29,10 @@ struct IntegrationSettings {
     double time_step_safety = 0.4;          // s in dt = s √2 min √(m/K)
     std::optional<double> forced_time_step; // s; checked against the critical step
     std::int64_t time_step_interval = 10;   // steps between time-step updates
+    /// Quasi-static runs: at the start, each sphere whose own critical step is below the median
+    /// of all spheres' gets its inertia scaled up to reach it (docs/model.md, "Time
+    /// integration"), so the smallest, stiffest spheres no longer set the step.
+    bool density_scaling = false;
 };
 
 struct EngineOptions : IntegrationSettings {
@@ -104,6 +108,10 @@ public:
     double time() const { return time_; }
     double time_step() const { return dt_; }
     double critical_time_step() const { return dt_critical_; }
+    /// Σ scaled masses / Σ masses − 1 (0 without density scaling), and how many spheres were
+    /// scaled; set by prepare().
+    double mass_increase() const { return mass_increase_; }
+    std::size_t inertia_scaled_spheres() const { return inertia_scaled_; }
     std::int64_t steps() const { return steps_; }
     bool contact_detection_active() const { return detection_active_; }
 
@@ -119,6 +127,9 @@ public:
 private:
     /// Recomputes the critical time step and the step used; throws if a fixed step exceeds it.
     void update_time_step();
+    /// Sphere i's own critical step √(min(m/K_w, I/K_r)) over its axes, s (before the √2).
+    double sphere_critical_step(std::size_t i);
+    void scale_inertia();
     void rebuild_gather();
     void rebuild_neighbours();
     /// The wall contact forces at the current positions; true if a contact stiffened before
@@ -142,6 +153,8 @@ private:
     double time_ = 0, dt_ = 0, dt_previous_ = 0, dt_critical_ = 0;
     std::int64_t steps_ = 0, next_time_step_update_ = 0;
     double boundary_work_ = 0;
+    double mass_increase_ = 0;
+    std::size_t inertia_scaled_ = 0;
 
     // Gather: interactions are sorted by `first`, so each sphere's first-side interactions are a
     // range; the second side is a CSR list.

@@ -467,6 +467,7 @@ void read_numerics(Table& t, Scene& s) {
     n.time_step_interval =
         t.whole_number(key("time_step_update_interval")).value_or(n.time_step_interval);
     n.verlet_skin = t.number(key("verlet_skin")).value_or(n.verlet_skin);
+    n.density_scaling = t.flag(key("density_scaling")).value_or(n.density_scaling);
     s.specimen.wall_stiffness_factor = t.number_or_auto(key("wall_stiffness_factor"), std::nullopt);
     s.loading.servo_transits = t.number(key("servo_transits")).value_or(s.loading.servo_transits);
     n.threads = t.whole_number(key("threads")).value_or(n.threads);

@@ -187,6 +187,11 @@ std::vector<SceneKey> make_keys() {
          "steps between time-step updates (also updated at once when an interaction enters its "
          "K_N3 branch); the step grows by at most 5 % per update",
          [](const Scene& s) { return shown(s.numerics.time_step_interval); }},
+        {"numerics", "density_scaling", K::flag, "–", "", any,
+         "quasi-static runs: spheres whose own critical step is below the median get their "
+         "inertia scaled up to it at the start, so the smallest spheres no longer set the step "
+         "(the statics are unchanged; the dynamics are not those of the material)",
+         [](const Scene& s) { return std::string(s.numerics.density_scaling ? "true" : "false"); }},
         {"numerics", "verlet_skin", K::number, "mean radii", "", Bounds::positive(),
          "skin of the contact and wall neighbour lists",
          [](const Scene& s) { return shown(s.numerics.verlet_skin); }},
