@@ -122,9 +122,13 @@ BoxMeshResult mesh_box(const BoxMeshOptions& o, const std::function<void(int, do
         Criteria criteria(edge_size = h / 0.725, facet_angle = o.facet_angle_deg, facet_size = h,
                           facet_distance = o.target_edge_m,
                           cell_radius_edge_ratio = o.cell_radius_edge_ratio, cell_size = h);
+        // Without a time limit of their own, perturbation and exudation stop after as long as
+        // the refinement took: the mesh would depend on the machine's load. Zero: no limit.
         C3t3 c3t3 = o.smooth
-                        ? CGAL::make_mesh_3<C3t3>(domain, criteria, lloyd(), perturb(), exude())
-                        : CGAL::make_mesh_3<C3t3>(domain, criteria, no_lloyd(), perturb(), exude());
+                        ? CGAL::make_mesh_3<C3t3>(domain, criteria, lloyd(),
+                                                  perturb(time_limit = 0), exude(time_limit = 0))
+                        : CGAL::make_mesh_3<C3t3>(domain, criteria, no_lloyd(),
+                                                  perturb(time_limit = 0), exude(time_limit = 0));
         r.mesh = extract(c3t3, b);
         r.passes = pass;
         r.cell_size_m = h;
