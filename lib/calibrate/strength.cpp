@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <future>
+#include <omp.h>
 #include <vector>
 
 namespace tomodem::calibrate {
@@ -27,7 +29,7 @@ struct Peak {
 
 /// The strength of one run: the peak extract-curves finds.
 Peak peak_strength(dem::Scene s, const packing::Packing& packing, LoadingType type,
-                   double stop_strain, double steps_per_strain, double& seconds) {
+                   double stop_strain, double steps_per_strain) {
     s.loading.type = type;
     if (type == LoadingType::uniaxial_tension)
         s.loading.platens = dem::loading::Platens::clamped;
@@ -37,7 +39,6 @@ Peak peak_strength(dem::Scene s, const packing::Packing& packing, LoadingType ty
     s.loading.post_peak_min_strain.reset();
     const auto steps = static_cast<std::int64_t>(std::ceil(steps_per_strain * stop_strain));
     const auto m = measure_uniaxial(s, packing, steps, curves::LimitStateOptions{});
-    seconds += m.wall_time_s;
     return {m.states.limit_kind == curves::LimitKind::peak ? std::abs(m.states.limit.sigma_a)
                                                            : m.summary.peak_stress,
             m.states.limit_kind == curves::LimitKind::peak};
@@ -90,12 +91,32 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
         base.cohesion = c0;
         const dem::Scene s = homogeneous(scene, base);
         StrengthEvaluation e{t, c0, 0, 0, 0};
-        const Peak compression =
-            peak_strength(s, packing, LoadingType::uniaxial_compression,
-                          strain_cap * sc / young_modulus, targets.steps_per_strain, e.wall_time_s);
-        const Peak tension =
-            peak_strength(s, packing, LoadingType::uniaxial_tension,
-                          strain_cap * st / young_modulus, targets.steps_per_strain, e.wall_time_s);
+        const auto pair_start = std::chrono::steady_clock::now();
+        const auto run = [&](LoadingType type, double strength, int threads) {
+            omp_set_num_threads(threads);
+            return peak_strength(s, packing, type, strain_cap * strength / young_modulus,
+                                 targets.steps_per_strain);
+        };
+        // The two runs are independent: with two threads or more each takes half of them, so
+        // on two cores the pair costs one run and gives what the runs give one after the other
+        // on one thread.
+        const int threads = omp_get_max_threads();
+        struct RestoreThreads {
+            int count;
+            ~RestoreThreads() { omp_set_num_threads(count); }
+        } restore{threads};
+        Peak compression, tension;
+        if (threads >= 2) {
+            auto pulled =
+                std::async(std::launch::async, run, LoadingType::uniaxial_tension, st, threads / 2);
+            compression = run(LoadingType::uniaxial_compression, sc, threads - threads / 2);
+            tension = pulled.get();
+        } else {
+            compression = run(LoadingType::uniaxial_compression, sc, threads);
+            tension = run(LoadingType::uniaxial_tension, st, threads);
+        }
+        e.wall_time_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - pair_start).count();
         if (!tension.found)
             throw std::runtime_error(fmt::format("the tension run of T {:.4g} MPa, C0 {:.4g} MPa "
                                                  "reached no peak within {:.3g} axial strain",

@@ -78,6 +78,30 @@ TEST(CalibrateStrength, TheStrengthsItFindsHoldInIndependentSlowerRuns) {
     EXPECT_NEAR(st, t.tensile_strength, 0.05 * t.tensile_strength);
 }
 
+// On two threads the compression and tension runs of a pair run side by side, one thread each:
+// the pair must give what the same runs give one after the other on one thread.
+TEST(CalibrateStrength, APairRunSideBySideGivesTheSerialResult) {
+    static const auto pk = test::random_packing(500, 0.008, 3);
+    calibrate::StrengthTargets t;
+    t.compressive_strength = 30e6;
+    t.tensile_strength = 5e6;
+    t.tolerance = 0.5; // the first pair is enough
+    omp_set_num_threads(1);
+    const auto serial = calibrate::calibrate_strength(strength_scene(), pk, 25e9, t, {});
+    omp_set_num_threads(2);
+    const auto side_by_side = calibrate::calibrate_strength(strength_scene(), pk, 25e9, t, {});
+    EXPECT_EQ(omp_get_max_threads(), 2);
+    omp_set_num_threads(1);
+    ASSERT_EQ(serial.evaluations.size(), side_by_side.evaluations.size());
+    for (std::size_t i = 0; i < serial.evaluations.size(); ++i) {
+        EXPECT_EQ(serial.evaluations[i].compressive_strength,
+                  side_by_side.evaluations[i].compressive_strength);
+        EXPECT_EQ(serial.evaluations[i].tensile_strength,
+                  side_by_side.evaluations[i].tensile_strength);
+    }
+    EXPECT_NE(serial.evaluations[0].compressive_strength, serial.evaluations[0].tensile_strength);
+}
+
 TEST(CalibrateStrength, InconsistentTargetsAreRefused) {
     calibrate::StrengthTargets t;
     t.compressive_strength = 3e6;
