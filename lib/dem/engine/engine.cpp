@@ -69,6 +69,12 @@ double Engine::wall_overlap(int w, std::size_t i) const {
     return p_.radius[i] - wall.side * (wall.position - p_.position[i][wall.axis]);
 }
 
+double Engine::wall_contact_force(int w, std::size_t i) const {
+    return laws::wall_contact_force(wall_law(i), p_.wall_stiffness[i], p_.radius[i],
+                                    wall_overlap(w, i))
+        .force;
+}
+
 std::size_t Engine::wall_contact_index(int w, std::size_t i) const {
     const auto& spheres = wall_contacts_[static_cast<std::size_t>(w)].sphere;
     return static_cast<std::size_t>(
@@ -170,7 +176,6 @@ void Engine::rebuild_neighbours() {
                 }
             }
         }
-        fresh.force.assign(fresh.sphere.size(), 0.0);
         fresh.stiffened_counted.assign(fresh.sphere.size(), 0);
         wall_contacts_[static_cast<std::size_t>(w)] = std::move(fresh);
     }
@@ -306,7 +311,6 @@ bool Engine::wall_pass() {
             const auto i = static_cast<std::size_t>(contacts.sphere[j]);
             const auto r = laws::wall_contact_force(wall_law(i), p_.wall_stiffness[i], p_.radius[i],
                                                     wall_overlap(w, i));
-            contacts.force[j] = r.force;
             f += r.force;
             k += r.stiffness;
             e += r.energy;
@@ -388,9 +392,7 @@ StepMeasures Engine::step(bool measure) {
                     if (!((near_walls_[i] >> w) & 1u))
                         continue;
                     const auto& wall = walls_[static_cast<std::size_t>(w)];
-                    f[wall.axis] -=
-                        wall.side *
-                        wall_contacts_[static_cast<std::size_t>(w)].force[wall_contact_index(w, i)];
+                    f[wall.axis] -= wall.side * wall_contact_force(w, i);
                 }
             }
             Vec3& v = p_.velocity[i];
@@ -537,7 +539,8 @@ Eigen::Matrix3d Engine::stress_moment() const {
         for (std::size_t j = 0; j < contacts.sphere.size(); ++j) {
             const auto i = static_cast<std::size_t>(contacts.sphere[j]);
             // Pushed back along −side at R − overlap from the centre.
-            s(wall.axis, wall.axis) -= contacts.force[j] * (p_.radius[i] - wall_overlap(w, i));
+            s(wall.axis, wall.axis) -=
+                wall_contact_force(w, i) * (p_.radius[i] - wall_overlap(w, i));
         }
     }
     return 0.5 * (s + s.transpose());

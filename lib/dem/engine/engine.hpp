@@ -44,11 +44,9 @@ struct EngineOptions : IntegrationSettings {
     std::vector<laws::WallContactLaw> wall_law_by_phase;
 };
 
-/// The spheres within the skin of one wall (ascending) and the compressive force of each one's
-/// contact at the last step (0 when apart), N.
+/// The spheres within the skin of one wall (ascending).
 struct WallContacts {
     std::vector<std::int32_t> sphere;
-    std::vector<double> force;
     // 1 where the last time-step update counted the contact's stiffened slope.
     std::vector<std::uint8_t> stiffened_counted;
 };
@@ -98,6 +96,9 @@ public:
     const WallContacts& wall_contacts(int wall) const {
         return wall_contacts_[static_cast<std::size_t>(wall)];
     }
+    /// The compressive force of sphere i's contact with wall w at the current positions, N (0
+    /// when apart; the law is elastic, so the state is the overlap alone).
+    double wall_contact_force(int w, std::size_t i) const;
     /// Axial velocities of the two clamped platens (low, high), m/s.
     std::array<double, 2>& platen_velocity() { return platen_velocity_; }
     /// Axial force the specimen exerts on each platen's clamped spheres, N (sum of the

@@ -35,7 +35,7 @@ std::vector<Eigen::Matrix3d> sphere_moments(const engine::Engine& engine) {
             const double overlap =
                 p.radius[i] - wall.side * (wall.position - p.position[i][wall.axis]);
             // Pushed back along -side at R - overlap from the centre along side.
-            m[i](wall.axis, wall.axis) -= contacts.force[j] * (p.radius[i] - overlap);
+            m[i](wall.axis, wall.axis) -= engine.wall_contact_force(w, i) * (p.radius[i] - overlap);
         }
     }
     return m;
