@@ -1,6 +1,8 @@
 // calibrate: the paper's identification of the micro-parameters (§3.3) on a packing, automated.
-// Runs the steps whose targets are given: E_micro and K_S/K_N from E and ν, then T and C0 from
-// the uniaxial compressive and tensile strengths (lib/calibrate).
+// Runs the steps whose targets are given: E_micro and K_S/K_N from E and ν, the compaction
+// branch from a hydrostatic curve, then T and C0 from the uniaxial compressive and tensile
+// strengths (lib/calibrate).
+#include "calibrate/compaction.hpp"
 #include "calibrate/elastic.hpp"
 #include "calibrate/strength.hpp"
 #include "cli/atomic_output.hpp"
@@ -8,13 +10,16 @@
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "core/output_file.hpp"
+#include "curves/curve_csv.hpp"
 #include "dem/io/material_file.hpp"
 #include "dem/io/scene_file.hpp"
 #include "packing/packing.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <fstream>
 #include <omp.h>
+#include <optional>
 
 using namespace tomodem;
 
@@ -28,16 +33,23 @@ int main(int argc, char** argv) {
         "the result holds for that λ_coh), the numerics, the platens and the gauges, and its "
         "[materials.mortar] the values that are not calibrated and the start of the searches; its "
         "loading is replaced by the calibration's. Steps run, each when its targets are given, "
-        "in the paper's order: (1) E_micro and K_S/K_N from E and ν (a root search on the link "
+        "in this order: (1) E_micro and K_S/K_N from E and ν (a root search on the link "
         "network's exact static response, corrected by quasi-static uniaxial compression runs "
-        "of elastic, unbreakable links); (2) T and C0 from the uniaxial compressive and tensile "
+        "of elastic, unbreakable links); (3) the compaction branch ε_el, K_N2/K_N, ε_cons, "
+        "K_N3/K_N from a hydrostatic curve (its three-branch fit matched by hydrostatic ramps, "
+        "one run per secant correction); (2) T and C0 from the uniaxial compressive and tensile "
         "strengths (a search on C0/T with T scaled to the tensile strength, each evaluation a "
-        "compression and a tension run to their peaks). Targets the packing cannot give are "
-        "refused with the range it gives (exit 2).");
+        "compression and a tension run to their peaks). Step 3 runs before step 2 because the "
+        "compaction onset caps the compressive strength, while T and C0 hardly touch the "
+        "hydrostatic curve. Targets the packing cannot give are refused with the range it "
+        "gives (exit 2).");
     std::string scene_path, output, packing_override;
     double young = 0, poisson = 0, young_tolerance = 0.01, poisson_tolerance = 0.01;
     double compressive = 0, tensile = 0, strength_tolerance = 0.02, steps_per_strain = 1e7;
-    std::int64_t run_steps = 5000;
+    std::int64_t run_steps = 5000, hydrostatic_steps = 20000;
+    double compaction_tolerance = 0.03;
+    int compaction_runs = 8;
+    std::string hydrostatic_curve;
     int max_runs = 5, threads = -1;
     auto& app = tool.app();
     app.add_option("scene", scene_path, "Scene file (TOML) of the specimen")->required();
@@ -56,6 +68,25 @@ int main(int argc, char** argv) {
             ->check(cli::positive());
     compressive_opt->needs(tensile_opt);
     tensile_opt->needs(compressive_opt);
+    auto* hydrostatic_opt =
+        app.add_option("--hydrostatic-curve", hydrostatic_curve,
+                       "Target hydrostatic curve: a CSV with eps_v and p columns (p with its "
+                       "unit suffix, e.g. p_MPa; the format extract-curves reads, "
+                       "docs/formats.md), compression positive; its loading branch, up to the "
+                       "largest p, is matched");
+    app.add_option("--compaction-tolerance", compaction_tolerance,
+                   "Relative tolerance on each feature of the hydrostatic curve's three-branch "
+                   "fit (onset pressure, compaction slope, consolidation strain, consolidated "
+                   "slope)")
+        ->capture_default_str()
+        ->check(cli::in_range(1e-3, 0.5));
+    app.add_option("--hydrostatic-steps", hydrostatic_steps,
+                   "Time steps of each hydrostatic run's ramp to the largest target pressure")
+        ->capture_default_str()
+        ->check(cli::positive());
+    app.add_option("--compaction-runs", compaction_runs, "Hydrostatic runs before giving up")
+        ->capture_default_str()
+        ->check(cli::positive());
     app.add_option("--strength-tolerance", strength_tolerance,
                    "Relative tolerance on each strength")
         ->capture_default_str()
@@ -98,9 +129,19 @@ int main(int argc, char** argv) {
         if (n_threads > 0)
             omp_set_num_threads(n_threads);
 
-        if (young_opt->count() == 0 && compressive_opt->count() == 0)
-            throw InputError("no targets: give --young-modulus and --poisson-ratio, or "
-                             "--compressive-strength and --tensile-strength, or both");
+        if (young_opt->count() == 0 && compressive_opt->count() == 0 &&
+            hydrostatic_opt->count() == 0)
+            throw InputError("no targets: give --young-modulus and --poisson-ratio, "
+                             "--hydrostatic-curve, or --compressive-strength and "
+                             "--tensile-strength, or several of them");
+        std::optional<curves::ReferenceCurve> hydrostatic_target;
+        if (hydrostatic_opt->count() > 0) {
+            run.add_input(hydrostatic_curve);
+            hydrostatic_target = curves::read_reference_csv(hydrostatic_curve);
+            if (hydrostatic_target->eps_v.empty() || hydrostatic_target->p.empty())
+                throw InputError(hydrostatic_curve + ": a hydrostatic curve needs eps_v and p "
+                                                     "columns");
+        }
         dem::Scene scene = sf.scene;
         auto& material = scene.parameters.pair[dem::model::mortar_mortar];
         auto say = [&](const std::string& l) { run.info(l); };
@@ -158,6 +199,80 @@ int main(int argc, char** argv) {
                      {"poisson_ratio", v.poisson_ratio},
                      {"wall_time_s", v.wall_time_s}});
             }
+        }
+        if (hydrostatic_target) {
+            calibrate::CompactionTargets targets;
+            const auto& h = *hydrostatic_target;
+            const auto top =
+                static_cast<std::size_t>(std::max_element(h.p.begin(), h.p.end()) - h.p.begin());
+            targets.volumetric_strain.assign(h.eps_v.begin(), h.eps_v.begin() + top + 1);
+            targets.mean_stress.assign(h.p.begin(), h.p.begin() + top + 1);
+            targets.tolerance = compaction_tolerance;
+            targets.max_runs = compaction_runs;
+            targets.ramp_steps = hydrostatic_steps;
+            const auto c = calibrate::calibrate_compaction(scene, packing, targets, say);
+            material.compaction_onset_strain = c.result.compaction_onset_strain;
+            material.compaction_stiffness_ratio = c.result.compaction_stiffness_ratio;
+            material.consolidation_strain = c.result.consolidation_strain;
+            material.consolidation_stiffness_ratio = c.result.consolidation_stiffness_ratio;
+            calibrated.insert(calibrated.end(),
+                              {"compaction_onset_strain", "compaction_stiffness_ratio",
+                               "consolidation_strain", "consolidation_stiffness_ratio"});
+            const auto err = calibrate::compaction_feature_errors(c.target, c.achieved);
+            achieved.push_back(fmt::format(
+                "hydrostatic onset {} Pa ({:+.2f} %), compaction slope {} Pa ({:+.2f} %), "
+                "consolidation strain {} ({:+.2f} %), consolidated slope {} Pa ({:+.2f} %), "
+                "curve strain error {:.3g} % of the largest",
+                c.achieved.onset_pressure, 100 * err[0], c.achieved.compaction_modulus,
+                100 * err[1], c.achieved.consolidation_strain, 100 * err[2],
+                c.achieved.consolidated_modulus, 100 * err[3], 100 * c.curve_strain_error));
+            auto fit_json = [](const calibrate::ThreeBranchFit& f) {
+                return nlohmann::json{{"bulk_modulus_pa", f.bulk_modulus},
+                                      {"onset_strain", f.onset_strain},
+                                      {"onset_pressure_pa", f.onset_pressure},
+                                      {"compaction_modulus_pa", f.compaction_modulus},
+                                      {"consolidation_strain", f.consolidation_strain},
+                                      {"consolidation_pressure_pa", f.consolidation_pressure},
+                                      {"consolidated_modulus_pa", f.consolidated_modulus},
+                                      {"rms_misfit_pa", f.rms_misfit_pa}};
+            };
+            auto micro_json = [](const calibrate::CompactionParameters& m) {
+                return nlohmann::json{
+                    {"compaction_onset_strain", m.compaction_onset_strain},
+                    {"compaction_stiffness_ratio", m.compaction_stiffness_ratio},
+                    {"consolidation_strain", m.consolidation_strain},
+                    {"consolidation_stiffness_ratio", m.consolidation_stiffness_ratio}};
+            };
+            auto& e = r["compaction"];
+            e["target_curve"] = hydrostatic_curve;
+            e["target_points"] = targets.mean_stress.size();
+            e["target_fit"] = fit_json(c.target);
+            e["fit"] = fit_json(c.achieved);
+            e["start"] = micro_json(c.start);
+            e["result"] = micro_json(c.result);
+            e["feature_relative_errors"] = {{"onset_pressure", err[0]},
+                                            {"compaction_modulus", err[1]},
+                                            {"consolidation_strain", err[2]},
+                                            {"consolidated_modulus", err[3]}};
+            e["bulk_modulus_relative_error"] = c.achieved.bulk_modulus / c.target.bulk_modulus - 1;
+            e["curve_strain_error"] = c.curve_strain_error;
+            e["runs"] = c.evaluations.size();
+            e["wall_time_s"] = c.wall_time_s;
+            auto& evaluations = e["evaluations"] = nlohmann::json::array();
+            for (const auto& v : c.evaluations)
+                evaluations.push_back({{"micro", micro_json(v.micro)},
+                                       {"fit", fit_json(v.fit)},
+                                       {"curve_strain_error", v.curve_strain_error},
+                                       {"links_broken", v.links_broken},
+                                       {"wall_time_s", v.wall_time_s}});
+            run.info(fmt::format(
+                "eps_el {:.5g}, K_N2/K_N {:.4g}, eps_cons {:.5g}, K_N3/K_N {:.4g} in {} runs "
+                "({:.1f} s): curve within {:.2f} % of the largest strain; bulk modulus {:.4g} GPa "
+                "against the target's {:.4g} (set by E and nu)",
+                c.result.compaction_onset_strain, c.result.compaction_stiffness_ratio,
+                c.result.consolidation_strain, c.result.consolidation_stiffness_ratio,
+                c.evaluations.size(), c.wall_time_s, 100 * c.curve_strain_error,
+                c.achieved.bulk_modulus / 1e9, c.target.bulk_modulus / 1e9));
         }
         if (compressive_opt->count() > 0) {
             calibrate::StrengthTargets targets;

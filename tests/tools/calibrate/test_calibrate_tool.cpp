@@ -83,6 +83,84 @@ TEST(CalibrateTool, WritesAMaterialFileAScenePastesIn) {
     EXPECT_EQ(j["calibrated"].size(), 4u);
 }
 
+namespace {
+
+/// A hydrostatic curve of three branches (K1, onset strain, K2, knee strain, K3; Pa) as a CSV in
+/// MPa, compression positive, up to `last` volumetric strain.
+fs::path write_hydrostatic_curve(const fs::path& path, double k1, double e1, double k2, double e2,
+                                 double k3, double last) {
+    std::ofstream f(path);
+    f << "# a three-branch hydrostatic curve\neps_v,p_MPa\n";
+    for (int i = 0; i <= 30; ++i) {
+        const double e = last * i / 30;
+        const double p = e <= e1   ? k1 * e
+                         : e <= e2 ? k1 * e1 + k2 * (e - e1)
+                                   : k1 * e1 + k2 * (e2 - e1) + k3 * (e - e2);
+        f << e << "," << p / 1e6 << "\n";
+    }
+    return path;
+}
+
+} // namespace
+
+TEST(CalibrateTool, AHydrostaticCurveSetsTheCompactionBranch) {
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir);
+    const auto curve =
+        write_hydrostatic_curve(dir / "hydrostatic.csv", 12e9, 0.004, 3e9, 0.03, 10e9, 0.05);
+    // A loose tolerance: the tool's plumbing, not the search (test_compaction.cpp), is tested.
+    const auto r = test::run_tool(
+        "calibrate", {scene.string(), "-o", (dir / "mortar.toml").string(), "--hydrostatic-curve",
+                      curve.string(), "--compaction-tolerance", "0.4", "--hydrostatic-steps",
+                      "10000", "--report", (dir / "r.json").string(), "--threads", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string material = test::read_file(dir / "mortar.toml");
+    EXPECT_NE(material.find("# Measured: hydrostatic onset"), std::string::npos) << material;
+    const auto sf = dem::io::parse_scene("[materials.mortar]\n" + material +
+                                             "[loading]\ntype = \"hydrostatic\"\n"
+                                             "confining_pressure = 1e8\npressure_rate = 1e10\n",
+                                         "pasted.toml", dir);
+    const auto& m = sf.scene.parameters.pair[0];
+    std::ifstream in(dir / "r.json");
+    const auto j = nlohmann::json::parse(in);
+    const auto& c = j["compaction"];
+    EXPECT_DOUBLE_EQ(m.compaction_onset_strain,
+                     c["result"]["compaction_onset_strain"].get<double>());
+    EXPECT_DOUBLE_EQ(m.compaction_stiffness_ratio,
+                     c["result"]["compaction_stiffness_ratio"].get<double>());
+    EXPECT_DOUBLE_EQ(m.consolidation_strain, c["result"]["consolidation_strain"].get<double>());
+    EXPECT_DOUBLE_EQ(m.consolidation_stiffness_ratio,
+                     c["result"]["consolidation_stiffness_ratio"].get<double>());
+    EXPECT_EQ(c["evaluations"].size(), c["runs"].get<std::size_t>());
+    EXPECT_EQ(c["target_points"].get<int>(), 31);
+    // The target's own fit recovers the branches it was written from.
+    EXPECT_NEAR(c["target_fit"]["onset_pressure_pa"].get<double>(), 48e6, 0.5e6);
+    for (const auto& [name, e] : c["feature_relative_errors"].items())
+        EXPECT_LE(std::abs(e.get<double>()), 0.4) << name;
+    EXPECT_EQ(j["calibrated"].size(), 4u);
+    EXPECT_DOUBLE_EQ(m.micro_young_modulus, 18e9); // not calibrated: the scene's
+}
+
+TEST(CalibrateTool, AHydrostaticCurveTheLawCannotFollowIsOneLineWithStatus2) {
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir);
+    const auto out = dir / "mortar.toml";
+    const auto softening =
+        write_hydrostatic_curve(dir / "softening.csv", 12e9, 0.004, -1e9, 0.03, 10e9, 0.05);
+    const auto r = test::run_tool("calibrate", {scene.string(), "-o", out.string(),
+                                                "--hydrostatic-curve", softening.string(), "-q"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("does not rise after its first knee"), std::string::npos) << r.err;
+    std::ofstream(dir / "strain_only.csv") << "eps_v\n0\n0.01\n";
+    const auto columns =
+        test::run_tool("calibrate", {scene.string(), "-o", out.string(), "--hydrostatic-curve",
+                                     (dir / "strain_only.csv").string(), "-q"});
+    EXPECT_EQ(columns.exit_code, 2);
+    EXPECT_EQ(std::count(columns.err.begin(), columns.err.end(), '\n'), 1) << columns.err;
+    EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(CalibrateTool, UnreachableTargetsAndBadScenesAreOneLineWithStatus2AndNoOutput) {
     const auto dir = test::scratch_dir();
     const auto scene = write_scene(dir);
