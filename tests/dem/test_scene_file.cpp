@@ -221,6 +221,20 @@ stop_axial_strain = 0.05
     EXPECT_EQ(stages[4].kind, StageKind::oedometric);
 }
 
+TEST(SceneFile, TheLimitStateStopIsReadForATestAndForAStage) {
+    EXPECT_FALSE(parse(scene_text("triaxial")).scene.loading.stop_at_limit_state);
+    EXPECT_TRUE(parse(scene_text("triaxial", "stop", "limit_state = true"))
+                    .scene.loading.stop_at_limit_state);
+    std::string text = scene_text("path");
+    text += "[[loading.stage]]\nkind = \"triaxial_compression\"\naxial_strain_rate = 1\n"
+            "stop_at_limit_state = true\n";
+    const auto& stages = parse(text).scene.loading.stages;
+    ASSERT_EQ(stages.size(), 2u);
+    EXPECT_FALSE(stages[0].stop_at_limit_state);
+    EXPECT_TRUE(stages[1].stop_at_limit_state); // a stop of its own: no strain needed
+    EXPECT_FALSE(stages[1].stop_axial_strain);
+}
+
 TEST(SceneFile, APathRefusesStagesItCannotRun) {
     const std::string path = scene_text("path");
     // An axial stage without a stop.

@@ -406,11 +406,12 @@ loading::Stage read_stage(Table& t) {
         s.stop_deviator = t.number(key("stop_deviator"));
         s.stop_post_peak_fraction = t.number(key("stop_post_peak_stress_fraction"));
         s.post_peak_min_strain = t.number_or_auto(key("post_peak_min_strain"), std::nullopt);
+        s.stop_at_limit_state = t.flag(key("stop_at_limit_state")).value_or(false);
         if (!s.stop_axial_strain && !s.stop_axial_stress && !s.stop_deviator &&
-            !s.stop_post_peak_fraction)
+            !s.stop_post_peak_fraction && !s.stop_at_limit_state)
             t.missing("stop_axial_strain",
-                      "or stop_axial_stress, stop_deviator, stop_post_peak_stress_fraction: an "
-                      "axial stage needs a stop");
+                      "or stop_axial_stress, stop_deviator, stop_post_peak_stress_fraction, "
+                      "stop_at_limit_state: an axial stage needs a stop");
     }
     t.finish();
     return s;
@@ -451,6 +452,7 @@ void read_stop(Table& t, loading::LoadingSpec& l) {
         l.stop_axial_strain = t.required_number(key("axial_strain"));
         l.stop_post_peak_fraction = t.number(key("post_peak_stress_fraction"));
         l.post_peak_min_strain = t.number_or_auto(key("post_peak_min_strain"), std::nullopt);
+        l.stop_at_limit_state = t.flag(key("limit_state")).value_or(false);
     }
     l.max_steps = t.whole_number(key("max_steps")).value_or(l.max_steps);
     if (has_walls(l.type))

@@ -144,6 +144,11 @@ std::vector<SceneKey> make_keys() {
          "end the stage (the limit state) once |q| falls below this fraction of its peak in the "
          "stage",
          [](const Scene&) { return std::string("none"); }},
+        {"loading.stage", "stop_at_limit_state", K::flag, "–", "", any,
+         "uniaxial and triaxial compression, uniaxial tension: end the stage at its limit state, "
+         "a peak or a plateau of q and, in compression, the contractancy–dilatancy transition, as "
+         "extract-curves finds them; `stop_axial_strain` is then the cap (docs/model.md)",
+         [](const Scene&) { return std::string("false"); }},
         {"loading.stage", "post_peak_min_strain", K::number_or_auto, "–", "",
          Bounds::non_negative(),
          "the post-peak stop applies only beyond this axial strain of the stage; `\"auto\"`: "
@@ -154,6 +159,12 @@ std::vector<SceneKey> make_keys() {
          Bounds::between(0, 0.5, true, true),
          "stop at this axial strain magnitude, counted from the start of the axial loading "
          "(after the ramp in triaxial tests)"},
+        {"stop", "limit_state", K::flag, "–", "", any,
+         "stop the axial loading at its limit state: a peak or a plateau of q and, in "
+         "compression, the contractancy–dilatancy transition, as extract-curves finds them; "
+         "`axial_strain` is then the cap, and a run that reaches it ends `axial_strain_cap` "
+         "(docs/model.md)",
+         [](const Scene&) { return std::string("false"); }},
         {"stop", "post_peak_stress_fraction", K::number, "–", "", Bounds::between(0, 1, true, true),
          "stop once the axial stress magnitude (the deviator in triaxial tests) falls below this "
          "fraction of its peak",

@@ -1,6 +1,7 @@
 #include "dem/loading/protocol.hpp"
 
 #include "core/error.hpp"
+#include "dem/loading/limit_state_watch.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -66,6 +67,7 @@ std::vector<Stage> stages_of(const LoadingSpec& spec) {
         a.stop_axial_strain = spec.stop_axial_strain;
         a.stop_post_peak_fraction = spec.stop_post_peak_fraction;
         a.post_peak_min_strain = spec.post_peak_min_strain;
+        a.stop_at_limit_state = spec.stop_at_limit_state;
         out.push_back(a);
     }
     return out;
@@ -145,7 +147,15 @@ LoadingProtocol::LoadingProtocol(engine::Engine& engine, const LoadingSpec& spec
             spec.gauge_margin * 2 * mean_radius, spec.servo_transits) {
     if (stages_.empty())
         throw InputError("the loading has no stage");
+    for (const auto& s : stages_)
+        if (s.stop_at_limit_state && s.kind != StageKind::uniaxial &&
+            !(s.kind == StageKind::triaxial_compression && !s.unload))
+            throw InputError(fmt::format("a {} stage has no limit state to stop at (uniaxial "
+                                         "loadings and triaxial compression have)",
+                                         stage_kind_name(s.kind)));
 }
+
+LoadingProtocol::~LoadingProtocol() = default;
 
 double LoadingProtocol::axial_strain_now() const {
     return cell_.length(spec_.axis, nullptr) / cell_.reference_length(spec_.axis) - 1;
@@ -189,6 +199,10 @@ void LoadingProtocol::begin_stage(std::size_t i, const Progress& run) {
     stage_ = i;
     stage_start_time_ = engine_.time();
     axial_strain_at_stage_start_ = first ? 0.0 : run.axial_strain;
+    limit_watch_.reset();
+    if (stage().stop_at_limit_state && run.have_last)
+        limit_watch_ =
+            std::make_unique<LimitStateWatch>(stage().kind, stage().unload, spec_.axis, run.last);
     ramp_time_ = 0;
     ramp_end_time_ = -1;
     if (!stage().axial() && stage().stress_rate > 0) {
@@ -313,8 +327,11 @@ void LoadingProtocol::check_axial_stop(Progress& run, bool measured, RunSummary&
     const double strain = std::abs(run.axial_strain - axial_strain_at_stage_start_);
     const double min_strain =
         s.post_peak_min_strain.value_or(s.stop_axial_strain ? 0.1 * *s.stop_axial_strain : 1e-3);
-    if (strain >= s.stop_axial_strain.value_or(largest_stage_strain))
-        request_end(run, "axial_strain", measured, summary);
+    if (measured && limit_watch_ && limit_watch_->reached())
+        end_stage(run, "limit_state", summary);
+    else if (strain >= s.stop_axial_strain.value_or(largest_stage_strain))
+        request_end(run, s.stop_at_limit_state ? "axial_strain_cap" : "axial_strain", measured,
+                    summary);
     else if (s.stop_axial_stress &&
              crossed(start_axial_stress_, axial_stress_now(), *s.stop_axial_stress))
         request_end(run, "axial_stress", measured, summary);
@@ -422,6 +439,13 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
             run.last = record(m);
             run.have_last = true;
             watch_guards(run, summary.guards);
+            if (stage().stop_at_limit_state) {
+                if (limit_watch_)
+                    limit_watch_->add(run.last);
+                else
+                    limit_watch_ = std::make_unique<LimitStateWatch>(stage().kind, stage().unload,
+                                                                     spec_.axis, run.last);
+            }
             if (cb.history)
                 cb.history(run.last);
             if (run.take_snapshot && cb.snapshot)

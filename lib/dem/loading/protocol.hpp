@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -71,6 +72,9 @@ struct Stage {
     // The post-peak criterion applies beyond this axial strain of the stage, so the transients
     // of its first steps cannot pass for a peak; unset: stop_axial_strain / 10, else 1e-3.
     std::optional<double> post_peak_min_strain;
+    // End the stage at its limit state (limit_state_watch.hpp): uniaxial and triaxial
+    // compression, uniaxial tension; stop_axial_strain is then the cap.
+    bool stop_at_limit_state = false;
 
     bool axial() const { return kind != StageKind::hydrostatic; }
     /// +1 when the stage shortens the loading axis, −1 when it lengthens it.
@@ -92,7 +96,8 @@ struct LoadingSpec {
     // The post-peak criterion applies beyond this axial strain of the axial phase, so the
     // transients of the first steps cannot pass for a peak; unset: stop_axial_strain / 10.
     std::optional<double> post_peak_min_strain;
-    std::int64_t max_steps = 0; // 0: no limit
+    bool stop_at_limit_state = false; // the axial loading's (Stage::stop_at_limit_state)
+    std::int64_t max_steps = 0;       // 0: no limit
     // Holds after a ramp end until every servoed wall is within stress_tolerance of its goal and
     // the unbalanced force ratio is below hold_tolerance, or for max_hold_fraction of the ramp
     // time.
@@ -176,10 +181,13 @@ struct RunSummary {
     RunGuards guards;
 };
 
+class LimitStateWatch;
+
 class LoadingProtocol {
 public:
     /// Sets up the cell on the engine's spheres; `mean_radius` sizes the default clamped layer.
     LoadingProtocol(engine::Engine& engine, const LoadingSpec& spec, double mean_radius);
+    ~LoadingProtocol();
 
     RunSummary run(const OutputSpec& output, const RunCallbacks& callbacks);
 
@@ -239,6 +247,8 @@ private:
     std::array<double, 3> start_stress_{};
     double start_axial_stress_ = 0, start_deviator_ = 0;
     double ramp_time_ = 0, ramp_end_time_ = -1;
+    // The current stage's limit-state rule, when it has one (made at its first row).
+    std::unique_ptr<LimitStateWatch> limit_watch_;
 };
 
 } // namespace tomodem::dem::loading

@@ -1,0 +1,58 @@
+#include "dem/loading/limit_state_watch.hpp"
+
+#include "core/error.hpp"
+#include "curves/curve.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tomodem::dem::loading {
+
+LimitStateWatch::LimitStateWatch(StageKind kind, bool unload, int axis,
+                                 const HistoryRecord& start) {
+    const bool triaxial = kind == StageKind::triaxial_compression;
+    history_.source = "the running stage";
+    history_.loading = triaxial ? curves::Loading::triaxial
+                       : unload ? curves::Loading::uniaxial_tension
+                                : curves::Loading::uniaxial_compression;
+    history_.axial_axis = axis;
+    needs_transition_ = !unload;
+    if (triaxial) {
+        double lateral = 0;
+        for (int a = 0; a < 3; ++a)
+            if (a != axis)
+                lateral -= 0.5 * start.stress_walls[static_cast<std::size_t>(a)];
+        history_.confining_pressure_pa = std::max(lateral, 0.0);
+    }
+    // The start row is the end of the ramp before the stage (phase 0): where the analysis
+    // measures the stage's strains from.
+    add(start);
+    history_.phase.back() = 0;
+}
+
+void LimitStateWatch::add(const HistoryRecord& row) {
+    history_.step.push_back(row.step);
+    history_.time_s.push_back(row.time);
+    history_.strain.push_back(row.strain_gauges);
+    history_.stress_pa.push_back(row.stress_walls);
+    history_.phase.push_back(1);
+}
+
+bool LimitStateWatch::reached() {
+    const std::size_t n = history_.size();
+    if (reached_ || n < analysed_rows_ + std::max<std::size_t>(16, analysed_rows_ / 64))
+        return reached_;
+    analysed_rows_ = n;
+    try {
+        states_ = curves::find_limit_states(history_, curves::to_compression_positive(history_),
+                                            curves::LimitStateOptions{});
+    } catch (const InputError&) {
+        return false; // too few rows in the loading yet
+    }
+    const bool limit = states_->limit_kind == curves::LimitKind::peak ||
+                       states_->limit_kind == curves::LimitKind::plateau;
+    reached_ = limit && (!needs_transition_ || states_->transition.has_value());
+    return reached_;
+}
+
+} // namespace tomodem::dem::loading

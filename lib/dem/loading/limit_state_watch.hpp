@@ -1,0 +1,41 @@
+#pragma once
+// The limit-state stop rule of an axial stage (docs/model.md, "Stopping at the limit state"):
+// the stage's history rows so far, analysed as extract-curves analyses a result
+// (curves::find_limit_states, default options), show its limit state — a peak or a plateau of
+// q and, in compression, the contractancy–dilatancy transition. So a test stops where the
+// analysis of its result will find the limit state, not at a fixed strain.
+#include "curves/history.hpp"
+#include "curves/limit_states.hpp"
+#include "dem/loading/protocol.hpp"
+
+#include <cstddef>
+#include <optional>
+
+namespace tomodem::dem::loading {
+
+class LimitStateWatch {
+public:
+    /// Watches a stage of `kind` (uniaxial or triaxial compression, or uniaxial tension when
+    /// `unload`) on `axis` that starts at row `start`; a triaxial stage is analysed as a triaxial
+    /// test at the lateral stress it starts from.
+    LimitStateWatch(StageKind kind, bool unload, int axis, const HistoryRecord& start);
+
+    /// Adds a measured row of the stage.
+    void add(const HistoryRecord& row);
+
+    /// Whether the rows so far show the limit state. The rows are analysed again once they grew
+    /// by 16 or by a 64th, so the rule costs a small fraction of a run.
+    bool reached();
+
+    /// The limit states of the latest analysis (empty before the first).
+    const std::optional<curves::LimitStates>& states() const { return states_; }
+
+private:
+    curves::TestHistory history_;
+    std::size_t analysed_rows_ = 0;
+    bool needs_transition_ = true;
+    bool reached_ = false;
+    std::optional<curves::LimitStates> states_;
+};
+
+} // namespace tomodem::dem::loading

@@ -1,0 +1,131 @@
+// The limit-state stop rule (loading/limit_state_watch.hpp): a triaxial test with the rule ends
+// where the analysis of its own history (curves::find_limit_states, as extract-curves runs it)
+// finds a peak or plateau and the contractancy–dilatancy transition, long before its strain cap,
+// with the limit state of the same test run to the cap; a cap reached first is reported as the
+// cap, and the analysis then has a lower bound; a stage with no limit state refuses the rule.
+#include "core/error.hpp"
+#include "curves/curve.hpp"
+#include "curves/limit_states.hpp"
+#include "dem/simulation.hpp"
+#include "test_materials.hpp"
+#include "test_packings.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <omp.h>
+
+using namespace tomodem;
+using namespace tomodem::dem;
+using loading::HistoryRecord;
+using loading::LoadingType;
+
+namespace {
+
+const packing::Packing& specimen() {
+    static const auto pk = test::jittered_fcc(4, 1e-3, 0.2, 0.25, 3);
+    return pk;
+}
+
+/// A triaxial test at 3 MPa whose axial strain rate reaches `cap` in `steps` time steps.
+Scene triaxial(double cap, double steps, bool stop_at_limit_state) {
+    Scene s = test::uniform_scene(test::illustrative_mortar());
+    s.loading.type = LoadingType::triaxial;
+    s.loading.confining_pressure = 3e6;
+    s.loading.pressure_rate = 3e6 / 5e-4;
+    s.loading.stop_axial_strain = cap;
+    s.loading.stop_at_limit_state = stop_at_limit_state;
+    s.output.history_interval = 50;
+    s.loading.axial_strain_rate = cap / (steps * test::first_time_step(s, specimen()));
+    return s;
+}
+
+struct Run {
+    std::vector<HistoryRecord> rows;
+    loading::RunSummary summary;
+    curves::LimitStates states;
+};
+
+Run run(const Scene& s) {
+    auto sim = prepare(s, specimen());
+    Run r;
+    loading::RunCallbacks cb;
+    cb.history = [&](const HistoryRecord& h) { r.rows.push_back(h); };
+    r.summary = sim.protocol->run(s.output, cb);
+    curves::TestHistory h;
+    h.loading = curves::Loading::triaxial;
+    h.confining_pressure_pa = s.loading.confining_pressure;
+    h.axial_axis = s.loading.axis;
+    for (const auto& row : r.rows) {
+        h.step.push_back(row.step);
+        h.time_s.push_back(row.time);
+        h.strain.push_back(row.strain_gauges);
+        h.stress_pa.push_back(row.stress_walls);
+        h.phase.push_back(static_cast<std::int64_t>(row.phase));
+    }
+    r.states = curves::find_limit_states(h, curves::to_compression_positive(h),
+                                         curves::LimitStateOptions{});
+    return r;
+}
+
+double axial_strain(const HistoryRecord& start, const HistoryRecord& end) {
+    return std::abs(end.strain_gauges[2] - start.strain_gauges[2]);
+}
+
+const HistoryRecord& axial_start(const std::vector<HistoryRecord>& rows) {
+    for (std::size_t i = 1; i < rows.size(); ++i)
+        if (rows[i].phase == loading::LoadingPhase::axial)
+            return rows[i - 1];
+    return rows.front();
+}
+
+} // namespace
+
+TEST(LimitStateStop, ATriaxialTestEndsAtTheLimitStateItsAnalysisFinds) {
+    omp_set_num_threads(1);
+    const auto stopped = run(triaxial(0.012, 96000, true));
+    EXPECT_EQ(stopped.summary.stop_reason, "limit_state");
+    ASSERT_TRUE(stopped.states.limit_kind == curves::LimitKind::peak ||
+                stopped.states.limit_kind == curves::LimitKind::plateau);
+    ASSERT_TRUE(stopped.states.transition.has_value());
+    const double stop_strain = axial_strain(axial_start(stopped.rows), stopped.rows.back());
+    std::printf("stopped at %.4g axial strain (cap 0.012): %s q %.4g MPa at %.4g, transition at "
+                "%.4g\n",
+                stop_strain, curves::limit_kind_name(stopped.states.limit_kind),
+                stopped.states.limit.q / 1e6, stopped.states.limit.eps_a,
+                stopped.states.transition->eps_a);
+    EXPECT_LT(stop_strain, 0.5 * 0.012);
+
+    // The same test to its cap: the runs are the same up to the stop, and the analysis of the
+    // whole history finds the same limit state.
+    const auto full = run(triaxial(0.012, 96000, false));
+    EXPECT_EQ(full.summary.stop_reason, "axial_strain");
+    EXPECT_EQ(full.states.limit_kind, stopped.states.limit_kind);
+    EXPECT_NEAR(full.states.limit.q, stopped.states.limit.q, 0.01 * full.states.limit.q);
+    EXPECT_NEAR(full.states.limit.eps_a, stopped.states.limit.eps_a,
+                0.05 * full.states.limit.eps_a);
+    ASSERT_TRUE(full.states.transition.has_value());
+    EXPECT_NEAR(full.states.transition->eps_a, stopped.states.transition->eps_a,
+                0.05 * full.states.transition->eps_a);
+}
+
+TEST(LimitStateStop, ACapReachedFirstIsReportedAsTheCap) {
+    omp_set_num_threads(1);
+    const auto r = run(triaxial(5e-4, 4000, true));
+    EXPECT_EQ(r.summary.stop_reason, "axial_strain_cap");
+    EXPECT_EQ(r.states.limit_kind, curves::LimitKind::end_of_history); // a lower bound
+}
+
+TEST(LimitStateStop, AStageWithoutALimitStateRefusesTheRule) {
+    Scene s = test::uniform_scene(test::illustrative_mortar());
+    s.loading.type = LoadingType::path;
+    loading::Stage h;
+    h.mean_stress = 3e6;
+    h.stress_rate = 3e6 / 5e-4;
+    loading::Stage o;
+    o.kind = loading::StageKind::oedometric;
+    o.axial_strain_rate = 1;
+    o.stop_axial_strain = 1e-3;
+    o.stop_at_limit_state = true;
+    s.loading.stages = {h, o};
+    EXPECT_THROW(prepare(s, specimen()), InputError);
+}
