@@ -1,16 +1,19 @@
 // calibrate: the paper's identification of the micro-parameters (§3.3) on a packing, automated.
 // Runs the steps whose targets are given: E_micro and K_S/K_N from E and ν, the compaction
-// branch from a hydrostatic curve, then T and C0 from the uniaxial compressive and tensile
-// strengths (lib/calibrate).
+// branch from a hydrostatic curve, T and C0 from the uniaxial compressive and tensile
+// strengths, then φ_i and φ_c from triaxial limit deviators (lib/calibrate).
 #include "calibrate/compaction.hpp"
 #include "calibrate/elastic.hpp"
+#include "calibrate/friction.hpp"
 #include "calibrate/strength.hpp"
 #include "cli/atomic_output.hpp"
 #include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/output_file.hpp"
 #include "curves/curve_csv.hpp"
+#include "curves/units.hpp"
 #include "dem/io/material_file.hpp"
 #include "dem/io/scene_file.hpp"
 #include "packing/packing.hpp"
@@ -39,7 +42,10 @@ int main(int argc, char** argv) {
         "K_N3/K_N from a hydrostatic curve (its three-branch fit matched by hydrostatic ramps, "
         "one run per secant correction); (2) T and C0 from the uniaxial compressive and tensile "
         "strengths (a search on C0/T with T scaled to the tensile strength, each evaluation a "
-        "compression and a tension run to their peaks). Step 3 runs before step 2 because the "
+        "compression and a tension run to their peaks); (4) φ_i, and φ_c with two targets or "
+        "more, from limit deviators of triaxial tests (φ_i at the lowest confinement, φ_c at the "
+        "highest, bracketed root searches, each evaluation a triaxial test to its limit state). "
+        "Step 3 runs before step 2 because the "
         "compaction onset caps the compressive strength, while T and C0 hardly touch the "
         "hydrostatic curve. Targets the packing cannot give are refused with the range it "
         "gives (exit 2).");
@@ -50,6 +56,9 @@ int main(int argc, char** argv) {
     double compaction_tolerance = 0.03;
     int compaction_runs = 8;
     std::string hydrostatic_curve;
+    std::vector<std::string> triaxial_limits;
+    double friction_tolerance = 0.03, triaxial_steps_per_strain = 4e6, triaxial_strain_cap = 0.05;
+    int friction_runs = 16;
     int max_runs = 5, threads = -1;
     auto& app = tool.app();
     app.add_option("scene", scene_path, "Scene file (TOML) of the specimen")->required();
@@ -85,6 +94,26 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(cli::positive());
     app.add_option("--compaction-runs", compaction_runs, "Hydrostatic runs before giving up")
+        ->capture_default_str()
+        ->check(cli::positive());
+    auto* triaxial_opt =
+        app.add_option("--triaxial-limit", triaxial_limits,
+                       "Target limit deviator of a triaxial test, CONFINEMENT:DEVIATOR (Pa, or "
+                       "with a unit: 50MPa:170MPa); once: phi_i, twice or more: phi_i at the "
+                       "lowest confinement and phi_c at the highest");
+    app.add_option("--friction-tolerance", friction_tolerance,
+                   "Relative tolerance on each matched limit deviator")
+        ->capture_default_str()
+        ->check(cli::in_range(1e-3, 0.5));
+    app.add_option("--triaxial-steps-per-strain", triaxial_steps_per_strain,
+                   "Time steps per unit axial strain of the triaxial runs")
+        ->capture_default_str()
+        ->check(cli::positive());
+    app.add_option("--triaxial-strain-cap", triaxial_strain_cap,
+                   "Axial strain at which a triaxial run without a limit state ends")
+        ->capture_default_str()
+        ->check(cli::in_range(1e-4, 0.5));
+    app.add_option("--friction-runs", friction_runs, "Triaxial runs before giving up")
         ->capture_default_str()
         ->check(cli::positive());
     app.add_option("--strength-tolerance", strength_tolerance,
@@ -130,10 +159,23 @@ int main(int argc, char** argv) {
             omp_set_num_threads(n_threads);
 
         if (young_opt->count() == 0 && compressive_opt->count() == 0 &&
-            hydrostatic_opt->count() == 0)
+            hydrostatic_opt->count() == 0 && triaxial_opt->count() == 0)
             throw InputError("no targets: give --young-modulus and --poisson-ratio, "
-                             "--hydrostatic-curve, or --compressive-strength and "
-                             "--tensile-strength, or several of them");
+                             "--hydrostatic-curve, --compressive-strength and "
+                             "--tensile-strength, or --triaxial-limit, or several of them");
+        std::vector<calibrate::TriaxialTarget> triaxial_targets;
+        for (const auto& text : triaxial_limits) {
+            const auto colon = text.find(':');
+            const auto conf = curves::parse_stress_text(std::string_view(text).substr(0, colon));
+            const auto q =
+                colon == std::string::npos
+                    ? std::nullopt
+                    : curves::parse_stress_text(std::string_view(text).substr(colon + 1));
+            if (!conf || !q)
+                throw InputError("--triaxial-limit '" + text +
+                                 "' is not CONFINEMENT:DEVIATOR (Pa, or 50MPa:170MPa)");
+            triaxial_targets.push_back({conf->value, q->value});
+        }
         std::optional<curves::ReferenceCurve> hydrostatic_target;
         if (hydrostatic_opt->count() > 0) {
             run.add_input(hydrostatic_curve);
@@ -316,6 +358,56 @@ int main(int argc, char** argv) {
                                  c.tensile_link_strength / 1e6, c.cohesion / 1e6,
                                  c.evaluations.size(), c.wall_time_s, c.compressive_strength / 1e6,
                                  c.tensile_strength / 1e6));
+        }
+
+        if (!triaxial_targets.empty()) {
+            calibrate::FrictionTargets targets;
+            targets.tests = triaxial_targets;
+            targets.tolerance = friction_tolerance;
+            targets.steps_per_strain = triaxial_steps_per_strain;
+            targets.strain_cap = triaxial_strain_cap;
+            targets.max_runs = friction_runs;
+            const auto c = calibrate::calibrate_friction(scene, packing, targets, say);
+            material.link_friction_angle = c.link_friction_angle;
+            calibrated.push_back("link_friction_angle");
+            const bool both = std::any_of(targets.tests.begin(), targets.tests.end(), [&](auto& t) {
+                return t.confining_pressure != targets.tests[0].confining_pressure;
+            });
+            if (both) {
+                material.contact_friction_angle = c.contact_friction_angle;
+                calibrated.push_back("contact_friction_angle");
+            }
+            auto& e = r["friction"];
+            e["link_friction_angle_deg"] = c.link_friction_angle * 180 / pi;
+            e["contact_friction_angle_deg"] = c.contact_friction_angle * 180 / pi;
+            auto& tests = e["targets"] = nlohmann::json::array();
+            for (std::size_t i = 0; i < targets.tests.size(); ++i) {
+                const auto& t = targets.tests[i];
+                const double q = c.limit_deviators[i];
+                tests.push_back({{"confining_pressure_pa", t.confining_pressure},
+                                 {"target_limit_deviator_pa", t.limit_deviator},
+                                 {"limit_deviator_pa", q},
+                                 {"relative_error", q / t.limit_deviator - 1}});
+                achieved.push_back(fmt::format("q_lim {} Pa at {} Pa confinement ({:+.2f} %)", q,
+                                               t.confining_pressure,
+                                               100 * (q / t.limit_deviator - 1)));
+            }
+            e["runs"] = c.evaluations.size();
+            e["wall_time_s"] = c.wall_time_s;
+            auto& evaluations = e["evaluations"] = nlohmann::json::array();
+            for (const auto& v : c.evaluations)
+                evaluations.push_back(
+                    {{"link_friction_angle_deg", v.link_friction_angle * 180 / pi},
+                     {"contact_friction_angle_deg", v.contact_friction_angle * 180 / pi},
+                     {"confining_pressure_pa", v.confining_pressure},
+                     {"limit_deviator_pa", v.limit_deviator},
+                     {"limit_kind", v.limit_kind},
+                     {"limit_axial_strain", v.limit_axial_strain},
+                     {"wall_time_s", v.wall_time_s}});
+            run.info(
+                fmt::format("phi_i {:.3f} deg, phi_c {:.3f} deg in {} triaxial runs ({:.1f} s)",
+                            c.link_friction_angle * 180 / pi, c.contact_friction_angle * 180 / pi,
+                            c.evaluations.size(), c.wall_time_s));
         }
 
         // The links the calibration ran on: λ_coh as the scene gives it, or as "auto" found it.

@@ -5,6 +5,7 @@
 #include "dem/simulation.hpp"
 
 #include <chrono>
+#include <cmath>
 
 namespace tomodem::calibrate {
 
@@ -18,7 +19,10 @@ curves::TestHistory to_test_history(const dem::Scene& scene, const dem::loading:
     h.loading =
         scene.loading.type == LoadingType::uniaxial_tension ? curves::Loading::uniaxial_tension
         : scene.loading.type == LoadingType::hydrostatic    ? curves::Loading::hydrostatic
+        : scene.loading.type == LoadingType::triaxial       ? curves::Loading::triaxial
                                                             : curves::Loading::uniaxial_compression;
+    if (scene.loading.type == LoadingType::triaxial)
+        h.confining_pressure_pa = scene.loading.confining_pressure;
     h.axial_axis = scene.loading.axis;
     h.strain_rate_per_s = scene.loading.axial_strain_rate;
     h.interrupted = run.status == dem::loading::RunStatus::interrupted;
@@ -46,10 +50,12 @@ dem::Scene homogeneous(dem::Scene scene, const dem::model::InteractionMaterial& 
 namespace {
 
 /// Runs `scene` with its loading rate set by `set_rate(scene, duration)` so that the loading
-/// lasts `steps` of its first time step, samples its history 200 times, and analyses it.
+/// lasts `steps` of its first time step, samples its history `samples` times over them, and
+/// analyses it.
 template <class SetRate>
 Measurement measure(dem::Scene scene, const packing::Packing& packing, std::int64_t steps,
-                    const curves::LimitStateOptions& options, SetRate set_rate) {
+                    const curves::LimitStateOptions& options, SetRate set_rate,
+                    std::int64_t samples = 200) {
     const auto start = std::chrono::steady_clock::now();
     Measurement m;
     {
@@ -58,7 +64,7 @@ Measurement measure(dem::Scene scene, const packing::Packing& packing, std::int6
         m.time_step_s = probe.engine->time_step();
     }
     set_rate(scene, static_cast<double>(steps) * m.time_step_s);
-    scene.output.history_interval = std::max<std::int64_t>(1, steps / 200);
+    scene.output.history_interval = std::max<std::int64_t>(1, steps / samples);
     auto sim = dem::prepare(scene, packing);
     std::vector<dem::loading::HistoryRecord> rows;
     dem::loading::RunCallbacks callbacks;
@@ -94,6 +100,25 @@ Measurement measure_hydrostatic(dem::Scene scene, const packing::Packing& packin
                    [](dem::Scene& s, double duration) {
                        s.loading.pressure_rate = s.loading.confining_pressure / duration;
                    });
+}
+
+Measurement measure_triaxial(dem::Scene scene, const packing::Packing& packing,
+                             std::int64_t ramp_steps, double steps_per_strain, double strain_cap,
+                             const curves::LimitStateOptions& options) {
+    if (scene.loading.type != dem::loading::LoadingType::triaxial)
+        throw InputError("measure_triaxial needs a triaxial loading");
+    scene.loading.stop_at_limit_state = true;
+    scene.loading.stop_axial_strain = strain_cap;
+    const auto axial_steps = static_cast<std::int64_t>(std::ceil(steps_per_strain * strain_cap));
+    return measure(
+        std::move(scene), packing, axial_steps, options,
+        [&](dem::Scene& s, double duration) {
+            s.loading.axial_strain_rate = strain_cap / duration;
+            s.loading.pressure_rate =
+                s.loading.confining_pressure /
+                (duration * static_cast<double>(ramp_steps) / static_cast<double>(axial_steps));
+        },
+        1000);
 }
 
 } // namespace tomodem::calibrate

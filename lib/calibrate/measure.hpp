@@ -35,4 +35,12 @@ Measurement measure_hydrostatic(dem::Scene scene, const packing::Packing& packin
                                 std::int64_t steps_to_target,
                                 const curves::LimitStateOptions& options);
 
+/// Runs a triaxial test of `scene` at its confining pressure: the hydrostatic ramp in
+/// `ramp_steps` time steps, then the axial loading at `steps_per_strain` time steps per unit
+/// strain until its limit state or `strain_cap` (the limit-state stop rule), sampled about 1000
+/// times to the cap, and finds its limit states with `options`.
+Measurement measure_triaxial(dem::Scene scene, const packing::Packing& packing,
+                             std::int64_t ramp_steps, double steps_per_strain, double strain_cap,
+                             const curves::LimitStateOptions& options);
+
 } // namespace tomodem::calibrate

@@ -1,12 +1,10 @@
 #include "curves/limit_states.hpp"
 
 #include "core/error.hpp"
-#include "core/text.hpp"
 #include "curves/smoothing.hpp"
 #include "curves/units.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -36,20 +34,11 @@ FitRange parse_fit_range(const std::string& text) {
         throw bad();
     // A bound is a number, optionally followed by a stress unit.
     const auto bound = [&](std::string_view s, bool& absolute) {
-        s = trim(s);
-        std::size_t split = s.size();
-        while (split > 0 && std::isalpha(static_cast<unsigned char>(s[split - 1])))
-            --split;
-        double v = 0;
-        if (!parse_double(trim(s.substr(0, split)), v) || !std::isfinite(v))
+        const auto v = parse_stress_text(s);
+        if (!v)
             throw bad();
-        absolute = split < s.size();
-        if (!absolute)
-            return v;
-        const auto factor = stress_unit_to_pa(s.substr(split));
-        if (!factor)
-            throw bad();
-        return v * *factor;
+        absolute = v->has_unit;
+        return v->value;
     };
     FitRange r;
     bool abs_from = false, abs_to = false;

@@ -12,4 +12,12 @@ std::optional<double> stress_unit_to_pa(std::string_view unit);
 /// Factor to a dimensionless strain for "", "1", "-", "m/m" (1) and "%" or "pct" (0.01).
 std::optional<double> strain_unit_to_ratio(std::string_view unit);
 
+/// A finite number optionally followed by a stress unit ("50MPa", "5e7"), in Pa when it has one;
+/// nothing for anything else.
+struct StressText {
+    double value = 0;
+    bool has_unit = false;
+};
+std::optional<StressText> parse_stress_text(std::string_view text);
+
 } // namespace tomodem::curves

@@ -161,6 +161,51 @@ TEST(CalibrateTool, AHydrostaticCurveTheLawCannotFollowIsOneLineWithStatus2) {
     EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(CalibrateTool, ATriaxialLimitSetsTheLinkFrictionAngle) {
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir);
+    // The tool's plumbing, not the search (test_friction.cpp), is tested: the scene's φ_i gives
+    // about 99 MPa.
+    const auto r = test::run_tool(
+        "calibrate", {scene.string(), "-o", (dir / "mortar.toml").string(), "--triaxial-limit",
+                      "10MPa:95MPa", "--friction-tolerance", "0.1", "--triaxial-steps-per-strain",
+                      "2e6", "--report", (dir / "r.json").string(), "--threads", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string material = test::read_file(dir / "mortar.toml");
+    EXPECT_NE(material.find("# Measured: q_lim"), std::string::npos) << material;
+    const auto sf = dem::io::parse_scene("[materials.mortar]\n" + material +
+                                             "[loading]\ntype = \"uniaxial_compression\"\n"
+                                             "axial_strain_rate = 1\n[stop]\naxial_strain = 0.01\n",
+                                         "pasted.toml", dir);
+    const auto& m = sf.scene.parameters.pair[0];
+    std::ifstream in(dir / "r.json");
+    const auto j = nlohmann::json::parse(in);
+    const auto& f = j["friction"];
+    EXPECT_NEAR(m.link_friction_angle * 180 / 3.141592653589793,
+                f["link_friction_angle_deg"].get<double>(), 1e-9);
+    EXPECT_EQ(f["targets"][0]["confining_pressure_pa"].get<double>(), 10e6);
+    EXPECT_EQ(f["targets"][0]["target_limit_deviator_pa"].get<double>(), 95e6);
+    EXPECT_LE(std::abs(f["targets"][0]["relative_error"].get<double>()), 0.1);
+    EXPECT_EQ(f["evaluations"].size(), f["runs"].get<std::size_t>());
+    // One confinement: φ_c is the scene's.
+    EXPECT_NEAR(m.contact_friction_angle * 180 / 3.141592653589793, 20, 1e-9);
+    EXPECT_EQ(j["calibrated"], nlohmann::json::array({"link_friction_angle"}));
+    const auto bad = test::run_tool("calibrate", {scene.string(), "-o", (dir / "x.toml").string(),
+                                                  "--triaxial-limit", "10MPa-60MPa", "-q"});
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+    EXPECT_NE(bad.err.find("is not CONFINEMENT:DEVIATOR"), std::string::npos) << bad.err;
+    // Below φ_i ≈ 20° this packing's limit deviator at 10 MPa stays near 83 MPa (φ_i no longer
+    // sets it): 60 MPa is out of reach, said with the range the runs gave.
+    const auto far = test::run_tool(
+        "calibrate", {scene.string(), "-o", (dir / "x.toml").string(), "--triaxial-limit",
+                      "10MPa:60MPa", "--triaxial-steps-per-strain", "2e6", "--threads", "1", "-q"});
+    EXPECT_EQ(far.exit_code, 2);
+    EXPECT_EQ(std::count(far.err.begin(), far.err.end(), '\n'), 1) << far.err;
+    EXPECT_NE(far.err.find("is beyond what phi_i gives"), std::string::npos) << far.err;
+    EXPECT_FALSE(fs::exists(dir / "x.toml"));
+}
+
 TEST(CalibrateTool, UnreachableTargetsAndBadScenesAreOneLineWithStatus2AndNoOutput) {
     const auto dir = test::scratch_dir();
     const auto scene = write_scene(dir);
