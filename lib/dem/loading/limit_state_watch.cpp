@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace tomodem::dem::loading {
 
@@ -48,6 +49,8 @@ bool LimitStateWatch::reached() {
                                             curves::LimitStateOptions{});
     } catch (const InputError&) {
         return false; // too few rows in the loading yet
+    } catch (const std::invalid_argument&) {
+        return false; // rows without a strain change yet: no fit
     }
     const bool limit = states_->limit_kind == curves::LimitKind::peak ||
                        states_->limit_kind == curves::LimitKind::plateau;

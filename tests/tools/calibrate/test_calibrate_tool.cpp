@@ -41,27 +41,53 @@ axial_strain = 0.01
     return dir / "scene.toml";
 }
 
+/// What calibrate wrote, as a user takes it: the material file, pasted into a scene's
+/// [materials.mortar], and the report.
+struct Calibrated {
+    int exit_code = -1;
+    std::string err, material_text;
+    dem::model::InteractionMaterial material;
+    nlohmann::json report;
+};
+
+/// Runs calibrate on `scene` with `options`, writing dir/mortar.toml and dir/r.json.
+Calibrated calibrate_and_paste(const fs::path& dir, const fs::path& scene,
+                               const std::vector<std::string>& options) {
+    std::vector<std::string> args{
+        scene.string(), "-o", (dir / "mortar.toml").string(), "--report", (dir / "r.json").string(),
+        "--threads",    "1"};
+    args.insert(args.end(), options.begin(), options.end());
+    const auto r = test::run_tool("calibrate", args);
+    Calibrated c;
+    c.exit_code = r.exit_code;
+    c.err = r.err;
+    if (r.exit_code != 0)
+        return c;
+    c.material_text = test::read_file(dir / "mortar.toml");
+    c.material = dem::io::parse_scene("[materials.mortar]\n" + c.material_text +
+                                          "[loading]\ntype = \"uniaxial_compression\"\n"
+                                          "axial_strain_rate = 1\n[stop]\naxial_strain = 0.01\n",
+                                      "pasted.toml", dir)
+                     .scene.parameters.pair[0];
+    std::ifstream in(dir / "r.json");
+    c.report = nlohmann::json::parse(in);
+    return c;
+}
+
 } // namespace
 
 TEST(CalibrateTool, WritesAMaterialFileAScenePastesIn) {
     const auto dir = test::scratch_dir();
-    const auto scene = write_scene(dir);
-    const auto r = test::run_tool(
-        "calibrate",
-        {scene.string(), "-o", (dir / "mortar.toml").string(), "--young-modulus", "25e9",
-         "--poisson-ratio", "0.18", "--compressive-strength", "20e6", "--tensile-strength", "6e6",
-         "--strength-tolerance", "0.05", "--report", (dir / "r.json").string(), "--threads", "1"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    const std::string material = test::read_file(dir / "mortar.toml");
-    EXPECT_NE(material.find("# provenance: {"), std::string::npos);
-    EXPECT_NE(material.find("cohesive_radius_factor = 1.5"), std::string::npos) << material;
-    const auto sf = dem::io::parse_scene("[materials.mortar]\n" + material +
-                                             "[loading]\ntype = \"uniaxial_compression\"\n"
-                                             "axial_strain_rate = 1\n[stop]\naxial_strain = 0.01\n",
-                                         "pasted.toml", dir);
-    const auto& m = sf.scene.parameters.pair[0];
-    std::ifstream in(dir / "r.json");
-    const auto j = nlohmann::json::parse(in);
+    const auto c = calibrate_and_paste(dir, write_scene(dir),
+                                       {"--young-modulus", "25e9", "--poisson-ratio", "0.18",
+                                        "--compressive-strength", "20e6", "--tensile-strength",
+                                        "6e6", "--strength-tolerance", "0.05"});
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    EXPECT_NE(c.material_text.find("# provenance: {"), std::string::npos);
+    EXPECT_NE(c.material_text.find("cohesive_radius_factor = 1.5"), std::string::npos)
+        << c.material_text;
+    const auto& m = c.material;
+    const auto& j = c.report;
     const auto& e = j["elastic"];
     EXPECT_DOUBLE_EQ(m.micro_young_modulus, e["micro_young_modulus_pa"].get<double>());
     EXPECT_DOUBLE_EQ(m.shear_normal_stiffness_ratio,
@@ -105,24 +131,18 @@ fs::path write_hydrostatic_curve(const fs::path& path, double k1, double e1, dou
 
 TEST(CalibrateTool, AHydrostaticCurveSetsTheCompactionBranch) {
     const auto dir = test::scratch_dir();
-    const auto scene = write_scene(dir);
     const auto curve =
         write_hydrostatic_curve(dir / "hydrostatic.csv", 12e9, 0.004, 3e9, 0.03, 10e9, 0.05);
     // A loose tolerance: the tool's plumbing, not the search (test_compaction.cpp), is tested.
-    const auto r = test::run_tool(
-        "calibrate", {scene.string(), "-o", (dir / "mortar.toml").string(), "--hydrostatic-curve",
-                      curve.string(), "--compaction-tolerance", "0.4", "--hydrostatic-steps",
-                      "10000", "--report", (dir / "r.json").string(), "--threads", "1"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    const std::string material = test::read_file(dir / "mortar.toml");
-    EXPECT_NE(material.find("# Measured: hydrostatic onset"), std::string::npos) << material;
-    const auto sf = dem::io::parse_scene("[materials.mortar]\n" + material +
-                                             "[loading]\ntype = \"hydrostatic\"\n"
-                                             "confining_pressure = 1e8\npressure_rate = 1e10\n",
-                                         "pasted.toml", dir);
-    const auto& m = sf.scene.parameters.pair[0];
-    std::ifstream in(dir / "r.json");
-    const auto j = nlohmann::json::parse(in);
+    const auto run =
+        calibrate_and_paste(dir, write_scene(dir),
+                            {"--hydrostatic-curve", curve.string(), "--compaction-tolerance", "0.4",
+                             "--hydrostatic-steps", "10000"});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_NE(run.material_text.find("# Measured: hydrostatic onset"), std::string::npos)
+        << run.material_text;
+    const auto& m = run.material;
+    const auto& j = run.report;
     const auto& c = j["compaction"];
     EXPECT_DOUBLE_EQ(m.compaction_onset_strain,
                      c["result"]["compaction_onset_strain"].get<double>());
@@ -166,20 +186,13 @@ TEST(CalibrateTool, ATriaxialLimitSetsTheLinkFrictionAngle) {
     const auto scene = write_scene(dir);
     // The tool's plumbing, not the search (test_friction.cpp), is tested: the scene's φ_i gives
     // about 99 MPa.
-    const auto r = test::run_tool(
-        "calibrate", {scene.string(), "-o", (dir / "mortar.toml").string(), "--triaxial-limit",
-                      "10MPa:95MPa", "--friction-tolerance", "0.1", "--triaxial-steps-per-strain",
-                      "2e6", "--report", (dir / "r.json").string(), "--threads", "1"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    const std::string material = test::read_file(dir / "mortar.toml");
-    EXPECT_NE(material.find("# Measured: q_lim"), std::string::npos) << material;
-    const auto sf = dem::io::parse_scene("[materials.mortar]\n" + material +
-                                             "[loading]\ntype = \"uniaxial_compression\"\n"
-                                             "axial_strain_rate = 1\n[stop]\naxial_strain = 0.01\n",
-                                         "pasted.toml", dir);
-    const auto& m = sf.scene.parameters.pair[0];
-    std::ifstream in(dir / "r.json");
-    const auto j = nlohmann::json::parse(in);
+    const auto run = calibrate_and_paste(dir, scene,
+                                         {"--triaxial-limit", "10MPa:95MPa", "--friction-tolerance",
+                                          "0.1", "--triaxial-steps-per-strain", "2e6"});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_NE(run.material_text.find("# Measured: q_lim"), std::string::npos) << run.material_text;
+    const auto& m = run.material;
+    const auto& j = run.report;
     const auto& f = j["friction"];
     EXPECT_NEAR(m.link_friction_angle * 180 / 3.141592653589793,
                 f["link_friction_angle_deg"].get<double>(), 1e-9);
