@@ -19,16 +19,17 @@
 using namespace tomodem;
 
 int main(int argc, char** argv) {
-    cli::Tool tool("dem-run",
-                   "Run the discrete model (cohesive links and contacts, paper §3) on a sphere "
-                   "packing under the loading of a TOML scene file (uniaxial compression or "
-                   "tension, hydrostatic, triaxial, or a path of stages), and write its history to "
-                   "HDF5. Stresses and "
-                   "strains in the result are tension positive, SI units. See docs/scene.md for "
-                   "the scene keys and docs/formats.md for the result layout. SIGINT, SIGTERM or "
-                   "SIGHUP stops the run at the end of the current step and writes the partial "
-                   "history (status = interrupted); a second one ends it at once, leaving no "
-                   "output.");
+    cli::Tool tool(
+        "dem-run",
+        "Run the discrete model (cohesive links and contacts, paper §3) on a sphere "
+        "packing under the loading of a TOML scene file (uniaxial compression or "
+        "tension, hydrostatic, triaxial, or a path of stages), and write its history to "
+        "HDF5, with an XDMF description beside it (RESULT.xmf) that ParaView opens. "
+        "Stresses and strains in the result are tension positive, SI units. See docs/scene.md for "
+        "the scene keys and docs/formats.md for the result layout. SIGINT, SIGTERM or "
+        "SIGHUP stops the run at the end of the current step and writes the partial "
+        "history (status = interrupted); a second one ends it at once, leaving no "
+        "output.");
     // From the start, so a signal during setup still ends the run after its first step.
     cli::defer_first_signal();
     std::string scene_path, output, packing_override, snapshots;
@@ -79,6 +80,8 @@ int main(int argc, char** argv) {
 
         // Every output path is checked before the run starts.
         cli::AtomicOutput result_out(output);
+        // ParaView's description of the result, beside it (it names the result by file name).
+        cli::AtomicOutput xmf_out(std::filesystem::path(output).replace_extension(".xmf"));
         const bool want_snapshots = !scene.output.snapshot_strains.empty() ||
                                     scene.output.snapshot_interval > 0 ||
                                     scene.output.snapshot_at_end;
@@ -186,13 +189,18 @@ int main(int argc, char** argv) {
                         {"confinement_error_max", summary.guards.confinement_error},
                         {"energy_balance_error_max", summary.guards.energy_balance_error},
                         {"unbalanced_force_ratio_max", summary.guards.unbalanced_force_ratio}};
-        dem::io::write_result(result_out.temp_path(), meta, history);
+        const auto* spheres = snap ? &snap->spheres() : nullptr;
+        dem::io::write_result(result_out.temp_path(), meta, history, spheres);
+        dem::io::write_result_xdmf(xmf_out.temp_path(),
+                                   std::filesystem::path(output).filename().string(),
+                                   history.size(), spheres, prov);
         if (snap) {
             snap->write_collection(pvd_out->temp_path());
             vtp_dir->commit();
             pvd_out->commit();
         }
         result_out.commit();
+        xmf_out.commit();
 
         const auto& last = summary.last;
         const double updates = static_cast<double>(summary.steps) *

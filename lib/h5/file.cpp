@@ -209,6 +209,18 @@ std::vector<std::size_t> File::shape(const std::string& dataset) const {
     return {dims.begin(), dims.end()};
 }
 
+File::ElementType File::element_type(const std::string& dataset) const {
+    Id d = open_dataset(dataset);
+    Id type(H5Dget_type(d.get()), H5Tclose);
+    const H5T_class_t cls = H5Tget_class(type.get());
+    const std::size_t bytes = H5Tget_size(type.get());
+    if (cls == H5T_FLOAT)
+        return {"float", bytes};
+    if (cls == H5T_INTEGER)
+        return {H5Tget_sign(type.get()) == H5T_SGN_NONE ? "uint" : "int", bytes};
+    return {"other", bytes};
+}
+
 template <class T>
 std::vector<T> File::read(const std::string& dataset, std::vector<std::size_t>* dims_out) const {
     Id d = open_dataset(dataset);

@@ -71,6 +71,13 @@ public:
 
     /// The shape of a dataset; throws InputError naming it if it is missing.
     std::vector<std::size_t> shape(const std::string& dataset) const;
+    /// How a dataset's numbers are stored: "float", "int" or "uint" and their size in bytes;
+    /// "other" for anything else.
+    struct ElementType {
+        std::string kind;
+        std::size_t bytes = 0;
+    };
+    ElementType element_type(const std::string& dataset) const;
     /// Reads a whole dataset, converting numerically to T; an integer T refuses floating data.
     template <class T>
     std::vector<T> read(const std::string& dataset, std::vector<std::size_t>* dims = nullptr) const;

@@ -28,19 +28,6 @@ template <> const char* type_name<std::uint8_t>() {
     return "UInt8";
 }
 
-std::string xml_comment(const std::string& provenance_json) {
-    // An XML comment may not hold "--". A hyphen can only follow another inside a JSON string,
-    // where the escape \u002d stands for it, so any JSON parser reads the text back exactly.
-    std::string safe;
-    for (char c : provenance_json) {
-        if (c == '-' && !safe.empty() && safe.back() == '-')
-            safe += "\\u002d";
-        else
-            safe += c;
-    }
-    return "<!-- provenance: " + safe + " -->\n";
-}
-
 /// Collects array headers for the XML part and their bytes for the appended block.
 class Appended {
 public:
@@ -99,6 +86,42 @@ void finish(const std::filesystem::path& path, const std::ostringstream& xml, co
 const char* header = "<?xml version=\"1.0\"?>\n";
 
 } // namespace
+
+std::string xml_comment(const std::string& provenance_json) {
+    // An XML comment may not hold "--". A hyphen can only follow another inside a JSON string,
+    // where the escape \u002d stands for it, so any JSON parser reads the text back exactly.
+    std::string safe;
+    for (char c : provenance_json) {
+        if (c == '-' && !safe.empty() && safe.back() == '-')
+            safe += "\\u002d";
+        else
+            safe += c;
+    }
+    return "<!-- provenance: " + safe + " -->\n";
+}
+
+std::string xml_escape(const std::string& text) {
+    std::string out;
+    for (char c : text) {
+        switch (c) {
+        case '&':
+            out += "&amp;";
+            break;
+        case '<':
+            out += "&lt;";
+            break;
+        case '>':
+            out += "&gt;";
+            break;
+        case '"':
+            out += "&quot;";
+            break;
+        default:
+            out += c;
+        }
+    }
+    return out;
+}
 
 void write_vtp(const std::filesystem::path& path, const PolyData& d, const std::string& prov) {
     const std::size_t n_points = d.points.size() / 3;
@@ -183,7 +206,7 @@ void write_pvd(const std::filesystem::path& path, const std::vector<PvdEntry>& e
         << "<VTKFile type=\"Collection\" version=\"1.0\">\n <Collection>\n";
     for (const auto& e : entries)
         out << "  <DataSet timestep=\"" << e.time << "\" part=\"" << e.part << "\" file=\""
-            << e.file << "\"/>\n";
+            << xml_escape(e.file) << "\"/>\n";
     out << " </Collection>\n</VTKFile>\n";
     finish_output(out, path);
 }

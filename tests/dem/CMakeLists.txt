@@ -24,3 +24,10 @@ tomodem_test(test_dem_leave_outs SOURCES test_leave_outs.cpp
   DEPS tomodem::dem tomodem_dem_test_packings LABELS dem)
 tomodem_test(test_dem_density_scaling SOURCES test_density_scaling.cpp
   DEPS tomodem::calibrate tomodem_dem_test_packings LABELS dem)
+# XDMF descriptions checked against the HDF5 they name (also by dem-run's tests).
+add_library(tomodem_dem_test_xdmf STATIC support/test_xdmf.cpp)
+target_include_directories(tomodem_dem_test_xdmf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(tomodem_dem_test_xdmf PUBLIC tomodem_test_support
+  PRIVATE tomodem::h5 nlohmann_json::nlohmann_json fmt::fmt)
+tomodem_test(test_dem_result_xdmf SOURCES test_result_xdmf.cpp
+  DEPS tomodem::dem tomodem_dem_test_xdmf nlohmann_json::nlohmann_json LABELS dem)

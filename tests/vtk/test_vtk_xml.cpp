@@ -81,6 +81,16 @@ TEST(VtkXml, UnstructuredGridAndCollection) {
     EXPECT_EQ(test::xml_error(dir / "s.pvd"), "");
 }
 
+TEST(VtkXml, ACollectionEscapesItsFileNames) {
+    // dem-run names the .vtp folder after the user's .pvd, which may hold any character.
+    const auto dir = test::scratch_dir();
+    vtk::write_pvd(dir / "s.pvd", {{0.0, "a&b<\"c\">_vtp/step.vtp"}});
+    EXPECT_EQ(test::xml_error(dir / "s.pvd"), "");
+    EXPECT_NE(
+        test::read_file(dir / "s.pvd").find("file=\"a&amp;b&lt;&quot;c&quot;&gt;_vtp/step.vtp\""),
+        std::string::npos);
+}
+
 TEST(VtkXml, QuadsArePolysWithTheirCellData) {
     vtk::PolyData d;
     d.points = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};

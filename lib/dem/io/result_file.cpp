@@ -1,11 +1,192 @@
 #include "dem/io/result_file.hpp"
 
+#include "core/output_file.hpp"
 #include "h5/file.hpp"
+#include "vtk/vtk_xml.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 namespace tomodem::dem::io {
 
+namespace {
+
+// The /history datasets the XDMF shows, as write_result writes them: i64 or f64, [T] or [T][6]
+// (then shown as six columns named by their components).
+struct HistoryColumn {
+    const char* name;
+    bool integer;
+    const char* components = nullptr;
+};
+constexpr const char* voigt = "xx yy zz yz xz xy";
+const HistoryColumn history_columns[] = {{"step", true},
+                                         {"time", false},
+                                         {"time_step", false},
+                                         {"phase", true},
+                                         {"stage", true},
+                                         {"strain_gauges", false, voigt},
+                                         {"strain_platens", false, voigt},
+                                         {"stress_walls", false, voigt},
+                                         {"stress_internal", false, voigt},
+                                         {"wall_position", false, "x- x+ y- y+ z- z+"},
+                                         {"unbalanced_force_ratio", false},
+                                         {"energy/boundary_work", false},
+                                         {"energy/elastic", false},
+                                         {"energy/damping", false},
+                                         {"energy/friction", false},
+                                         {"energy/fracture", false},
+                                         {"energy/compaction", false},
+                                         {"energy/kinetic", false},
+                                         {"links_intact", true},
+                                         {"links_broken_tension", true},
+                                         {"links_broken_shear", true},
+                                         {"contacts", true}};
+
+std::string snapshot_group(std::int64_t step) {
+    return fmt::format("/snapshots/step_{:09d}", step);
+}
+
+void write_snapshots(h5::File& f, const SphereSnapshots& s) {
+    const std::size_t n = s.radius.size();
+    std::vector<std::int64_t> steps;
+    std::vector<double> times;
+    for (const auto& at : s.at) {
+        steps.push_back(at.step);
+        times.push_back(at.time);
+    }
+    f.create_group("/snapshots");
+    f.write("/snapshots/step", steps);
+    f.write("/snapshots/time", times, "s");
+    f.write("/snapshots/radius", s.radius, "m");
+    f.write("/snapshots/id", s.id);
+    f.write("/snapshots/phase", s.phase);
+    f.write("/snapshots/aggregate_id", s.aggregate_id);
+    for (const auto& at : s.at) {
+        const std::string g = snapshot_group(at.step);
+        f.create_group(g);
+        f.write(g + "/position", at.position, {n, 3}, "m");
+        f.write(g + "/displacement", at.displacement, {n, 3}, "m");
+        f.write(g + "/velocity", at.velocity, {n, 3}, "m/s");
+        f.write(g + "/volume", at.volume, "m^3");
+        f.write(g + "/stress", at.stress, {n, 6}, "Pa");
+        f.set_attribute(g + "/stress", "order", std::string("xx yy zz xy yz xz"));
+    }
+}
+
+/// XDMF DataItems naming datasets of one HDF5 file.
+class Items {
+public:
+    explicit Items(const std::string& h5_name) : h5_(vtk::xml_escape(h5_name)) {}
+
+    /// A whole dataset of the given shape and element type ("Float", "Int", "UChar"; bytes).
+    std::string dataset(const std::string& path, const std::vector<std::size_t>& dims,
+                        const char* type, int bytes, const std::string& indent) const {
+        return fmt::format("{}<DataItem Format=\"HDF\" Dimensions=\"{}\" NumberType=\"{}\" "
+                           "Precision=\"{}\">{}:{}</DataItem>\n",
+                           indent, fmt::join(dims, " "), type, bytes, h5_, path);
+    }
+    /// Column `column` of a [rows][columns] dataset, as [rows][1].
+    std::string column(const std::string& path, std::size_t rows, std::size_t columns,
+                       std::size_t column, const char* type, int bytes,
+                       const std::string& indent) const {
+        return fmt::format("{0}<DataItem ItemType=\"HyperSlab\" Dimensions=\"{1} 1\">\n"
+                           "{0} <DataItem Format=\"XML\" Dimensions=\"3 2\" NumberType=\"Int\" "
+                           "Precision=\"8\">0 {2} 1 1 {1} 1</DataItem>\n"
+                           "{3}{0}</DataItem>\n",
+                           indent, rows, column,
+                           dataset(path, {rows, columns}, type, bytes, indent + " "));
+    }
+    /// Columns 0, 1, 2 of a [rows][columns] dataset, as [rows][3].
+    std::string first_three(const std::string& path, std::size_t rows, std::size_t columns,
+                            const std::string& indent) const {
+        return fmt::format("{0}<DataItem ItemType=\"HyperSlab\" Dimensions=\"{1} 3\">\n"
+                           "{0} <DataItem Format=\"XML\" Dimensions=\"3 2\" NumberType=\"Int\" "
+                           "Precision=\"8\">0 0 1 1 {1} 3</DataItem>\n"
+                           "{2}{0}</DataItem>\n",
+                           indent, rows, dataset(path, {rows, columns}, "Float", 8, indent + " "));
+    }
+
+private:
+    std::string h5_;
+};
+
+std::string attribute(const std::string& name, const char* type, const std::string& item,
+                      const std::string& indent) {
+    return fmt::format("{0}<Attribute Name=\"{1}\" AttributeType=\"{2}\" Center=\"Node\">\n{3}{0}"
+                       "</Attribute>\n",
+                       indent, vtk::xml_escape(name), type, item);
+}
+
+std::string history_grid(const Items& items, std::size_t t) {
+    std::string x = "  <Grid Name=\"history\" GridType=\"Uniform\">\n";
+    x += fmt::format("   <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
+                     "NodesPerElement=\"1\"/>\n",
+                     t);
+    // A point per row, at the gauge strain's normal components: the run's strain path.
+    x += "   <Geometry GeometryType=\"XYZ\">\n";
+    x += items.first_three("/history/strain_gauges", t, 6, "    ");
+    x += "   </Geometry>\n";
+    for (const auto& c : history_columns) {
+        const std::string path = std::string("/history/") + c.name;
+        std::string name = c.name;
+        std::replace(name.begin(), name.end(), '/', '_');
+        const char* type = c.integer ? "Int" : "Float";
+        if (!c.components) {
+            x += attribute(name, "Scalar", items.dataset(path, {t}, type, 8, "    "), "   ");
+            continue;
+        }
+        std::istringstream labels(c.components);
+        std::string label;
+        for (std::size_t k = 0; labels >> label; ++k)
+            x += attribute(name + "_" + label, "Scalar",
+                           items.column(path, t, 6, k, type, 8, "    "), "   ");
+    }
+    return x + "  </Grid>\n";
+}
+
+std::string spheres_grid(const Items& items, const SphereSnapshots& s) {
+    const std::size_t n = s.radius.size();
+    std::string x = "  <Grid Name=\"spheres\" GridType=\"Collection\" "
+                    "CollectionType=\"Temporal\">\n";
+    for (const auto& at : s.at) {
+        const std::string g = snapshot_group(at.step);
+        const std::string in = "     ";
+        x += fmt::format("   <Grid Name=\"{}\" GridType=\"Uniform\">\n", g.substr(11));
+        x += fmt::format("    <Time Value=\"{}\"/>\n", at.time); // shortest exact form
+        x += fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
+                         "NodesPerElement=\"1\"/>\n",
+                         n);
+        x += "    <Geometry GeometryType=\"XYZ\">\n";
+        x += items.dataset(g + "/position", {n, 3}, "Float", 8, in);
+        x += "    </Geometry>\n";
+        x += attribute("radius", "Scalar", items.dataset("/snapshots/radius", {n}, "Float", 8, in),
+                       "    ");
+        x += attribute("id", "Scalar", items.dataset("/snapshots/id", {n}, "Int", 8, in), "    ");
+        x += attribute("phase", "Scalar", items.dataset("/snapshots/phase", {n}, "UChar", 1, in),
+                       "    ");
+        x += attribute("aggregate_id", "Scalar",
+                       items.dataset("/snapshots/aggregate_id", {n}, "Int", 4, in), "    ");
+        for (const char* v : {"displacement", "velocity"})
+            x += attribute(v, "Vector", items.dataset(g + "/" + v, {n, 3}, "Float", 8, in), "    ");
+        x += attribute("volume", "Scalar", items.dataset(g + "/volume", {n}, "Float", 8, in),
+                       "    ");
+        // "Matrix" keeps the six components in their stored order, ParaView's for a symmetric
+        // tensor; XDMF's "Tensor6" would read them as xx xy xz yy yz zz.
+        x += attribute("stress", "Matrix", items.dataset(g + "/stress", {n, 6}, "Float", 8, in),
+                       "    ");
+        x += "   </Grid>\n";
+    }
+    return x + "  </Grid>\n";
+}
+
+} // namespace
+
 void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
-                  const std::vector<loading::HistoryRecord>& h) {
+                  const std::vector<loading::HistoryRecord>& h, const SphereSnapshots* snapshots) {
     auto f = h5::File::create(path);
     f.set_attribute("/", "format", std::string(result_format));
     f.set_attribute("/", "format_version", result_format_version);
@@ -86,7 +267,25 @@ void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
             column([](const R& r) { return r.links_broken_tension; }));
     f.write("/history/links_broken_shear", column([](const R& r) { return r.links_broken_shear; }));
     f.write("/history/contacts", column([](const R& r) { return r.contacts; }));
+    if (snapshots && !snapshots->at.empty())
+        write_snapshots(f, *snapshots);
     f.close();
+}
+
+void write_result_xdmf(const std::filesystem::path& xmf, const std::string& h5_name,
+                       std::size_t history_rows, const SphereSnapshots* snapshots,
+                       const std::string& provenance_json) {
+    const Items items(h5_name);
+    std::ofstream out(xmf);
+    if (!out)
+        throw std::runtime_error("cannot write '" + xmf.string() + "'");
+    out << "<?xml version=\"1.0\"?>\n"
+        << vtk::xml_comment(provenance_json) << "<Xdmf Version=\"2.0\">\n <Domain>\n"
+        << history_grid(items, history_rows);
+    if (snapshots && !snapshots->at.empty())
+        out << spheres_grid(items, *snapshots);
+    out << " </Domain>\n</Xdmf>\n";
+    finish_output(out, xmf);
 }
 
 } // namespace tomodem::dem::io

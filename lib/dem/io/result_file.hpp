@@ -1,6 +1,7 @@
 #pragma once
-// The DEM result file (HDF5) read by extract-curves; its layout is documented in docs/formats.md
-// "DEM result". Stresses and strains are tension positive, in SI units.
+// The DEM result file (HDF5) read by extract-curves, and its XDMF description for ParaView; their
+// layout is documented in docs/formats.md "DEM result". Stresses and strains are tension
+// positive, in SI units.
 #include "dem/loading/protocol.hpp"
 
 #include <filesystem>
@@ -27,7 +28,35 @@ struct ResultMetadata {
     std::map<std::string, double> numbers;
 };
 
+/// The spheres of one snapshot, as its .vtp holds them (dem/io/snapshots.hpp).
+struct SphereSnapshot {
+    std::int64_t step = 0;
+    double time = 0;                                      // s
+    std::vector<double> position, displacement, velocity; // [N][3], m and m/s
+    std::vector<double> volume;                           // [N], m^3
+    std::vector<double> stress;                           // [N][6], Pa, xx yy zz xy yz xz
+};
+
+/// Every snapshot's spheres, kept for the result when the run asks for snapshots. Spheres are
+/// never reordered or removed during a run, so what does not change is stored once.
+struct SphereSnapshots {
+    std::vector<double> radius; // m
+    std::vector<std::int64_t> id;
+    std::vector<std::uint8_t> phase;
+    std::vector<std::int32_t> aggregate_id;
+    std::vector<SphereSnapshot> at;
+};
+
+/// Writes the result; with `snapshots` that hold any, also their /snapshots group.
 void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
-                  const std::vector<loading::HistoryRecord>& history);
+                  const std::vector<loading::HistoryRecord>& history,
+                  const SphereSnapshots* snapshots = nullptr);
+
+/// Writes the XDMF 2 description of a result written by write_result, whose file the
+/// description names `h5_name` (relative to `xmf`): the history as one point per row, and the
+/// snapshots' spheres over time when it has any. `provenance_json` goes in an XML comment.
+void write_result_xdmf(const std::filesystem::path& xmf, const std::string& h5_name,
+                       std::size_t history_rows, const SphereSnapshots* snapshots,
+                       const std::string& provenance_json);
 
 } // namespace tomodem::dem::io

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <stdexcept>
+#include <variant>
 
 namespace tomodem::dem::io {
 
@@ -39,6 +41,13 @@ std::vector<Eigen::Matrix3d> sphere_moments(const engine::Engine& engine) {
         }
     }
     return m;
+}
+
+template <class T> std::vector<T> take(vtk::PolyData& d, const std::string& name) {
+    for (auto& a : d.point_data)
+        if (a.name == name)
+            return std::move(std::get<std::vector<T>>(a.values));
+    throw std::logic_error("a snapshot without point data '" + name + "'");
 }
 
 } // namespace
@@ -140,9 +149,18 @@ void SnapshotWriter::write(const engine::Engine& engine, const model::ConcreteMo
                            const loading::HistoryRecord& at, double specimen_volume) {
     const std::string name = fmt::format("step_{:09d}.vtp", at.step);
     const std::string walls = fmt::format("walls_{:09d}.vtp", at.step);
-    vtk::write_vtp(directory_ / name, snapshot_polydata(engine, model, specimen_volume),
-                   provenance_);
+    auto spheres = snapshot_polydata(engine, model, specimen_volume);
+    vtk::write_vtp(directory_ / name, spheres, provenance_);
     entries_.push_back({at.time, reference_name_ + "/" + name, 0});
+    if (spheres_.at.empty()) {
+        spheres_.radius = take<double>(spheres, "radius");
+        spheres_.id = take<std::int64_t>(spheres, "id");
+        spheres_.phase = take<std::uint8_t>(spheres, "phase");
+        spheres_.aggregate_id = take<std::int32_t>(spheres, "aggregate_id");
+    }
+    spheres_.at.push_back({at.step, at.time, std::move(spheres.points),
+                           take<double>(spheres, "displacement"), take<double>(spheres, "velocity"),
+                           take<double>(spheres, "volume"), take<double>(spheres, "stress")});
     // A run held by clamped platens alone has no wall to draw.
     const auto& w = engine.walls();
     if (std::any_of(w.begin(), w.end(), [](const engine::Wall& x) { return x.active; })) {

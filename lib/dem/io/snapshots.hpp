@@ -3,8 +3,10 @@
 // spheres as points (radius, id, phase, aggregate id, displacement, velocity, their share of the
 // specimen volume and their stress) with the interactions as lines (state and forces), a .vtp of
 // the active walls as quadrilaterals, and a .pvd collection that orders them in time (spheres
-// part 0, walls part 1).
+// part 0, walls part 1). The spheres' point data are also kept for the result file, which the
+// run's XDMF description shows in ParaView.
 #include "dem/engine/engine.hpp"
+#include "dem/io/result_file.hpp"
 #include "dem/loading/protocol.hpp"
 #include "dem/model/concrete_model.hpp"
 #include "vtk/vtk_xml.hpp"
@@ -44,13 +46,16 @@ public:
                const loading::HistoryRecord& at, double specimen_volume);
     /// The collection of every snapshot written so far.
     void write_collection(const std::filesystem::path& pvd) const;
-    /// Snapshots written (each two files).
-    std::size_t count() const { return entries_.size() / 2; }
+    /// Snapshots written.
+    std::size_t count() const { return spheres_.at.size(); }
+    /// The spheres of every snapshot written so far, for write_result.
+    const SphereSnapshots& spheres() const { return spheres_; }
 
 private:
     std::filesystem::path directory_;
     std::string reference_name_, provenance_;
     std::vector<vtk::PvdEntry> entries_;
+    SphereSnapshots spheres_;
 };
 
 } // namespace tomodem::dem::io

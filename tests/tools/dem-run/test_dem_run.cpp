@@ -1,17 +1,20 @@
 // dem-run as a user runs it: help, scene errors naming key and line, a run whose result carries
-// every name docs/formats.md documents, snapshots for ParaView, a forced unstable time step that
-// fails cleanly, and an interrupted run that keeps its partial history.
+// every name docs/formats.md documents, snapshots for ParaView, its XDMF description (loaded by
+// ParaView itself when pvpython is installed), a forced unstable time step that fails cleanly,
+// and an interrupted run that keeps its partial history.
 #include "core/phase.hpp"
 #include "h5/file.hpp"
 #include "packing/packing.hpp"
 #include "test_packings.hpp"
 #include "test_support.hpp"
+#include "test_xdmf.hpp"
 
 #include <algorithm>
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <map>
@@ -205,6 +208,111 @@ TEST(DemRunTool, ResultCarriesEveryDocumentedNameAndSnapshotsOpenInParaView) {
             EXPECT_NE(vtp.find(std::string("Name=\"") + array + "\""), std::string::npos) << array;
     }
     EXPECT_EQ(count, 2);
+
+    // The snapshots' datasets docs/formats.md lists, for each snapshot.
+    const auto snapshot_steps = f.read<std::int64_t>("/snapshots/step");
+    ASSERT_EQ(snapshot_steps.size(), 2u);
+    const auto snapshot_datasets = documented_names("Snapshot datasets of the DEM result");
+    ASSERT_GE(snapshot_datasets.size(), 11u);
+    for (auto name : snapshot_datasets)
+        for (const auto step : snapshot_steps) {
+            const auto at = name.find("<step>");
+            const auto path =
+                at == std::string::npos ? name : name.replace(at, 6, fmt::format("{:09d}", step));
+            EXPECT_TRUE(f.exists(path)) << path << " is documented but not written";
+        }
+
+    // result.xmf: the history, then the spheres at each snapshot's history time; every dataset
+    // it names is in the result as declared.
+    const auto xmf = test::check_xdmf(dir / "result.xmf");
+    EXPECT_TRUE(xmf.problems.empty()) << fmt::format("{}", fmt::join(xmf.problems, "\n"));
+    const auto steps = f.read<std::int64_t>("/history/step");
+    const auto times = f.read<double>("/history/time");
+    ASSERT_EQ(xmf.grids.size(), 3u);
+    EXPECT_EQ(xmf.grids[0].name, "history");
+    EXPECT_EQ(xmf.grids[0].points, steps.size());
+    EXPECT_FALSE(xmf.grids[0].has_time);
+    for (std::size_t k = 0; k < 2; ++k) {
+        const auto& g = xmf.grids[1 + k];
+        EXPECT_EQ(g.name, fmt::format("step_{:09d}", snapshot_steps[k]));
+        EXPECT_EQ(g.points, f.shape("/snapshots/radius")[0]);
+        const auto row = std::find(steps.begin(), steps.end(), snapshot_steps[k]) - steps.begin();
+        ASSERT_LT(static_cast<std::size_t>(row), steps.size()) << snapshot_steps[k];
+        ASSERT_TRUE(g.has_time);
+        EXPECT_EQ(g.time, times[static_cast<std::size_t>(row)]) << g.name;
+    }
+    EXPECT_EQ(nlohmann::json::parse(xmf.provenance_json),
+              nlohmann::json::parse(f.string_attribute("/", "provenance")));
+}
+
+TEST(DemRunTool, AResultWithoutSnapshotsIsDescribedWithoutThem) {
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir, compression);
+    const auto r = test::run_tool(
+        "dem-run", {scene.string(), "-o", (dir / "result.h5").string(), "--threads", "1", "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto f = h5::File::open_read(dir / "result.h5");
+    EXPECT_FALSE(f.exists("/snapshots"));
+    EXPECT_FALSE(fs::exists(dir / "result.pvd"));
+    const auto xmf = test::check_xdmf(dir / "result.xmf");
+    EXPECT_TRUE(xmf.problems.empty()) << fmt::format("{}", fmt::join(xmf.problems, "\n"));
+    ASSERT_EQ(xmf.grids.size(), 1u);
+    EXPECT_EQ(xmf.grids[0].name, "history");
+    EXPECT_EQ(xmf.grids[0].points, f.shape("/history/step")[0]);
+    EXPECT_TRUE(xmf.collections.empty());
+}
+
+TEST(DemRunTool, ParaViewsXdmfReaderShowsTheHistoryAndTheSpheres) {
+    if (test::run_shell("command -v pvpython >/dev/null").exit_code != 0)
+        GTEST_SKIP() << "pvpython not found: ParaView (Debian package paraview, about 440 MB) is "
+                        "not installed by make deps";
+    const auto dir = test::scratch_dir();
+    const auto scene =
+        write_scene(dir, compression, "snapshot_strains = [1e-4]\nsnapshot_at_end = true\n");
+    const auto r = test::run_tool(
+        "dem-run", {scene.string(), "-o", (dir / "result.h5").string(), "--threads", "1", "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // ParaView's own reader, at the last time step: each block's point count and arrays (their
+    // components), and the history's time and the spheres' ids as read.
+    std::ofstream(dir / "load.py") << R"(
+import sys, json
+from paraview import simple, servermanager
+reader = simple.XDMFReader(FileNames=[sys.argv[1]])
+reader.UpdatePipelineInformation()
+times = list(reader.TimestepValues)
+reader.UpdatePipeline(times[-1])
+data = servermanager.Fetch(reader)
+out = {"times": times}
+for i in range(data.GetNumberOfBlocks()):
+    block = data.GetBlock(i)
+    p = block.GetPointData()
+    arrays = {p.GetArrayName(k): p.GetArray(k).GetNumberOfComponents()
+              for k in range(p.GetNumberOfArrays())}
+    key = "time" if "time" in arrays else "id"
+    out[data.GetMetaData(i).Get(data.NAME())] = {
+        "points": block.GetNumberOfPoints(), "arrays": arrays,
+        key: [p.GetArray(key).GetValue(k) for k in range(block.GetNumberOfPoints())]}
+print(json.dumps(out))
+)";
+    const auto pv = test::run_shell("cd " + test::shell_quote(dir.string()) +
+                                    " && pvpython load.py result.xmf 2>&1");
+    ASSERT_EQ(pv.exit_code, 0) << pv.out;
+    const auto j = nlohmann::json::parse(pv.out.substr(pv.out.rfind("\n{") + 1));
+    const auto f = h5::File::open_read(dir / "result.h5");
+    EXPECT_EQ(j.at("times").get<std::vector<double>>(), f.read<double>("/snapshots/time"));
+    const auto& history = j.at("history");
+    EXPECT_EQ(history.at("time").get<std::vector<double>>(), f.read<double>("/history/time"));
+    for (const char* a : {"step", "stress_walls_zz", "strain_gauges_xy", "energy_kinetic",
+                          "wall_position_z+", "contacts"})
+        EXPECT_EQ(history.at("arrays").value(a, 0), 1) << a;
+    const auto& spheres = j.at("spheres");
+    EXPECT_EQ(spheres.at("id").get<std::vector<std::int64_t>>(),
+              f.read<std::int64_t>("/snapshots/id"));
+    const std::map<std::string, int> components = {
+        {"radius", 1},       {"id", 1},       {"phase", 1},  {"aggregate_id", 1},
+        {"displacement", 3}, {"velocity", 3}, {"volume", 1}, {"stress", 6}};
+    using Components = std::map<std::string, int>;
+    EXPECT_EQ(spheres.at("arrays").get<Components>(), components);
 }
 
 TEST(DemRunTool, SnapshotsEveryNStepsHoldTheWallsTheAggregatesAndTheSphereStresses) {
@@ -457,6 +565,7 @@ TEST(DemRunTool, AFailedResultWriteLeavesNoFile) {
     EXPECT_EQ(r.err.rfind("dem-run: error: ", 0), 0u) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(dir / "result.xmf")); // it describes a result that is not there
     EXPECT_TRUE(test::leftover_temporaries(dir).empty());
     ASSERT_EQ(
         test::run_tool("dem-run", {"-q", scene.string(), "-o", out.string(), "--threads", "1"})
