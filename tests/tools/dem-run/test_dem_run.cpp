@@ -574,6 +574,19 @@ TEST(DemRunTool, AFailedResultWriteLeavesNoFile) {
     ASSERT_GT(fs::file_size(out), 4096u); // the limit did cut the result short
 }
 
+TEST(DemRunTool, ADirectoryWhereTheDescriptionGoesIsRefusedBeforeTheRun) {
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir, compression);
+    fs::create_directory(dir / "result.xmf");
+    const auto r = test::run_tool("dem-run", {scene.string(), "-o", (dir / "result.h5").string()});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("result.xmf"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("links per sphere"), std::string::npos) << "the run started: " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "result.h5"));
+    EXPECT_TRUE(fs::is_directory(dir / "result.xmf"));
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+}
+
 TEST(DemRunTool, AResultOntoItsPackingOrItsReportIsRefused) {
     const auto dir = test::scratch_dir();
     const auto scene = write_scene(dir, compression);
