@@ -39,6 +39,32 @@ TEST(H5File, DatasetsAttributesAndSeriesRoundTrip) {
     EXPECT_FALSE(f.exists("/a/c/d"));
 }
 
+TEST(H5File, ElementTypesAreAsWritten) {
+    const auto path = test::scratch_dir() / "t.h5";
+    {
+        auto f = h5::File::create(path);
+        f.write("/f64", std::vector<double>{1});
+        f.write("/f32", std::vector<float>{1});
+        f.write("/i64", std::vector<std::int64_t>{1});
+        f.write("/i32", std::vector<std::int32_t>{1});
+        f.write("/u8", std::vector<std::uint8_t>{1});
+        f.close();
+    }
+    const auto f = h5::File::open_read(path);
+    const std::vector<std::pair<std::string, h5::File::ElementType>> expected = {
+        {"/f64", {"float", 8}},
+        {"/f32", {"float", 4}},
+        {"/i64", {"int", 8}},
+        {"/i32", {"int", 4}},
+        {"/u8", {"uint", 1}}};
+    for (const auto& [name, type] : expected) {
+        const auto stored = f.element_type(name);
+        EXPECT_EQ(stored.kind, type.kind) << name;
+        EXPECT_EQ(stored.bytes, type.bytes) << name;
+    }
+    EXPECT_THROW(f.element_type("/none"), InputError);
+}
+
 TEST(H5File, ErrorsNameTheFileAndObject) {
     const auto path = test::scratch_dir() / "f.h5";
     h5::File::create(path).write("/floats", std::vector<double>{1.5});
