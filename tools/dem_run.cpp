@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
 
         // Every output path is checked before the run starts.
         cli::AtomicOutput result_out(output);
+        dem::io::require_xdmf_nameable(output);
         // ParaView's description of the result, beside it (it names the result by file name).
         cli::AtomicOutput xmf_out(std::filesystem::path(output).replace_extension(".xmf"));
         const bool want_snapshots = !scene.output.snapshot_strains.empty() ||

@@ -1,5 +1,6 @@
 #include "dem/io/result_file.hpp"
 
+#include "core/error.hpp"
 #include "core/output_file.hpp"
 #include "h5/file.hpp"
 #include "vtk/vtk_xml.hpp"
@@ -270,6 +271,13 @@ void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
     if (snapshots && !snapshots->at.empty())
         write_snapshots(f, *snapshots);
     f.close();
+}
+
+void require_xdmf_nameable(const std::filesystem::path& result) {
+    if (result.filename().string().find(':') != std::string::npos)
+        throw InputError("result file name '" + result.filename().string() +
+                         "' holds a ':', which its XDMF description cannot name (XDMF reads "
+                         "file:/dataset): choose another name");
 }
 
 void write_result_xdmf(const std::filesystem::path& xmf, const std::string& h5_name,

@@ -52,6 +52,10 @@ void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
                   const std::vector<loading::HistoryRecord>& history,
                   const SphereSnapshots* snapshots = nullptr);
 
+/// Throws InputError for a result file name the XDMF description cannot name: XDMF points at a
+/// dataset as `file:/path`, so a ':' in the name would cut it.
+void require_xdmf_nameable(const std::filesystem::path& result);
+
 /// Writes the XDMF 2 description of a result written by write_result, whose file the
 /// description names `h5_name` (relative to `xmf`): the history as one point per row, and the
 /// snapshots' spheres over time when it has any. `provenance_json` goes in an XML comment.

@@ -587,6 +587,18 @@ TEST(DemRunTool, ADirectoryWhereTheDescriptionGoesIsRefusedBeforeTheRun) {
     EXPECT_TRUE(test::leftover_temporaries(dir).empty());
 }
 
+TEST(DemRunTool, AResultNameItsDescriptionCannotNameIsRefusedBeforeTheRun) {
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir, compression);
+    const auto r = test::run_tool("dem-run", {scene.string(), "-o", (dir / "a:b.h5").string()});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("holds a ':'"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("links per sphere"), std::string::npos) << "the run started: " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "a:b.h5"));
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+}
+
 TEST(DemRunTool, AResultOntoItsPackingOrItsReportIsRefused) {
     const auto dir = test::scratch_dir();
     const auto scene = write_scene(dir, compression);
