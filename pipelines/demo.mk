@@ -22,10 +22,10 @@ STOP_STRAIN_uc ?= 0.004
 STOP_STRAIN_ut ?= 0.001
 $(foreach n,50 100 200 400 650,$(eval STOP_STRAIN_tx$(n) ?= $(shell awk 'BEGIN { print 0.005 + $(n) / 4e4 }')))
 HISTORY_INTERVAL ?= 20
-# Short tests are what make the demo quick, and extract-curves says what they leave out: the
-# triaxial tests stop before their peak and dilatancy (strengths are lower bounds, no
-# contractancy-dilatancy transition), the uniaxial ones soon after their peak (no residual
-# strength). Those warnings are kept in <target>.warnings and summed up in one line at the end;
+# Short tests are what make the demo quick, and extract-curves says what they leave out: a
+# triaxial test ends at its limit state if it reaches it within its short cap, else at the cap,
+# before its peak and dilatancy (strengths are lower bounds, no contractancy-dilatancy
+# transition); the uniaxial ones end soon after their peak (no residual strength). Those warnings are kept in <target>.warnings and summed up in one line at the end;
 # any other warning is printed there in full.
 TOOL_WARNINGS ?= keep
 DEMO_EXPECTED_WARNINGS ?= no peak or plateau|no contractancy-dilatancy transition|residual \

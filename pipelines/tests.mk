@@ -27,6 +27,12 @@ STOP_STRAIN_ut ?= 0.0015
 ##   POST_PEAK_FRACTION         end a test once the stress falls below this fraction of its peak
 ##                              (none: run to the strain)                   [0.5]
 POST_PEAK_FRACTION ?= 0.5
+##   LIMIT_STATE=yes|no         triaxial tests end at their limit state (a peak or plateau, and
+##                              the contractancy-dilatancy transition), STOP_STRAIN then being
+##                              the cap (docs/model.md, "Stopping at the limit state")  [yes]
+LIMIT_STATE ?= yes
+$(if $(filter-out yes no,$(LIMIT_STATE)),$(error LIMIT_STATE='$(call printable,$(LIMIT_STATE))': \
+  choose yes or no))
 ##   UC_PLATENS=walls|clamped   uniaxial compression between frictionless walls or clamped layers
 UC_PLATENS ?= walls
 ##   TIME_STEP_SAFETY, DAMPING  numerics                         [dem-run's: docs/scene.md]
@@ -70,6 +76,7 @@ scene_lines = \
   $(if $(call is_axial,$(1)),'axial_strain = $(call stop_strain,$(1))' \
     $(if $(filter-out none,$(call param,POST_PEAK_FRACTION,$(1))),\
       'post_peak_stress_fraction = $(call param,POST_PEAK_FRACTION,$(1))')) \
+  $(if $(and $(filter tx%,$(1)),$(filter yes,$(call param,LIMIT_STATE,$(1)))),'limit_state = true') \
   '[output]' $(if $(call param,HISTORY_INTERVAL,$(1)),\
     'history_interval = $(call param,HISTORY_INTERVAL,$(1))') \
   $(if $(call param,SNAPSHOT_STRAINS,$(1)),\

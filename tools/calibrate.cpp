@@ -6,6 +6,7 @@
 #include "calibrate/elastic.hpp"
 #include "calibrate/friction.hpp"
 #include "calibrate/strength.hpp"
+#include "calibrate/targets_file.hpp"
 #include "cli/atomic_output.hpp"
 #include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
     int compaction_runs = 8;
     std::string hydrostatic_curve;
     std::vector<std::string> triaxial_limits;
+    std::string targets_path;
     double friction_tolerance = 0.03, triaxial_steps_per_strain = 4e6, triaxial_strain_cap = 0.05;
     int friction_runs = 16;
     int max_runs = 5, threads = -1;
@@ -77,6 +79,9 @@ int main(int argc, char** argv) {
             ->check(cli::positive());
     compressive_opt->needs(tensile_opt);
     tensile_opt->needs(compressive_opt);
+    app.add_option("--targets", targets_path,
+                   "Targets file (TOML, docs/calibration.md): each target with its source; "
+                   "targets given as options replace the file's");
     auto* hydrostatic_opt =
         app.add_option("--hydrostatic-curve", hydrostatic_curve,
                        "Target hydrostatic curve: a CSV with eps_v and p columns (p with its "
@@ -96,11 +101,10 @@ int main(int argc, char** argv) {
     app.add_option("--compaction-runs", compaction_runs, "Hydrostatic runs before giving up")
         ->capture_default_str()
         ->check(cli::positive());
-    auto* triaxial_opt =
-        app.add_option("--triaxial-limit", triaxial_limits,
-                       "Target limit deviator of a triaxial test, CONFINEMENT:DEVIATOR (Pa, or "
-                       "with a unit: 50MPa:170MPa); once: phi_i, twice or more: phi_i at the "
-                       "lowest confinement and phi_c at the highest");
+    app.add_option("--triaxial-limit", triaxial_limits,
+                   "Target limit deviator of a triaxial test, CONFINEMENT:DEVIATOR (Pa, or "
+                   "with a unit: 50MPa:170MPa); once: phi_i, twice or more: phi_i at the "
+                   "lowest confinement and phi_c at the highest");
     app.add_option("--friction-tolerance", friction_tolerance,
                    "Relative tolerance on each matched limit deviator")
         ->capture_default_str()
@@ -158,11 +162,8 @@ int main(int argc, char** argv) {
         if (n_threads > 0)
             omp_set_num_threads(n_threads);
 
-        if (young_opt->count() == 0 && compressive_opt->count() == 0 &&
-            hydrostatic_opt->count() == 0 && triaxial_opt->count() == 0)
-            throw InputError("no targets: give --young-modulus and --poisson-ratio, "
-                             "--hydrostatic-curve, --compressive-strength and "
-                             "--tensile-strength, or --triaxial-limit, or several of them");
+        bool have_elastic = young_opt->count() > 0, have_strength = compressive_opt->count() > 0,
+             have_hydrostatic = hydrostatic_opt->count() > 0;
         std::vector<calibrate::TriaxialTarget> triaxial_targets;
         for (const auto& text : triaxial_limits) {
             const auto colon = text.find(':');
@@ -176,8 +177,68 @@ int main(int argc, char** argv) {
                                  "' is not CONFINEMENT:DEVIATOR (Pa, or 50MPa:170MPa)");
             triaxial_targets.push_back({conf->value, q->value});
         }
+        auto& r = run.report();
+        std::string targets_header;
+        if (!targets_path.empty()) {
+            run.add_input(targets_path);
+            const auto f = calibrate::read_targets_file(targets_path);
+            auto& used = r["targets"]["used"] = nlohmann::json::array();
+            std::size_t assumed = 0;
+            auto use = [&](const std::string& name, const nlohmann::json& value,
+                           const std::string& source) {
+                used.push_back({{"target", name}, {"value", value}, {"source", source}});
+                assumed += calibrate::is_assumption(source);
+            };
+            auto pair = [&](const std::optional<calibrate::SourcedValue>& a,
+                            const std::optional<calibrate::SourcedValue>& b, const char* names,
+                            bool& have, double& x, double& y, const char* what) {
+                if (have || (!a && !b))
+                    return;
+                if (!a || !b)
+                    throw InputError(targets_path + ": " + what + " need both " + names);
+                x = a->value;
+                y = b->value;
+                have = true;
+            };
+            pair(f.young_modulus, f.poisson_ratio, "young_modulus and poisson_ratio", have_elastic,
+                 young, poisson, "the elastic targets");
+            pair(f.compressive_strength, f.tensile_strength,
+                 "compressive_strength and tensile_strength", have_strength, compressive, tensile,
+                 "the strength targets");
+            if (have_elastic && young_opt->count() == 0) {
+                use("young_modulus_pa", young, f.young_modulus->source);
+                use("poisson_ratio", poisson, f.poisson_ratio->source);
+            }
+            if (have_strength && compressive_opt->count() == 0) {
+                use("compressive_strength_pa", compressive, f.compressive_strength->source);
+                use("tensile_strength_pa", tensile, f.tensile_strength->source);
+            }
+            if (!have_hydrostatic && f.hydrostatic_curve) {
+                hydrostatic_curve = f.hydrostatic_curve->string();
+                have_hydrostatic = true;
+                use("hydrostatic_curve", hydrostatic_curve, f.hydrostatic_curve_source);
+            }
+            if (triaxial_targets.empty())
+                for (const auto& t : f.triaxial_limits) {
+                    triaxial_targets.push_back(t.target);
+                    use("triaxial_limit",
+                        {{"confining_pressure_pa", t.target.confining_pressure},
+                         {"limit_deviator_pa", t.target.limit_deviator}},
+                        t.source);
+                }
+            r["targets"]["file"] = targets_path;
+            r["targets"]["material"] = f.material;
+            r["targets"]["assumptions"] = assumed;
+            targets_header = fmt::format("# Targets: {} ({}), {} of them from the file, {} of "
+                                         "those assumptions (see its sources)\n",
+                                         targets_path, f.material, used.size(), assumed);
+        }
+        if (!have_elastic && !have_strength && !have_hydrostatic && triaxial_targets.empty())
+            throw InputError("no targets: give --young-modulus and --poisson-ratio, "
+                             "--hydrostatic-curve, --compressive-strength and "
+                             "--tensile-strength, --triaxial-limit, or --targets");
         std::optional<curves::ReferenceCurve> hydrostatic_target;
-        if (hydrostatic_opt->count() > 0) {
+        if (have_hydrostatic) {
             run.add_input(hydrostatic_curve);
             hydrostatic_target = curves::read_reference_csv(hydrostatic_curve);
             if (hydrostatic_target->eps_v.empty() || hydrostatic_target->p.empty())
@@ -188,11 +249,10 @@ int main(int argc, char** argv) {
         auto& material = scene.parameters.pair[dem::model::mortar_mortar];
         auto say = [&](const std::string& l) { run.info(l); };
         std::vector<std::string> calibrated, achieved;
-        auto& r = run.report();
         r["spheres"] = packing.size();
 
         std::optional<calibrate::ElasticCalibration> elastic;
-        if (young_opt->count() > 0) {
+        if (have_elastic) {
             calibrate::ElasticTargets targets;
             targets.young_modulus = young;
             targets.poisson_ratio = poisson;
@@ -316,7 +376,7 @@ int main(int argc, char** argv) {
                 c.evaluations.size(), c.wall_time_s, 100 * c.curve_strain_error,
                 c.achieved.bulk_modulus / 1e9, c.target.bulk_modulus / 1e9));
         }
-        if (compressive_opt->count() > 0) {
+        if (have_strength) {
             calibrate::StrengthTargets targets;
             targets.compressive_strength = compressive;
             targets.tensile_strength = tensile;
@@ -418,6 +478,7 @@ int main(int argc, char** argv) {
             "# Calibrated: {}; the others are the scene's.\n",
             packing.size(), links.cohesive_radius_factor, links.links_per_sphere,
             fmt::join(calibrated, ", "));
+        header += targets_header;
         for (const auto& a : achieved)
             header += "# Measured: " + a + "\n";
         header += "# provenance: " + run.provenance().to_json_string() + "\n";

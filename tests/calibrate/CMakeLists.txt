@@ -1,2 +1,2 @@
-tomodem_test(test_calibrate SOURCES test_hentz.cpp test_elastic.cpp test_strength.cpp test_compaction.cpp test_friction.cpp
-  DEPS tomodem::calibrate tomodem_dem_test_packings LABELS calibrate dem)
+tomodem_test(test_calibrate SOURCES test_hentz.cpp test_elastic.cpp test_strength.cpp test_compaction.cpp test_friction.cpp test_targets_file.cpp
+  DEPS tomodem::calibrate tomodem_dem_test_packings tomodem_test_support LABELS calibrate dem)

@@ -298,6 +298,25 @@ TEST(ConcretePipeline, RunsEveryStageOnceInDependencyOrderThenHasNothingLeftToDo
     EXPECT_EQ(bin.take(), "");
 }
 
+TEST(ConcretePipeline, TriaxialTestsStopAtTheirLimitStateUnlessAskedNot) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    const auto out = dir / "out";
+    const std::string scenes = (out / "06-tests" / "tx50" / "scene.toml").string() + " " +
+                               (out / "06-tests" / "uc" / "scene.toml").string();
+    ASSERT_EQ(sh(bin.make(out, scenes)).exit_code, 0);
+    const auto tx50 = [&] { return test::read_file(out / "06-tests" / "tx50" / "scene.toml"); };
+    EXPECT_NE(tx50().find("[stop]\naxial_strain = 0.015\n"), std::string::npos) << tx50();
+    EXPECT_NE(tx50().find("limit_state = true\n"), std::string::npos) << tx50();
+    const std::string uc = test::read_file(out / "06-tests" / "uc" / "scene.toml");
+    EXPECT_EQ(uc.find("limit_state"), std::string::npos) << uc; // its post-peak branch is wanted
+    ASSERT_EQ(sh(bin.make(out, scenes + " LIMIT_STATE=no")).exit_code, 0);
+    EXPECT_EQ(tx50().find("limit_state"), std::string::npos) << tx50();
+    const auto bad = sh(bin.make(out, scenes + " LIMIT_STATE=maybe"));
+    EXPECT_NE(bad.exit_code, 0);
+    EXPECT_NE(bad.out.find("LIMIT_STATE='maybe': choose yes or no"), std::string::npos) << bad.out;
+}
+
 TEST(ConcretePipeline, EveryDemRunGoesThroughTheLauncherAndAHostileOneIsRefused) {
     const auto dir = test::scratch_dir();
     const ConcreteBin bin(dir);

@@ -219,6 +219,39 @@ TEST(CalibrateTool, ATriaxialLimitSetsTheLinkFrictionAngle) {
     EXPECT_FALSE(fs::exists(dir / "x.toml"));
 }
 
+TEST(CalibrateTool, ATargetsFileGivesTheTargetsAndTheirSources) {
+    const auto dir = test::scratch_dir();
+    std::ofstream(dir / "targets.toml") << R"(material = "test mortar"
+[young_modulus]
+value = 25e9
+source = "assumption: a round value"
+[poisson_ratio]
+value = 0.18
+source = "a handbook, p. 12"
+)";
+    const auto c =
+        calibrate_and_paste(dir, write_scene(dir), {"--targets", (dir / "targets.toml").string()});
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    const auto& t = c.report["targets"];
+    EXPECT_EQ(t["material"], "test mortar");
+    ASSERT_EQ(t["used"].size(), 2u);
+    EXPECT_EQ(t["used"][1]["source"], "a handbook, p. 12");
+    EXPECT_EQ(t["assumptions"].get<int>(), 1);
+    EXPECT_LE(std::abs(c.report["elastic"]["poisson_ratio_error"].get<double>()), 0.01);
+    EXPECT_NE(c.material_text.find("# Targets: "), std::string::npos) << c.material_text;
+    EXPECT_NE(c.material_text.find("1 of those assumptions"), std::string::npos);
+
+    std::ofstream(dir / "half.toml") << "[young_modulus]\nvalue = 25e9\nsource = \"x\"\n";
+    const auto half =
+        test::run_tool("calibrate", {write_scene(dir).string(), "-o", (dir / "x.toml").string(),
+                                     "--targets", (dir / "half.toml").string(), "-q"});
+    EXPECT_EQ(half.exit_code, 2);
+    EXPECT_EQ(std::count(half.err.begin(), half.err.end(), '\n'), 1) << half.err;
+    EXPECT_NE(half.err.find("need both young_modulus and poisson_ratio"), std::string::npos)
+        << half.err;
+    EXPECT_FALSE(fs::exists(dir / "x.toml"));
+}
+
 TEST(CalibrateTool, UnreachableTargetsAndBadScenesAreOneLineWithStatus2AndNoOutput) {
     const auto dir = test::scratch_dir();
     const auto scene = write_scene(dir);
