@@ -7,7 +7,9 @@
 #include "test_materials.hpp"
 #include "test_packings.hpp"
 
+#include <algorithm>
 #include <gtest/gtest.h>
+#include <map>
 #include <random>
 #include <variant>
 
@@ -83,4 +85,58 @@ TEST(Snapshots, SphereStressesAddUpToTheSpecimensLoveWeberMoment) {
             EXPECT_EQ(walls.points[3 * p + w / 2], at[w]);
         }
     }
+}
+
+TEST(Snapshots, SpheresKeepTheirPackingIdsWhateverTheEngineOrder) {
+    // The engine renumbers spheres in a spatial order; a snapshot must still give each sphere its
+    // packing id, so the packing is shuffled (and its ids spread out) until that order is not the
+    // packing's.
+    auto pk = test::jittered_fcc(4, 1e-3, 0.2, 0.25, 3);
+    const std::size_t n = pk.size();
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i)
+        order[i] = i;
+    std::shuffle(order.begin(), order.end(), std::mt19937_64(11));
+    packing::Packing shuffled = pk;
+    for (std::size_t i = 0; i < n; ++i) {
+        shuffled.position[i] = pk.position[order[i]];
+        shuffled.radius[i] = pk.radius[order[i]];
+        shuffled.id[i] = 1000 + 7 * static_cast<std::int64_t>(order[i]);
+        shuffled.phase[i] = static_cast<std::uint8_t>(1 + order[i] % 2);
+    }
+    Scene s = test::uniform_scene(test::illustrative_mortar());
+    s.loading.type = loading::LoadingType::uniaxial_compression;
+    s.loading.axial_strain_rate = 20;
+    auto sim = prepare(s, shuffled);
+    auto& engine = *sim.engine;
+    for (int i = 0; i < 200; ++i)
+        engine.step(false);
+
+    const auto d = io::snapshot_polydata(engine, *sim.model, 1.0);
+    const auto& ids = std::get<std::vector<std::int64_t>>(d.point_data.at(1).values);
+    const auto& phases = std::get<std::vector<std::uint8_t>>(d.point_data.at(2).values);
+    const auto& radius = doubles(d, "radius");
+    const auto& displacement = doubles(d, "displacement");
+    ASSERT_EQ(d.point_data.at(1).name, "id");
+    ASSERT_EQ(ids.size(), n);
+    std::map<std::int64_t, std::size_t> input;
+    for (std::size_t i = 0; i < n; ++i)
+        input[shuffled.id[i]] = i;
+    std::size_t moved_in_order = 0, displaced = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto found = input.find(ids[i]);
+        ASSERT_NE(found, input.end()) << ids[i];
+        const std::size_t j = found->second;
+        moved_in_order += j != i;
+        EXPECT_EQ(radius[i], shuffled.radius[j]) << ids[i];
+        EXPECT_EQ(phases[i], shuffled.phase[j]) << ids[i];
+        for (int a = 0; a < 3; ++a) {
+            const double start = d.points[3 * i + static_cast<std::size_t>(a)] -
+                                 displacement[3 * i + static_cast<std::size_t>(a)];
+            EXPECT_NEAR(start, shuffled.position[j][static_cast<std::size_t>(a)], 1e-15) << ids[i];
+            displaced += displacement[3 * i + static_cast<std::size_t>(a)] != 0;
+        }
+    }
+    EXPECT_GT(moved_in_order, n / 2); // the engine's order is not the packing's
+    EXPECT_GT(displaced, 0u);         // and the spheres moved
 }
