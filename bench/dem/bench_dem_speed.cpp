@@ -3,7 +3,7 @@
 // against YADE's concrete model (Law2_ScGeom_CpmPhys_Cpm) run in the same process on the same
 // packing and links (yade_cpm_speed.py, when `yade` is on PATH), interleaved and repeated; what
 // leaving out unneeded machinery saves (purely elastic scene against the full one); peak
-// memory per sphere; and the cost per step from 10k to 200k spheres.
+// memory per sphere; and the cost per step from 10k to 200k spheres (to 1M with --max-spheres).
 //   bench_dem_speed [--steps N] [--repeats N] [--max-spheres N] [--packing FILE.h5]
 //                   [--skip-peer] [--only-peer]
 // --packing replaces the 10,000-sphere jittered lattice of the first two tables (e.g. by a
@@ -26,10 +26,10 @@
 #include <omp.h>
 #include <optional>
 #include <string>
-#include <unistd.h>
-#include <vector>
 #include <sys/resource.h>
 #include <time.h>
+#include <unistd.h>
+#include <vector>
 
 using namespace tomodem;
 using namespace tomodem::dem;
@@ -102,7 +102,9 @@ Timing time_steps(const Scene& s, const packing::Packing& pk, int steps, int thr
     return t;
 }
 
-bool yade_on_path() { return std::system("command -v yade >/dev/null 2>&1") == 0; }
+bool yade_on_path() {
+    return std::system("command -v yade >/dev/null 2>&1") == 0;
+}
 
 struct PeerTiming {
     double updates_per_second = 0;
@@ -112,15 +114,15 @@ struct PeerTiming {
 /// YADE CPM's interaction updates per second on `threads` threads (yade -j), on the packing
 /// exported to `text` with links of interaction radius `lambda`; nothing if the run failed.
 std::optional<PeerTiming> yade_updates_per_second(const std::filesystem::path& text, double lambda,
-                                              const model::InteractionMaterial& m, int steps,
-                                              int threads) {
+                                                  const model::InteractionMaterial& m, int steps,
+                                                  int threads) {
     char numbers[512];
     std::snprintf(numbers, sizeof numbers, "%.17g %d 20 %.17g %.17g %.17g %.17g %.17g", lambda,
-                  steps, m.micro_young_modulus, m.shear_normal_stiffness_ratio,
-                  m.tensile_strength, 1 + m.softening, m.link_friction_angle * 180 / pi);
+                  steps, m.micro_young_modulus, m.shear_normal_stiffness_ratio, m.tensile_strength,
+                  1 + m.softening, m.link_friction_angle * 180 / pi);
     const std::string command = "OMP_NUM_THREADS=" + std::to_string(threads) + " yade -j " +
-                                std::to_string(threads) + " -n -x '" + TOMODEM_YADE_SCRIPT +
-                                "' '" + text.string() + "' " + numbers + " 2>&1";
+                                std::to_string(threads) + " -n -x '" + TOMODEM_YADE_SCRIPT + "' '" +
+                                text.string() + "' " + numbers + " 2>&1";
     FILE* pipe = popen(command.c_str(), "r");
     if (!pipe)
         return std::nullopt;
@@ -197,9 +199,8 @@ int main(int argc, char** argv) {
     std::printf("== interaction updates per second, full model (links, contacts, shear, "
                 "compaction, breakage), uniaxial compression, %d steps, %d repeats\n",
                 steps, repeats);
-    std::printf("%6s %8s %14s %14s %14s %10s %10s %16s %8s %8s\n", "repeat", "threads",
-                "updates/s", "YADE CPM", "s/step", "vs YADE", "speed-up", "updates/CPU-s",
-                "inter.", "YADE's");
+    std::printf("%6s %8s %14s %14s %14s %10s %10s %16s %8s %8s\n", "repeat", "threads", "updates/s",
+                "YADE CPM", "s/step", "vs YADE", "speed-up", "updates/CPU-s", "inter.", "YADE's");
     std::vector<double> ratio[2], ours[2], theirs[2], scaling;
     for (int r = 0; r < repeats; ++r) {
         double one = 0;
@@ -211,8 +212,8 @@ int main(int argc, char** argv) {
             else
                 scaling.push_back(t.updates_per_second / one);
             ours[th].push_back(t.updates_per_second);
-            const auto y = yade ? yade_updates_per_second(text, lambda, mortar, steps, threads)
-                                : std::nullopt;
+            const auto y =
+                yade ? yade_updates_per_second(text, lambda, mortar, steps, threads) : std::nullopt;
             if (y) {
                 theirs[th].push_back(y->updates_per_second);
                 ratio[th].push_back(t.updates_per_second / y->updates_per_second);
@@ -246,10 +247,9 @@ int main(int argc, char** argv) {
             std::printf(", YADE CPM %.3e (%.3e-%.3e), ratio %.2fx (%.2f-%.2f)\n", y[1], y[0], y[2],
                         q[1], q[0], q[2]);
         } else {
-            std::printf(", ratio to YADE not measured (%s)\n",
-                        !peer  ? "--skip-peer"
-                        : yade ? "the yade run failed"
-                               : "yade is not on PATH");
+            std::printf(", ratio to YADE not measured (%s)\n", !peer  ? "--skip-peer"
+                                                               : yade ? "the yade run failed"
+                                                                      : "yade is not on PATH");
         }
     }
     const auto sc = summary(scaling);
@@ -286,7 +286,7 @@ int main(int argc, char** argv) {
     std::printf("%10s %12s %12s %14s %16s %14s\n", "spheres", "interactions", "CPU s/step",
                 "ns/sphere/step", "vs smallest", "RSS KB/sphere");
     double first = 0;
-    for (std::size_t n : {10000, 25000, 50000, 100000, 200000}) {
+    for (std::size_t n : {10000, 25000, 50000, 100000, 200000, 500000, 1000000}) {
         if (n > max_spheres)
             break;
         const auto p = packing_of(n);

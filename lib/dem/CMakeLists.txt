@@ -9,6 +9,9 @@ tomodem_module(dem SOURCES
 if(TOMODEM_NATIVE)
   target_compile_options(tomodem_dem PRIVATE -march=native)
 endif()
+# Square roots as instructions, also in vector loops (the shear kinematics, pair_kinematics.hpp):
+# no code of the module reads errno.
+target_compile_options(tomodem_dem PRIVATE -fno-math-errno)
 # GCC 12 warns of an uninitialised variable inside its own AVX-512 intrinsics when Eigen's sparse
 # solver is built for the native CPU (a false positive in a system header).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

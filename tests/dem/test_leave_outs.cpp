@@ -50,10 +50,13 @@ Run run(const model::InteractionMaterial& m, LoadingType loading) {
 // broken links), so the peak must agree within 0.5 % and the breaks of each kind up to it
 // within 5 % (and 2).
 void expect_same_response(const Run& shortcut, const Run& full) {
-    ASSERT_EQ(shortcut.history.size(), full.history.size());
+    // A run that stops past its peak may stop a sample earlier or later on round-off alone.
+    const std::size_t samples = std::min(shortcut.history.size(), full.history.size());
+    EXPECT_NEAR(static_cast<double>(shortcut.history.size()),
+                static_cast<double>(full.history.size()), 0.01 * static_cast<double>(samples));
     double peak_shortcut = 0, peak_full = 0;
     std::size_t at_peak = 0;
-    for (std::size_t i = 0; i < full.history.size(); ++i) {
+    for (std::size_t i = 0; i < samples; ++i) {
         peak_shortcut = std::max(peak_shortcut, std::abs(shortcut.history[i].stress_walls[2]));
         if (std::abs(full.history[i].stress_walls[2]) > peak_full) {
             peak_full = std::abs(full.history[i].stress_walls[2]);
@@ -66,7 +69,7 @@ void expect_same_response(const Run& shortcut, const Run& full) {
         return h.links_broken_tension + h.links_broken_shear;
     };
     std::size_t intact_samples = 0;
-    for (std::size_t i = 0; i < full.history.size(); ++i) {
+    for (std::size_t i = 0; i < samples; ++i) {
         const auto& a = shortcut.history[i];
         const auto& b = full.history[i];
         if (broken(a) > 0 || broken(b) > 0)

@@ -36,52 +36,97 @@ TOMODEM_HOT double inverse_sqrt_one_plus(double x) {
     return std::abs(x) < 1e-6 ? 1 - x * (0.5 - 0.375 * x) : 1.0 / std::sqrt(1 + x);
 }
 
-struct ShearKinematics {
-    Vec3 previous_normal;
-    Vec3 mid_normal;
-    double cos_swing;  // previous · current normal
-    Vec3 displacement; // relative tangential displacement of b with respect to a, m
+/// The shear kinematics of `shear_lanes` interactions at once, one array per component (SoA), so
+/// that the compiler runs them as vector instructions; the laws then run per interaction on the
+/// results. Every lane runs the same instructions, so an interaction's result does not depend
+/// on which lanes it shares a block with (nor on the thread count), and a padded lane is
+/// computed and ignored.
+inline constexpr int shear_lanes = 8;
+
+struct alignas(64) ShearLanes {
+    // Inputs: positions, velocities and spins (spins zero without rotations) of a and b, R_a,
+    // 1 / (R_a + R_b), and the shear force of the previous step.
+    double xa[3][shear_lanes], xb[3][shear_lanes], va[3][shear_lanes], vb[3][shear_lanes];
+    double wa[3][shear_lanes], wb[3][shear_lanes], ra[shear_lanes], inv_radius_sum[shear_lanes];
+    double fs[3][shear_lanes];
+    // Outputs: the geometry at step n, the relative tangential displacement of b with respect to
+    // a at the contact point (m), and the previous shear force carried into the current tangent
+    // plane (N).
+    double branch[3][shear_lanes], normal[3][shear_lanes], distance[shear_lanes];
+    double displacement[3][shear_lanes], rotated[3][shear_lanes];
 };
 
-/// ω may be null (no rotations); `inv_radius_sum` is 1 / (R_a + R_b).
-TOMODEM_HOT ShearKinematics shear_kinematics(const PairGeometry& g, double ra,
-                                             double inv_radius_sum, const Vec3& va, const Vec3& vb,
-                                             const Vec3* wa, const Vec3* wb, double dt) {
-    const Vec3 dv = vb - va;
-    const Vec3 dp = g.branch - dv * dt;
-    // |dp|² = D² (1 + x).
-    const double x = dp.squaredNorm() * g.inverse_distance * g.inverse_distance - 1;
-    const Vec3 previous = dp * (g.inverse_distance * inverse_sqrt_one_plus(x));
-    const double c = previous.dot(g.normal);
-    // |previous + normal|² = 2 + 2c = 4 (1 − (1 − c)/2).
-    const Vec3 mid = (previous + g.normal) * (0.5 * inverse_sqrt_one_plus(-0.5 * (1 - c)));
-    Vec3 v = dv;
-    if (wa) {
-        const double arm_a = g.distance * ra * inv_radius_sum, arm_b = g.distance - arm_a;
-        v -= (arm_a * *wa + arm_b * *wb).cross(mid);
-    }
-    Vec3 du = (v - v.dot(mid) * mid) * dt;
-    du -= du.dot(g.normal) * g.normal;
-    return {previous, mid, c, du};
-}
+/// The kinematics of every lane of `l`: the normal, the arms, the tangential displacement at the
+/// contact point from the mid-step normal, and the shear force carried from the previous tangent
+/// plane into the current one (the swing previous → current normal, then the twist by the mean
+/// spin about the normal).
+inline void shear_kinematics(ShearLanes& l, double dt) {
+#pragma omp simd
+    for (int j = 0; j < shear_lanes; ++j) {
+        const double d0 = l.xb[0][j] - l.xa[0][j], d1 = l.xb[1][j] - l.xa[1][j],
+                     d2 = l.xb[2][j] - l.xa[2][j];
+        const double dd = d0 * d0 + d1 * d1 + d2 * d2;
+        const double inv = 1.0 / std::sqrt(dd);
+        const double n0 = d0 * inv, n1 = d1 * inv, n2 = d2 * inv, D = dd * inv;
+        const double dv0 = l.vb[0][j] - l.va[0][j], dv1 = l.vb[1][j] - l.va[1][j],
+                     dv2 = l.vb[2][j] - l.va[2][j];
+        const double p0 = d0 - dv0 * dt, p1 = d1 - dv1 * dt, p2 = d2 - dv2 * dt;
+        // |dp|² = D² (1 + x).
+        const double x = (p0 * p0 + p1 * p1 + p2 * p2) * inv * inv - 1;
+        const double sp = inv * inverse_sqrt_one_plus(x);
+        const double q0 = p0 * sp, q1 = p1 * sp, q2 = p2 * sp; // previous normal
+        const double c = q0 * n0 + q1 * n1 + q2 * n2;
+        // |previous + normal|² = 2 + 2c = 4 (1 − (1 − c)/2).
+        const double sm = 0.5 * inverse_sqrt_one_plus(-0.5 * (1 - c));
+        const double m0 = (q0 + n0) * sm, m1 = (q1 + n1) * sm, m2 = (q2 + n2) * sm;
+        const double arm_a = D * l.ra[j] * l.inv_radius_sum[j], arm_b = D - arm_a;
+        const double s0 = arm_a * l.wa[0][j] + arm_b * l.wb[0][j];
+        const double s1 = arm_a * l.wa[1][j] + arm_b * l.wb[1][j];
+        const double s2 = arm_a * l.wa[2][j] + arm_b * l.wb[2][j];
+        const double v0 = dv0 - (s1 * m2 - s2 * m1), v1 = dv1 - (s2 * m0 - s0 * m2),
+                     v2 = dv2 - (s0 * m1 - s1 * m0);
+        const double vm = v0 * m0 + v1 * m1 + v2 * m2;
+        double u0 = (v0 - vm * m0) * dt, u1 = (v1 - vm * m1) * dt, u2 = (v2 - vm * m2) * dt;
+        const double un = u0 * n0 + u1 * n1 + u2 * n2;
+        u0 -= un * n0;
+        u1 -= un * n1;
+        u2 -= un * n2;
 
-/// Carries a shear force from the previous tangent plane into the current one: the swing
-/// previous → current normal, then the twist by the mean spin about the normal.
-TOMODEM_HOT Vec3 rotate_shear_force(const Vec3& fs, const ShearKinematics& k, const Vec3& normal,
-                                    const Vec3* wa, const Vec3* wb, double dt) {
-    const Vec3 axis = k.previous_normal.cross(normal);
-    // 1/(1 + c) with c = cos θ close to 1: the series is exact to rounding for θ < 0.02 rad.
-    const double e = 1.0 - k.cos_swing;
-    const double inv_one_plus_c =
-        e < 2e-4 ? 0.5 * (1 + e * (0.5 + 0.25 * e)) : 1.0 / (1.0 + k.cos_swing);
-    Vec3 f = k.cos_swing * fs + axis.cross(fs) + axis * (axis.dot(fs) * inv_one_plus_c);
-    if (wa) {
-        const double t = 0.25 * (*wa + *wb).dot(k.mid_normal) * dt; // half the twist angle
+        const double f0 = l.fs[0][j], f1 = l.fs[1][j], f2 = l.fs[2][j];
+        const double a0 = q1 * n2 - q2 * n1, a1 = q2 * n0 - q0 * n2, a2 = q0 * n1 - q1 * n0;
+        // 1/(1 + c) with c = cos θ close to 1: the series is exact to rounding for θ < 0.02 rad.
+        const double e = 1.0 - c;
+        const double ipc = e < 2e-4 ? 0.5 * (1 + e * (0.5 + 0.25 * e)) : 1.0 / (1.0 + c);
+        const double af = (a0 * f0 + a1 * f1 + a2 * f2) * ipc;
+        double g0 = c * f0 + (a1 * f2 - a2 * f1) + a0 * af;
+        double g1 = c * f1 + (a2 * f0 - a0 * f2) + a1 * af;
+        double g2 = c * f2 + (a0 * f1 - a1 * f0) + a2 * af;
+        // The twist, Cayley: t is half the twist angle.
+        const double t = 0.25 *
+                         ((l.wa[0][j] + l.wb[0][j]) * m0 + (l.wa[1][j] + l.wb[1][j]) * m1 +
+                          (l.wa[2][j] + l.wb[2][j]) * m2) *
+                         dt;
         const double t2 = t * t;
-        const double inv = t2 < 1e-6 ? 1 - t2 * (1 - t2) : 1.0 / (1 + t2);
-        f = ((1 - t2) * f + 2 * t * normal.cross(f)) * inv;
+        const double it = t2 < 1e-6 ? 1 - t2 * (1 - t2) : 1.0 / (1 + t2);
+        const double h0 = ((1 - t2) * g0 + 2 * t * (n1 * g2 - n2 * g1)) * it;
+        const double h1 = ((1 - t2) * g1 + 2 * t * (n2 * g0 - n0 * g2)) * it;
+        const double h2 = ((1 - t2) * g2 + 2 * t * (n0 * g1 - n1 * g0)) * it;
+        const double hn = h0 * n0 + h1 * n1 + h2 * n2;
+
+        l.branch[0][j] = d0;
+        l.branch[1][j] = d1;
+        l.branch[2][j] = d2;
+        l.normal[0][j] = n0;
+        l.normal[1][j] = n1;
+        l.normal[2][j] = n2;
+        l.distance[j] = D;
+        l.displacement[0][j] = u0;
+        l.displacement[1][j] = u1;
+        l.displacement[2][j] = u2;
+        l.rotated[0][j] = h0 - hn * n0;
+        l.rotated[1][j] = h1 - hn * n1;
+        l.rotated[2][j] = h2 - hn * n2;
     }
-    return f - f.dot(normal) * normal;
 }
 
 #undef TOMODEM_HOT

@@ -120,126 +120,158 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
     const Vec3* w = p.has_rotations() ? p.angular_velocity.data() : nullptr;
     const double* radius = p.radius.data();
     bool broke = false, stiffened = false;
+    // Blocks of engine::shear_lanes interactions at fixed places, whatever the thread count: the
+    // shear kinematics of a block run as vector instructions, then the laws per interaction.
+    constexpr std::ptrdiff_t lanes = engine::shear_lanes;
+    const std::ptrdiff_t blocks = (n + lanes - 1) / lanes;
 #pragma omp parallel for schedule(static)                                                          \
     reduction(||                                                                                   \
               : broke, stiffened) if (list_.size() >= engine::min_parallel_items)
-    for (std::ptrdiff_t sk = 0; sk < n; ++sk) {
-        const auto k = static_cast<std::size_t>(sk);
-        const auto a = static_cast<std::size_t>(list_.first[k]);
-        const auto b = static_cast<std::size_t>(list_.second[k]);
-        const PairLaw& law = laws_[type_[k]];
-        const auto g = engine::pair_geometry(x[a], x[b]);
-        const double kn = kn_[k], d_ref = d_ref_[k];
-        std::uint8_t st = state_[k];
-
-        // Normal force, compression positive.
-        laws::CompressionParameters cp{kn, kn, kn, INFINITY, INFINITY};
-        if constexpr (Compaction)
-            cp = law.compression(kn, d_ref);
-        laws::CompressionState cs{delta_max_[k]};
-        const double old_delta_max = cs.delta_max;
-        double fn;
-        laws::TensionParameters tp{};
-        laws::LinkNormalState ls{};
-        bool tensile_rupture = false;
-        if (st == link) {
-            if constexpr (!Breakable && !Compaction) {
-                fn = kn * (d_ref - g.distance);
-            } else {
-                tp = law.tension(kn, area_[k]);
-                ls = {cs, {u_max_[k], false}};
-                const auto r = laws::link_normal_force(cp, tp, ls, d_ref, g.distance);
-                fn = r.force;
-                cs = ls.compression;
-                u_max_[k] = ls.tension.u_max;
-                tensile_rupture = r.broke;
-            }
-        } else {
-            fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
-        }
-        if constexpr (Compaction) {
-            // The time step already counts K_N3 from 0.9 δ_cons on (tangent_stiffness); only a
-            // jump across that margin within one update interval calls for an early update.
-            stiffened = stiffened || (old_delta_max <= laws::consolidation_margin * cp.delta_cons &&
-                                      cs.delta_max > cp.delta_cons);
-            delta_max_[k] = cs.delta_max;
-        }
-        if constexpr (Breakable) {
-            if (tensile_rupture) {
-                st = broken_in_tension;
-                broke = true;
-                fn = 0;
-            }
-        }
-
-        if constexpr (Breakable && !Shear) {
-            // No shear force, but the envelope still applies: a link pulled past −C0 S / tan φ_i
-            // has a negative shear strength and breaks in shear, as with a shear spring.
-            if (st == link && laws::link_shear_strength(law.shear(kn, area_[k]), fn) < 0) {
-                const double before = laws::link_normal_stored_energy(cp, tp, ls, fn);
-                fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
-                rupture_release_[k] += before - laws::compression_stored_energy(cp, cs, fn);
-                st = broken_in_shear;
-                broke = true;
-            }
-        }
-
-        Vec3 force = fn * g.normal;
+    for (std::ptrdiff_t block = 0; block < blocks; ++block) {
+        const std::ptrdiff_t k0 = block * lanes;
+        [[maybe_unused]] engine::ShearLanes sl;
         if constexpr (Shear) {
-            Vec3 fs = shear_force_[k];
-            const double fs_squared = fs.squaredNorm();
-            // A separated contact with no shear force has nothing to update.
-            if (st == link || fn > 0 || fs_squared > 0) {
-                const Vec3* wa = w ? w + a : nullptr;
-                const Vec3* wb = w ? w + b : nullptr;
-                const double inv_radius_sum = 1.0 / (radius[a] + radius[b]);
-                const auto kin =
-                    engine::shear_kinematics(g, radius[a], inv_radius_sum, v[a], v[b], wa, wb, dt);
-                if (fs_squared > 0)
-                    fs = engine::rotate_shear_force(fs, kin, g.normal, wa, wb, dt);
-                const laws::ShearParameters sp = law.shear(kn, area_[k]);
-                const Vec3 rotated = fs;
-                fs -= sp.ks * kin.displacement;
-                const double trial_squared = fs.squaredNorm();
-                if (st == link) {
-                    if constexpr (Breakable) {
-                        const double strength = laws::link_shear_strength(sp, fn);
-                        if (strength < 0 || trial_squared > strength * strength) {
-                            // Shear rupture: the link becomes a contact at D_init.
-                            const double before = laws::link_normal_stored_energy(cp, tp, ls, fn) +
-                                                  laws::shear_stored_energy(sp, trial_squared);
-                            fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
-                            const double limit = laws::contact_shear_strength(sp, fn);
-                            const double trial = std::sqrt(trial_squared);
-                            if (trial > limit)
-                                fs *= std::max(limit, 0.0) / trial;
-                            rupture_release_[k] += before -
-                                                   laws::compression_stored_energy(cp, cs, fn) -
-                                                   laws::shear_stored_energy(sp, fs.squaredNorm());
-                            st = broken_in_shear;
-                            broke = true;
-                            force = fn * g.normal;
+            for (std::ptrdiff_t j = 0; j < lanes; ++j) {
+                // A padded lane repeats the last interaction; its result is not used.
+                const auto k = static_cast<std::size_t>(std::min(k0 + j, n - 1));
+                const auto a = static_cast<std::size_t>(list_.first[k]);
+                const auto b = static_cast<std::size_t>(list_.second[k]);
+                for (int c = 0; c < 3; ++c) {
+                    sl.xa[c][j] = x[a][c];
+                    sl.xb[c][j] = x[b][c];
+                    sl.va[c][j] = v[a][c];
+                    sl.vb[c][j] = v[b][c];
+                    sl.wa[c][j] = w ? w[a][c] : 0.0;
+                    sl.wb[c][j] = w ? w[b][c] : 0.0;
+                    sl.fs[c][j] = shear_force_[k][c];
+                }
+                sl.ra[j] = radius[a];
+                sl.inv_radius_sum[j] = 1.0 / (radius[a] + radius[b]);
+            }
+            engine::shear_kinematics(sl, dt);
+        }
+        for (std::ptrdiff_t j = 0; j < std::min(lanes, n - k0); ++j) {
+            const auto k = static_cast<std::size_t>(k0 + j);
+            const PairLaw& law = laws_[type_[k]];
+            engine::PairGeometry g{};
+            if constexpr (Shear) {
+                g.branch = {sl.branch[0][j], sl.branch[1][j], sl.branch[2][j]};
+                g.normal = {sl.normal[0][j], sl.normal[1][j], sl.normal[2][j]};
+                g.distance = sl.distance[j];
+            } else {
+                g = engine::pair_geometry(x[list_.first[k]], x[list_.second[k]]);
+            }
+            const double kn = kn_[k], d_ref = d_ref_[k];
+            std::uint8_t st = state_[k];
+
+            // Normal force, compression positive.
+            laws::CompressionParameters cp{kn, kn, kn, INFINITY, INFINITY};
+            if constexpr (Compaction)
+                cp = law.compression(kn, d_ref);
+            laws::CompressionState cs{delta_max_[k]};
+            const double old_delta_max = cs.delta_max;
+            double fn;
+            laws::TensionParameters tp{};
+            laws::LinkNormalState ls{};
+            bool tensile_rupture = false;
+            if (st == link) {
+                if constexpr (!Breakable && !Compaction) {
+                    fn = kn * (d_ref - g.distance);
+                } else {
+                    tp = law.tension(kn, area_[k]);
+                    ls = {cs, {u_max_[k], false}};
+                    const auto r = laws::link_normal_force(cp, tp, ls, d_ref, g.distance);
+                    fn = r.force;
+                    cs = ls.compression;
+                    u_max_[k] = ls.tension.u_max;
+                    tensile_rupture = r.broke;
+                }
+            } else {
+                fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
+            }
+            if constexpr (Compaction) {
+                // The time step already counts K_N3 from 0.9 δ_cons on (tangent_stiffness); only a
+                // jump across that margin within one update interval calls for an early update.
+                stiffened =
+                    stiffened || (old_delta_max <= laws::consolidation_margin * cp.delta_cons &&
+                                  cs.delta_max > cp.delta_cons);
+                delta_max_[k] = cs.delta_max;
+            }
+            if constexpr (Breakable) {
+                if (tensile_rupture) {
+                    st = broken_in_tension;
+                    broke = true;
+                    fn = 0;
+                }
+            }
+
+            if constexpr (Breakable && !Shear) {
+                // No shear force, but the envelope still applies: a link pulled past −C0 S / tan
+                // φ_i has a negative shear strength and breaks in shear, as with a shear spring.
+                if (st == link && laws::link_shear_strength(law.shear(kn, area_[k]), fn) < 0) {
+                    const double before = laws::link_normal_stored_energy(cp, tp, ls, fn);
+                    fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
+                    rupture_release_[k] += before - laws::compression_stored_energy(cp, cs, fn);
+                    st = broken_in_shear;
+                    broke = true;
+                }
+            }
+
+            Vec3 force = fn * g.normal;
+            if constexpr (Shear) {
+                Vec3 fs = shear_force_[k];
+                const double fs_squared = fs.squaredNorm();
+                // A separated contact with no shear force has nothing to update.
+                if (st == link || fn > 0 || fs_squared > 0) {
+                    const double inv_radius_sum = sl.inv_radius_sum[j];
+                    if (fs_squared > 0)
+                        fs = {sl.rotated[0][j], sl.rotated[1][j], sl.rotated[2][j]};
+                    const laws::ShearParameters sp = law.shear(kn, area_[k]);
+                    const Vec3 rotated = fs;
+                    fs -= sp.ks *
+                          Vec3(sl.displacement[0][j], sl.displacement[1][j], sl.displacement[2][j]);
+                    const double trial_squared = fs.squaredNorm();
+                    if (st == link) {
+                        if constexpr (Breakable) {
+                            const double strength = laws::link_shear_strength(sp, fn);
+                            if (strength < 0 || trial_squared > strength * strength) {
+                                // Shear rupture: the link becomes a contact at D_init.
+                                const double before =
+                                    laws::link_normal_stored_energy(cp, tp, ls, fn) +
+                                    laws::shear_stored_energy(sp, trial_squared);
+                                fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
+                                const double limit = laws::contact_shear_strength(sp, fn);
+                                const double trial = std::sqrt(trial_squared);
+                                if (trial > limit)
+                                    fs *= std::max(limit, 0.0) / trial;
+                                rupture_release_[k] +=
+                                    before - laws::compression_stored_energy(cp, cs, fn) -
+                                    laws::shear_stored_energy(sp, fs.squaredNorm());
+                                st = broken_in_shear;
+                                broke = true;
+                                force = fn * g.normal;
+                            }
+                        }
+                    } else if (tensile_rupture) {
+                        rupture_release_[k] += laws::shear_stored_energy(sp, trial_squared);
+                        fs.setZero();
+                    } else {
+                        const double limit = laws::contact_shear_strength(sp, fn);
+                        if (trial_squared > limit * limit) {
+                            const auto rm = laws::shear_return_mapping(
+                                std::sqrt(trial_squared), rotated.dot(fs), limit, sp.ks);
+                            fs *= rm.scale;
+                            friction_work_[k] += rm.dissipated;
                         }
                     }
-                } else if (tensile_rupture) {
-                    rupture_release_[k] += laws::shear_stored_energy(sp, trial_squared);
-                    fs.setZero();
-                } else {
-                    const double limit = laws::contact_shear_strength(sp, fn);
-                    if (trial_squared > limit * limit) {
-                        const auto rm = laws::shear_return_mapping(std::sqrt(trial_squared),
-                                                                   rotated.dot(fs), limit, sp.ks);
-                        fs *= rm.scale;
-                        friction_work_[k] += rm.dissipated;
-                    }
+                    shear_force_[k] = fs;
+                    force += fs;
+                    list_.moment[k] = inv_radius_sum * g.branch.cross(fs);
                 }
-                shear_force_[k] = fs;
-                force += fs;
-                list_.moment[k] = inv_radius_sum * g.branch.cross(fs);
             }
+            state_[k] = st;
+            list_.force[k] = force;
         }
-        state_[k] = st;
-        list_.force[k] = force;
     }
     return {broke, stiffened};
 }
