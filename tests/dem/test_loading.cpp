@@ -180,6 +180,10 @@ TEST(Determinism, SameOutputTwiceAndForOneOrTwoThreads) {
             EXPECT_EQ(x.elastic, y.elastic) << i;
             EXPECT_EQ(x.links_broken_tension, y.links_broken_tension) << i;
         }
+        // Sums over spheres add per-thread partial sums in thread order: the same for a given
+        // thread count (their round-off differs between thread counts).
+        EXPECT_EQ(a.history[i].kinetic, b.history[i].kinetic) << i;
+        EXPECT_EQ(a.history[i].unbalanced_force_ratio, b.history[i].unbalanced_force_ratio) << i;
     }
 }
 
