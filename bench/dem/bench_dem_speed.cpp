@@ -148,6 +148,7 @@ packing::Packing packing_of(std::size_t spheres) {
 } // namespace
 
 int main(int argc, char** argv) {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0); // each table row as it is measured
     int steps = 300, repeats = 3;
     std::size_t max_spheres = 200000;
     std::string packing_file;
