@@ -1,4 +1,4 @@
 # OpenVDB, libtiff and OpenCV stay inside the .cpp files; users of volume/ only see dense volumes.
-tomodem_module(volume SOURCES scan_io.cpp vdb_io.cpp
+tomodem_module(volume SOURCES roi.cpp scan_io.cpp vdb_io.cpp
   DEPS tomodem::core nlohmann_json::nlohmann_json fmt::fmt)
 target_link_libraries(tomodem_volume PRIVATE ${OpenCV_LIBS} OpenVDB::openvdb TIFF::TIFF)

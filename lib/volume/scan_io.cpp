@@ -400,7 +400,19 @@ void read_png_page(const fs::path& file, std::int64_t z, std::int64_t nz, RawVol
         std::memcpy(raw.slice(z) + static_cast<std::size_t>(y) * row, m.ptr(y), row);
 }
 
-Scan read_slices(const fs::path& dir) {
+/// Slices [z0, z1) of `n`: all of them, or the ROI's.
+std::array<std::int64_t, 2> slices_to_read(const std::optional<RoiSpec>& roi, std::int64_t n) {
+    return roi ? resolve_axis(*roi, 2, n) : std::array<std::int64_t, 2>{0, n};
+}
+
+/// What a reader of slices read: slices [z0, z1) of a volume of nz.
+void set_slices_read(Scan& scan, std::int64_t nz, std::array<std::int64_t, 2> z) {
+    const auto& d = scan.gray.dims;
+    scan.source_dims = {d.nx, d.ny, nz};
+    scan.box = {{0, 0, z[0]}, {d.nx, d.ny, z[1]}};
+}
+
+Scan read_slices(const fs::path& dir, const std::optional<RoiSpec>& roi) {
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(dir))
         if (e.is_regular_file() && is_slice_file(e.path()))
@@ -415,18 +427,21 @@ Scan read_slices(const fs::path& dir) {
     RawVolume raw;
     std::optional<std::array<double, 3>> tagged;
     const auto nz = static_cast<std::int64_t>(files.size());
-    for (std::int64_t z = 0; z < nz; ++z) {
-        const fs::path& f = files[static_cast<std::size_t>(z)];
+    const auto range = slices_to_read(roi, nz);
+    const std::int64_t reading = range[1] - range[0];
+    for (std::int64_t z = 0; z < reading; ++z) {
+        const fs::path& f = files[static_cast<std::size_t>(range[0] + z)];
         if (!is_tiff(f)) {
-            read_png_page(f, z, nz, raw);
+            read_png_page(f, z, reading, raw);
             continue;
         }
         const auto t = open_tiff(f, "r");
         if (z == 0)
             tagged = tiff_voxel_size(t.get(), f.string(), scan.notes);
-        read_tiff_page(t.get(), f.string(), z, nz, raw);
+        read_tiff_page(t.get(), f.string(), z, reading, raw);
     }
     raw_to_gray(raw, dir.string(), scan);
+    set_slices_read(scan, nz, range);
     const fs::path sidecar = dir / slice_sidecar_name;
     if (fs::exists(sidecar)) {
         try {
@@ -442,10 +457,10 @@ Scan read_slices(const fs::path& dir) {
             if (j.contains("dims")) {
                 const auto n = j.at("dims").get<std::vector<std::int64_t>>();
                 const auto& d = scan.gray.dims;
-                if (n.size() != 3 || n[0] != d.nx || n[1] != d.ny || n[2] != d.nz)
+                if (n.size() != 3 || n[0] != d.nx || n[1] != d.ny || n[2] != nz)
                     bad(fmt::format("'{}' holds {} slices of {}x{} pixels but its {} says {}: a "
                                     "slice is missing, or a file there is not one of its slices",
-                                    dir.string(), d.nz, d.nx, d.ny, slice_sidecar_name,
+                                    dir.string(), nz, d.nx, d.ny, slice_sidecar_name,
                                     fmt::join(n, "x")));
             }
         } catch (const nlohmann::json::exception& e) {
@@ -458,7 +473,7 @@ Scan read_slices(const fs::path& dir) {
     return scan;
 }
 
-Scan read_multipage(const fs::path& file) {
+Scan read_multipage(const fs::path& file, const std::optional<RoiSpec>& roi) {
     const std::string name = file.string();
     const auto t = open_tiff(file, "r");
     const auto pages = static_cast<std::int64_t>(TIFFNumberOfDirectories(t.get()));
@@ -478,12 +493,15 @@ Scan read_multipage(const fs::path& file) {
     scan.format = "multipage-tiff";
     RawVolume raw;
     const auto tagged = tiff_voxel_size(t.get(), name, scan.notes);
-    for (std::int64_t z = 0; z < pages; ++z) {
+    const auto range = slices_to_read(roi, pages);
+    for (std::int64_t z = range[0]; z < range[1]; ++z) {
         if (!TIFFSetDirectory(t.get(), static_cast<tdir_t>(z)))
             bad(fmt::format("cannot decode '{}' page {}", name, z));
-        read_tiff_page(t.get(), fmt::format("{} page {}", name, z), z, pages, raw);
+        read_tiff_page(t.get(), fmt::format("{} page {}", name, z), z - range[0],
+                       range[1] - range[0], raw);
     }
     raw_to_gray(raw, name, scan);
+    set_slices_read(scan, pages, range);
     if (tagged) {
         scan.gray.voxel_size_m = *tagged;
         scan.voxel_size_known = true;
@@ -678,17 +696,33 @@ Scan read_scan(const fs::path& path, const ScanReadOptions& options) {
         bad("scan '" + path.string() + "' does not exist");
     Scan scan;
     const std::string ext = to_lower(path.extension().string());
-    if (fs::is_directory(path, ec))
-        scan = read_slices(path);
-    else if (ext == ".mhd" || ext == ".mha")
-        scan = read_mhd(path);
-    else if (ext == ".tif" || ext == ".tiff")
-        scan = read_multipage(path);
-    else if (ext == ".vdb")
-        scan = read_vdb_scan(path, options.vdb_grid);
-    else
-        bad("'" + path.string() +
-            "' is not a scan: expected a slice directory, .tif/.tiff, .mhd or .vdb");
+    if (fs::is_directory(path, ec)) {
+        scan = read_slices(path, options.roi);
+    } else if (ext == ".tif" || ext == ".tiff") {
+        scan = read_multipage(path, options.roi);
+    } else {
+        if (ext == ".mhd" || ext == ".mha")
+            scan = read_mhd(path);
+        else if (ext == ".vdb")
+            scan = read_vdb_scan(path, options.vdb_grid);
+        else
+            bad("'" + path.string() +
+                "' is not a scan: expected a slice directory, .tif/.tiff, .mhd or .vdb");
+        scan.source_dims = scan.gray.dims;
+        scan.box = whole(scan.gray.dims);
+    }
+    if (options.roi) {
+        // The slice readers read the box's slices only: the rest of the box is cut here.
+        const Box box = resolve_roi(*options.roi, scan.source_dims);
+        Box read = box;
+        for (std::size_t a = 0; a < 3; ++a) {
+            read.begin[a] -= scan.box.begin[a];
+            read.end[a] -= scan.box.begin[a];
+        }
+        if (read.dims() != scan.gray.dims)
+            scan.gray = crop(scan.gray, read);
+        scan.box = box;
+    }
     if (options.voxel_size_m) {
         for (double v : *options.voxel_size_m)
             if (!(v > 0) || !std::isfinite(v))

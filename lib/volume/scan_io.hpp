@@ -8,6 +8,7 @@
 // The segmentation works on 16-bit gray levels. Intensities that are all integers in 0..65535
 // are kept as they are; any others (negatives, fractions, values above 65535) are mapped
 // linearly from [min, max] onto 0..65535, and intensity_offset/intensity_scale give the way back.
+#include "volume/roi.hpp"
 #include "volume/volume.hpp"
 
 #include <filesystem>
@@ -27,6 +28,10 @@ struct Scan {
     double intensity_offset = 0, intensity_scale = 1;
     /// What the reader assumed or changed, for the tool to warn about (one line each).
     std::vector<std::string> notes;
+    /// The source's dimensions and the box of them that `gray` holds (the whole source unless
+    /// ScanReadOptions::roi was given).
+    Dims source_dims;
+    Box box;
     bool rescaled() const { return intensity_offset != 0 || intensity_scale != 1; }
 };
 
@@ -37,11 +42,15 @@ struct ScanReadOptions {
     std::string vdb_grid = "gray";
     /// A scan without a voxel size (and no voxel_size_m) is an InputError unless this is false.
     bool require_voxel_size = true;
+    /// Only these voxels (parse_roi). A slice directory or multipage TIFF is read from the
+    /// box's first to last slice only; other forms are read whole, then cut. Intensities that
+    /// are mapped onto 0..65535 (see above) are mapped over the [min, max] of what was read.
+    std::optional<RoiSpec> roi = std::nullopt;
 };
 
-/// Reads any supported scan; a missing, truncated, mis-sized or wrong-type input, or one without
-/// a voxel size (see require_voxel_size), throws InputError with a one-line message that names
-/// the offending file.
+/// Reads any supported scan (the ROI's voxels, if one is given); a missing, truncated, mis-sized or
+/// wrong-type input, or one without a voxel size (see require_voxel_size), or an ROI outside the
+/// scan, throws InputError with a one-line message that names the offending file.
 Scan read_scan(const std::filesystem::path& path, const ScanReadOptions& options = {});
 
 /// Writes slice_0000.tif ... into an existing (empty) directory, plus scan.json with the voxel

@@ -1,2 +1,2 @@
-tomodem_test(test_volume SOURCES test_scan_io.cpp test_vdb_io.cpp
+tomodem_test(test_volume SOURCES test_roi.cpp test_scan_io.cpp test_vdb_io.cpp
   DEPS tomodem::volume ${OpenCV_LIBS} TIFF::TIFF LABELS volume)
