@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "segment/label_output.hpp"
+#include "segment/scan_input.hpp"
 #include "volume/scan_io.hpp"
 #include "volume/vdb_io.hpp"
 
@@ -15,22 +16,28 @@ using namespace tomodem;
 namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
-    cli::Tool tool("convert-scan",
-                   "Convert a CT scan between a slice directory, a multipage TIFF, a MetaImage "
-                   ".mhd + .raw and a VDB FloatGrid 'gray'. The output form follows the output "
-                   "name: .tif/.tiff, .mhd, .vdb, anything else is a slice directory. A VDB mask "
-                   "or label grid (--grid) converts to an 8-bit .tif/.tiff or .mhd.");
-    std::string input, output, grid = "gray";
+    cli::Tool tool(
+        "convert-scan",
+        "Convert a CT scan between a slice directory, a multipage TIFF, a MetaImage "
+        ".mhd + .raw and a VDB FloatGrid 'gray'. The output form follows the output "
+        "name: .tif/.tiff, .mhd, .vdb, anything else is a slice directory. A VDB mask "
+        "or label grid (--grid) converts to an 8-bit .tif/.tiff or .mhd. --roi and --bin cut "
+        "and bin the scan on the way; the report gives the box's corner in the "
+        "source's frame (source_origin_m).");
+    std::string input, output, grid = "gray", roi;
     std::vector<double> voxel_size;
+    std::int64_t binning = 1;
     bool force = false;
     auto& app = tool.app();
     app.add_option("input", input, "Scan: slice directory, .tif/.tiff, .mhd or .vdb")->required();
     app.add_option("output", output, "Converted scan")->required();
     app.add_option("--voxel-size", voxel_size,
-                   "Voxel size in m (one value, or three for x y z); required when the input "
-                   "does not carry it")
+                   "Voxel size in m (one value, or three for x y z) of the input; required when "
+                   "it does not carry it")
         ->expected(1, 3)
         ->check(cli::positive());
+    app.add_option("--roi", roi, volume::roi_help);
+    app.add_option("--bin", binning, volume::bin_help)->capture_default_str();
     app.add_option("--grid", grid,
                    "Grid of a .vdb input: a FloatGrid of gray levels, or a BoolGrid mask or "
                    "Int32Grid label volume (codes 0..255)")
@@ -38,14 +45,11 @@ int main(int argc, char** argv) {
     tool.add_force_flag(force);
 
     return tool.run(argc, argv, [&](cli::Run& run) {
-        volume::ScanReadOptions options;
-        if (voxel_size.size() == 1)
-            options.voxel_size_m = {{voxel_size[0], voxel_size[0], voxel_size[0]}};
-        else if (voxel_size.size() == 3)
-            options.voxel_size_m = {{voxel_size[0], voxel_size[1], voxel_size[2]}};
-        else if (!voxel_size.empty())
-            throw InputError("--voxel-size takes one or three values");
-
+        volume::ScanReadOptions options = segment::scan_read_options(voxel_size);
+        if (!roi.empty())
+            options.roi = volume::parse_roi(roi);
+        if (binning < 1)
+            volume::check_binning({}, binning);
         options.vdb_grid = grid;
         const std::string ext = to_lower(fs::path(output).extension().string());
         if (to_lower(fs::path(input).extension().string()) == ".vdb") {
@@ -54,6 +58,9 @@ int main(int argc, char** argv) {
                 if (g.name == grid)
                     type = g.type;
             if (type == "bool" || type == "int32") {
+                if (!roi.empty() || binning != 1)
+                    throw InputError("--roi and --bin take a gray-level scan, not a mask or "
+                                     "label grid");
                 if (ext == ".vdb")
                     throw InputError("'" + input + "' is a VDB already");
                 segment::LabelOutput out(output, force);
@@ -83,9 +90,13 @@ int main(int argc, char** argv) {
             raw_out.emplace(fs::path(output).parent_path() / raw_name);
 
         run.add_input(input);
-        const auto scan = volume::read_scan(input, options);
+        auto scan = volume::read_scan(input, options);
         for (const auto& note : scan.notes)
             run.warn(note);
+        const auto source_voxel_size = scan.gray.voxel_size_m;
+        if (binning != 1)
+            scan.gray = volume::bin(scan.gray, binning);
+        const auto origin = volume::box_origin_m(scan.box, source_voxel_size);
         const std::string prov = run.provenance().to_json_string();
         if (to_mhd) {
             volume::write_mhd(out.temp_path(), raw_out->temp_path(), raw_name, scan.gray,
@@ -95,7 +106,13 @@ int main(int argc, char** argv) {
             volume::write_multipage_tiff(out.temp_path(), scan.gray, scan.bit_depth, prov);
         } else if (to_vdb) {
             volume::VdbWriter vdb(prov);
-            vdb.add_gray("gray", scan.gray, {{{"bit_depth", scan.bit_depth}}, {}});
+            vdb.add_gray("gray", scan.gray,
+                         {{{"bit_depth", scan.bit_depth},
+                           {"binning", static_cast<double>(binning)},
+                           {"source_origin_x_m", origin[0]},
+                           {"source_origin_y_m", origin[1]},
+                           {"source_origin_z_m", origin[2]}},
+                          {{"roi_voxels", scan.box.text()}}});
             vdb.write(out.temp_path());
         } else {
             out.remove_stale(volume::is_written_slice_name);
@@ -106,7 +123,15 @@ int main(int argc, char** argv) {
         run.report()["dims"] = {d.nx, d.ny, d.nz};
         run.report()["bit_depth"] = scan.bit_depth;
         run.report()["voxel_size_m"] = scan.gray.voxel_size_m;
-        run.info(fmt::format("wrote {} ({}x{}x{} voxels, {}-bit)", output, d.nx, d.ny, d.nz,
-                             scan.bit_depth));
+        const auto& sd = scan.source_dims;
+        run.report()["source_dims"] = {sd.nx, sd.ny, sd.nz};
+        run.report()["source_voxel_size_m"] = source_voxel_size;
+        run.report()["roi_voxels"] = scan.box.text();
+        run.report()["source_origin_m"] = origin;
+        run.report()["binning"] = binning;
+        run.info(fmt::format("wrote {} ({}x{}x{} voxels of {:g} mm, {}-bit; voxels {} of the "
+                             "source, binned by {})",
+                             output, d.nx, d.ny, d.nz, scan.gray.voxel_size_m[0] * 1e3,
+                             scan.bit_depth, scan.box.text(), binning));
     });
 }

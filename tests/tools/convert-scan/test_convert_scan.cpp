@@ -1,10 +1,13 @@
 // convert-scan from the command line: float and signed reconstructions in, micrometre voxels
 // through VDB, masks and labels out as TIFF and MetaImage.
 #include "test_support.hpp"
+#include "volume/roi.hpp"
 #include "volume/scan_io.hpp"
 #include "volume/vdb_io.hpp"
 
+#include <algorithm>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <tiffio.h>
 
 using namespace tomodem;
@@ -87,4 +90,60 @@ TEST(ConvertScanTool, MaskAndLabelGridsToTiffAndMetaImage) {
         "convert-scan", {(dir / "in.vdb").string(), (dir / "x.vdb").string(), "--grid", "pores"});
     EXPECT_EQ(again.exit_code, 2);
     EXPECT_FALSE(fs::exists(dir / "x.vdb"));
+}
+
+TEST(ConvertScanTool, RoiAndBinningCutBinAndRecordTheBox) {
+    const auto dir = test::scratch_dir();
+    volume::Volume<std::uint16_t> v({10, 9, 8}, {1e-4, 1e-4, 2e-4});
+    for (std::size_t i = 0; i < v.size(); ++i)
+        v.values[i] = static_cast<std::uint16_t>((i * 7919) % 4000);
+    fs::create_directory(dir / "scan");
+    volume::write_tiff_slices(dir / "scan", v, 16, "");
+    const auto r = test::run_tool(
+        "convert-scan", {(dir / "scan").string(), (dir / "roi.vdb").string(), "--roi",
+                         "2:8,1:7,2:6", "--bin", "2", "--report", (dir / "r.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const volume::Box box{{2, 1, 2}, {8, 7, 6}};
+    const auto expected = volume::bin(volume::crop(v, box), 2);
+    const auto out = volume::read_scan(dir / "roi.vdb");
+    EXPECT_EQ(out.gray.dims, (volume::Dims{3, 3, 2}));
+    EXPECT_EQ(out.gray.values, expected.values);
+    EXPECT_NEAR(out.gray.voxel_size_m[0], 2e-4, 1e-12);
+    EXPECT_NEAR(out.gray.voxel_size_m[2], 4e-4, 1e-12);
+    const auto report = nlohmann::json::parse(test::read_file(dir / "r.json"));
+    EXPECT_EQ(report.at("roi_voxels"), "2:8,1:7,2:6");
+    EXPECT_EQ(report.at("binning"), 2);
+    EXPECT_EQ(report.at("source_dims"), (std::vector<int>{10, 9, 8}));
+    const auto origin = report.at("source_origin_m").get<std::vector<double>>();
+    EXPECT_NEAR(origin[0], 2e-4, 1e-12);
+    EXPECT_NEAR(origin[1], 1e-4, 1e-12);
+    EXPECT_NEAR(origin[2], 4e-4, 1e-12);
+    const auto grids = volume::list_vdb_grids(dir / "roi.vdb");
+    ASSERT_EQ(grids.size(), 1u);
+    EXPECT_EQ(grids[0].metadata.strings.at("roi_voxels"), "2:8,1:7,2:6");
+    EXPECT_NEAR(grids[0].metadata.numbers.at("source_origin_z_m"), 4e-4, 1e-12);
+}
+
+TEST(ConvertScanTool, BadBoxesAndFactorsAreOneLineErrors) {
+    const auto dir = test::scratch_dir();
+    volume::Volume<std::uint16_t> v({6, 6, 4}, {1e-4, 1e-4, 1e-4}, 100);
+    volume::write_multipage_tiff(dir / "scan.tif", v, 16, "");
+    const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+        {{"--roi", "3:3,:,:"}, "the x range 3:3 is empty"},
+        {{"--roi", ":,:,2:9"}, "reaches past the scan, which has 4 voxels along z"},
+        {{"--roi", ":,:"}, "expected x0:x1,y0:y1,z0:z1"},
+        {{"--bin", "0"}, "must be an integer >= 1"},
+        {{"--bin", "-3"}, "must be an integer >= 1"},
+        {{"--bin", "5"}, "larger than the 4 voxels along z"},
+        {{"--roi", ":,:,1:4", "--bin", "2"}, "the 3 voxels along z are not a multiple of 2"}};
+    for (const auto& [args, message] : cases) {
+        std::vector<std::string> a = {(dir / "scan.tif").string(), (dir / "out.vdb").string()};
+        a.insert(a.end(), args.begin(), args.end());
+        const auto r = test::run_tool("convert-scan", a);
+        SCOPED_TRACE(args.back());
+        EXPECT_EQ(r.exit_code, 2);
+        EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_FALSE(fs::exists(dir / "out.vdb"));
+    }
 }
