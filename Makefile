@@ -35,6 +35,15 @@ test: build
 demo: build
 	@$(MAKE) --no-print-directory -f pipelines/demo.mk BIN=$(abspath $(BUILD_DIR))/bin
 
+.PHONY: concrete
+## concrete  : build and run the whole pipeline on your own scan (docs/own-scan.md):
+##             make concrete SCAN=<scan> [VOXEL_SIZE=<m>] [ROI=x0:x1,y0:y1,z0:z1] [BINNING=<b>]
+##             [OUT=<dir>, default out/concrete] [any pipelines/concrete.mk parameter]
+concrete: build
+	$(if $(value SCAN),,$(error make concrete needs SCAN=<your scan> (docs/own-scan.md); `make demo` \
+	  runs the bundled sample))
+	@$(MAKE) --no-print-directory -f pipelines/concrete.mk BIN=$(abspath $(BUILD_DIR))/bin
+
 ## bench     : build and run every benchmark in $(BUILD_DIR)/bench/ (figures on stdout)
 bench: build
 	@set -e; for b in $(BUILD_DIR)/bench/*; do \

@@ -5,6 +5,7 @@
 #
 # Stages (tools in $(BIN)), each writing one folder of $(OUT) (03-04: packing.mk, 06: tests.mk,
 # 07-08: curves.mk):
+#   00-scan        convert-scan (only with ROI, BINNING or VOXEL_SIZE)
 #   01-pores       segment-pores        02-aggregates  segment-aggregates
 #   03-mesh        mesh-cube            04-packing     pack-spheres
 #   05-specimen    tag-phases           06-tests/<t>   dem-run, one folder per test
@@ -16,7 +17,7 @@
 
 ## Inputs and locations (override on the command line):
 include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
-##   SCAN=<path>        the CT scan: slice directory, .mhd or .vdb [sample_data/scan]
+##   SCAN=<path>        the CT scan: slice directory, .tif, .mhd or .vdb [sample_data/scan]
 SCAN ?= $(ROOT)/sample_data/scan
 ##   OUT=<dir>          where every stage writes its folder        [out/concrete]
 OUT  ?= out/concrete
@@ -27,6 +28,21 @@ LABELS ?=
 CONFINEMENTS ?= 50 100 200 400 650
 ##   TESTS="..."        the tests to run                           [uc ut hydro tx<each>]
 TESTS ?= uc ut hydro $(addprefix tx,$(CONFINEMENTS))
+
+## The scan as read (00-scan, only when one of these is given; docs/own-scan.md):
+##   VOXEL_SIZE=<m>     voxel size, m (one value, or "x y z"), for a scan that does not state
+##                      it or states it wrong
+VOXEL_SIZE ?=
+##   ROI=x0:x1,y0:y1,z0:z1  the voxels to keep (indices from 0, x1 excluded; a missing bound is
+##                      the scan's edge); positions such as CUBE_CENTRE are then in the box's
+##                      frame, whose corner is 00-scan/report.json's source_origin_m
+ROI ?=
+##   BINNING=<b>        mean over b x b x b blocks, voxels b times larger (the box a multiple
+##                      of b on every axis)                          [1]
+BINNING ?= 1
+# Like DEM_LAUNCH, these reach recipes from the environment too.
+$(foreach v,VOXEL_SIZE ROI BINNING,$(if $(filter environment%,$(origin $(v))),\
+  $(call check_words,$(v))))
 
 ## Segmentation (01-pores, 02-aggregates; skipped when LABELS is given):
 ##   POROSITY=<f>       entrapped pore fraction of the concrete, measured (the paper: 3.5 %) [0.035]
@@ -61,21 +77,36 @@ $(foreach f,$(if $(wildcard $(SCAN)/.),$(SCAN_FILES)),$(if $(filter $(SCAN)/%,$(
   $(if $(call path_specials_in,$(f)),$(error the scan holds '$(call printable,$(f))', a file \
   name with $(call path_specials_in,$(f)) that Make cannot use: rename it)),$(error the scan \
   holds a file whose name has a blank $(open)near '$(f)'$(close) that Make cannot use: rename it)))
+# 00-scan: the box, binned, with its voxel size, as a VDB the segmentation reads instead.
+SCAN_DIR  := $(OUT)/00-scan
+SCAN_ARGS = $(if $(VOXEL_SIZE),--voxel-size $(VOXEL_SIZE)) $(if $(ROI),--roi $(ROI)) \
+            $(if $(filter-out 1,$(BINNING)),--bin $(BINNING))
+SEGMENT_SCAN       := $(if $(strip $(SCAN_ARGS)),$(SCAN_DIR)/scan.vdb,$(SCAN))
+SEGMENT_SCAN_FILES := $(if $(strip $(SCAN_ARGS)),$(SEGMENT_SCAN),$(SCAN_FILES))
+$(SCAN_DIR)/params: FORCE
+	$(call write_params,$(SCAN_ARGS))
+$(SCAN_DIR)/scan.vdb: $(SCAN_FILES) $(SCAN_DIR)/params $(BIN)/convert-scan
+	$(BIN)/convert-scan $(SCAN) $@ $(SCAN_ARGS) --report $(@D)/report.json -q
+.PHONY: scan
+##   scan        the scan as the segmentation reads it (00-scan/scan.vdb, with ROI, BINNING or
+##               VOXEL_SIZE)
+scan: $(SEGMENT_SCAN_FILES)
 PORES_DIR      := $(OUT)/01-pores
 AGGREGATES_DIR := $(OUT)/02-aggregates
 PORES_ARGS = --porosity $(POROSITY)
 AGGREGATES_ARGS = $(if $(SEGMENT_WINDOW),--window $(SEGMENT_WINDOW)) \
                   $(if $(MIN_AGGREGATE_SIZE),--min-aggregate-size $(MIN_AGGREGATE_SIZE))
+# The scan read is a parameter too: giving or dropping ROI switches between two inputs.
 $(PORES_DIR)/params: FORCE
-	$(call write_params,$(PORES_ARGS))
-$(PORES_DIR)/pores.vdb: $(SCAN_FILES) $(PORES_DIR)/params $(BIN)/segment-pores
-	$(BIN)/segment-pores $(SCAN) -o $@ $(PORES_ARGS) --report $(@D)/report.json -q
+	$(call write_params,$(SEGMENT_SCAN) $(PORES_ARGS))
+$(PORES_DIR)/pores.vdb: $(SEGMENT_SCAN_FILES) $(PORES_DIR)/params $(BIN)/segment-pores
+	$(BIN)/segment-pores $(SEGMENT_SCAN) -o $@ $(PORES_ARGS) --report $(@D)/report.json -q
 $(AGGREGATES_DIR)/params: FORCE
 	$(call write_params,$(AGGREGATES_ARGS))
-$(AGGREGATES_DIR)/phases.vdb: $(SCAN_FILES) $(PORES_DIR)/pores.vdb $(AGGREGATES_DIR)/params \
-    $(BIN)/segment-aggregates
-	$(BIN)/segment-aggregates $(SCAN) --pores $(PORES_DIR)/pores.vdb -o $@ $(AGGREGATES_ARGS) \
-	  --slice-png $(@D)/slice.png --histogram-png $(@D)/histogram.png \
+$(AGGREGATES_DIR)/phases.vdb: $(SEGMENT_SCAN_FILES) $(PORES_DIR)/pores.vdb \
+    $(AGGREGATES_DIR)/params $(BIN)/segment-aggregates
+	$(BIN)/segment-aggregates $(SEGMENT_SCAN) --pores $(PORES_DIR)/pores.vdb -o $@ \
+	  $(AGGREGATES_ARGS) --slice-png $(@D)/slice.png --histogram-png $(@D)/histogram.png \
 	  --report $(@D)/report.json -q
 .PHONY: segmentation
 ##   segmentation  the phase labels of the scan (02-aggregates/phases.vdb)

@@ -6,7 +6,7 @@ target_link_libraries(synthetic-result PRIVATE tomodem_curves_test_support tomod
 
 tomodem_test(test_pipelines SOURCES test_pipelines.cpp DEPS tomodem::packing nlohmann_json::nlohmann_json
   LABELS pipelines)
-add_dependencies(test_pipelines synthetic-result segment-pores segment-aggregates mesh-cube
+add_dependencies(test_pipelines synthetic-result make-phantom convert-scan segment-pores segment-aggregates mesh-cube
   pack-spheres import-packing tag-phases extract-curves)
 target_compile_definitions(test_pipelines PRIVATE
   TOMODEM_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/tests")

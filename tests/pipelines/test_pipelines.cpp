@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 using namespace tomodem;
@@ -226,8 +227,9 @@ struct ConcreteBin {
     explicit ConcreteBin(const fs::path& scratch)
         : dir(scratch / "bin"), log(scratch / "calls.log") {
         fs::create_directories(dir);
-        for (const char* tool : {"segment-pores", "segment-aggregates", "mesh-cube", "pack-spheres",
-                                 "import-packing", "tag-phases", "extract-curves"}) {
+        for (const char* tool :
+             {"convert-scan", "segment-pores", "segment-aggregates", "mesh-cube", "pack-spheres",
+              "import-packing", "tag-phases", "extract-curves"}) {
             const fs::path real = fs::path(TOMODEM_BIN_DIR) / tool;
             std::ofstream(dir / tool)
                 << "#!/usr/bin/env bash\necho \"" << tool << " $*\" >> \"$PIPELINE_LOG\"\nexec "
@@ -488,6 +490,84 @@ TEST(ConcretePipeline, SegmentsTheScanWhenNoLabelsAreGiven) {
     for (const char* tool : {"segment-pores", "segment-aggregates", "tag-phases", "dem-run"})
         EXPECT_EQ(calls_of(log, tool), 1u) << tool << "\n" << log;
     EXPECT_EQ(calls_of(log, "pack-spheres"), 0u) << log;
+}
+
+TEST(ConcretePipeline, AnOwnScanIsCutBinnedAndSegmentedInItsBoxFrame) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    // An 18 mm specimen in 0.25 mm voxels; the box keeps 72 of its 80 slices, binned by 2.
+    const auto scan = dir / "scan";
+    ASSERT_EQ(test::run_tool("make-phantom",
+                             {"--size", "72", "--slices", "80", "--voxel-size", "2.5e-4", "-o",
+                              scan.string(), "-t", (dir / "truth.vdb").string(), "-q"})
+                  .exit_code,
+              0);
+    const auto out = dir / "out";
+    const std::string own =
+        "SCAN=" + scan.string() + " VOXEL_SIZE=2.5e-4 ROI=:,:,4:76 " + "CUBE_EDGE=0.008 TESTS=uc";
+    auto r = sh(bin.make(out, "-j2 BINNING=2 " + own, true));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    std::string log = bin.take();
+    EXPECT_EQ(calls_of(log, "convert-scan"), 1u) << log;
+    EXPECT_NE(log.find("--roi :,:,4:76 --bin 2"), std::string::npos) << log;
+    const auto prepared = (out / "00-scan" / "scan.vdb").string();
+    EXPECT_NE(log.find("segment-pores " + prepared), std::string::npos) << log;
+    EXPECT_NE(log.find("segment-aggregates " + prepared), std::string::npos) << log;
+    EXPECT_EQ(calls_of(log, "dem-run"), 1u) << log;
+    EXPECT_TRUE(fs::exists(out / "07-curves" / "uc" / "curves.csv"));
+    const auto report = nlohmann::json::parse(test::read_file(out / "00-scan" / "report.json"));
+    EXPECT_EQ(report.at("roi_voxels"), "0:72,0:72,4:76");
+    EXPECT_EQ(report.at("dims"), (std::vector<int>{36, 36, 36}));
+    EXPECT_EQ(report.at("binning"), 2);
+    EXPECT_NEAR(report.at("source_origin_m").at(2).get<double>(), 1e-3, 1e-12);
+    EXPECT_NEAR(report.at("voxel_size_m").at(0).get<double>(), 5e-4, 1e-12);
+
+    ASSERT_EQ(sh(bin.make(out, "BINNING=2 " + own, true)).exit_code, 0);
+    EXPECT_EQ(bin.take(), "");
+    // Another box reruns the scan, the segmentation, the tags and the test; not the packing.
+    r = sh(bin.make(out,
+                    "BINNING=2 SCAN=" + scan.string() +
+                        " VOXEL_SIZE=2.5e-4 ROI=:,:,8:72 CUBE_EDGE=0.008 TESTS=uc",
+                    true));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    log = bin.take();
+    EXPECT_NE(test::read_file(out / "00-scan" / "report.json").find("0:72,0:72,8:72"),
+              std::string::npos);
+    for (const char* tool :
+         {"convert-scan", "segment-pores", "segment-aggregates", "tag-phases", "dem-run"})
+        EXPECT_EQ(calls_of(log, tool), 1u) << tool << "\n" << log;
+    EXPECT_EQ(calls_of(log, "pack-spheres"), 0u) << log;
+    // Without a box the scan itself is segmented again.
+    r = sh(bin.make(out, "SCAN=" + scan.string() + " CUBE_EDGE=0.008 TESTS=uc", true));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    log = bin.take();
+    EXPECT_EQ(calls_of(log, "convert-scan"), 0u) << log;
+    EXPECT_NE(log.find("segment-pores " + scan.string()), std::string::npos) << log;
+
+    // Bad values: the tool's one-line error (exit 2), no scan left behind.
+    for (const std::string bad : {"BINNING=0", "BINNING=7", "ROI=:,:,70:90", "ROI=5:5,:,:"}) {
+        const auto refused = dir / "refused";
+        r = sh(bin.make(refused, bad + " SCAN=" + scan.string() + " TESTS=uc", true));
+        EXPECT_NE(r.exit_code, 0) << bad;
+        EXPECT_NE(r.out.find("convert-scan: error: --"), std::string::npos) << bad << r.out;
+        EXPECT_FALSE(fs::exists(refused / "00-scan" / "scan.vdb")) << bad;
+        bin.take();
+    }
+    // Strings Make or the shell would read are refused before anything runs, from the command
+    // line and from the environment.
+    for (const std::string variable : {"ROI", "BINNING", "VOXEL_SIZE"}) {
+        const std::string hostile = variable + "='1;touch " + (dir / "PWNED").string() + "'";
+        for (const auto& command :
+             {bin.make(dir / "hostile", hostile + " SCAN=" + scan.string(), true),
+              hostile + " " + bin.make(dir / "hostile", "SCAN=" + scan.string(), true)}) {
+            r = sh(command);
+            EXPECT_NE(r.exit_code, 0) << command;
+            EXPECT_NE(r.out.find("*** " + variable + "='"), std::string::npos) << r.out;
+        }
+    }
+    EXPECT_FALSE(fs::exists(dir / "PWNED"));
+    EXPECT_FALSE(fs::exists(dir / "hostile"));
+    EXPECT_EQ(bin.take(), "");
 }
 
 TEST(ReportPipeline, ErrorsAndTheCheapestSettingsFollowAKnownModel) {
