@@ -37,7 +37,9 @@ int main(int argc, char** argv) {
         ->expected(1, 3)
         ->check(cli::positive());
     app.add_option("--roi", roi, volume::roi_help);
-    app.add_option("--bin", binning, volume::bin_help)->capture_default_str();
+    app.add_option("--bin", binning, volume::bin_help)
+        ->capture_default_str()
+        ->check(cli::positive());
     app.add_option("--grid", grid,
                    "Grid of a .vdb input: a FloatGrid of gray levels, or a BoolGrid mask or "
                    "Int32Grid label volume (codes 0..255)")
@@ -48,8 +50,6 @@ int main(int argc, char** argv) {
         volume::ScanReadOptions options = segment::scan_read_options(voxel_size);
         if (!roi.empty())
             options.roi = volume::parse_roi(roi);
-        if (binning < 1)
-            volume::check_binning({}, binning);
         options.vdb_grid = grid;
         const std::string ext = to_lower(fs::path(output).extension().string());
         if (to_lower(fs::path(input).extension().string()) == ".vdb") {

@@ -132,8 +132,9 @@ TEST(ConvertScanTool, BadBoxesAndFactorsAreOneLineErrors) {
         {{"--roi", "3:3,:,:"}, "the x range 3:3 is empty"},
         {{"--roi", ":,:,2:9"}, "reaches past the scan, which has 4 voxels along z"},
         {{"--roi", ":,:"}, "expected x0:x1,y0:y1,z0:z1"},
-        {{"--bin", "0"}, "must be an integer >= 1"},
-        {{"--bin", "-3"}, "must be an integer >= 1"},
+        {{"--bin", "0"}, "--bin: must be a finite number > 0"},
+        {{"--bin", "-3"}, "--bin: must be a finite number > 0"},
+        {{"--bin", "1.5"}, "--bin"},
         {{"--bin", "5"}, "larger than the 4 voxels along z"},
         {{"--roi", ":,:,1:4", "--bin", "2"}, "the 3 voxels along z are not a multiple of 2"}};
     for (const auto& [args, message] : cases) {

@@ -69,6 +69,7 @@ const std::vector<Case> cases = {
     {"calibrate", "--max-runs", Kind::positive},
     {"calibrate", "--threads", Kind::non_negative},
     {"convert-scan", "--voxel-size", Kind::positive, {"1e-4", "1e-4"}},
+    {"convert-scan", "--bin", Kind::positive},
     {"dem-run", "--threads", Kind::non_negative},
     {"dem-run", "--max-steps", Kind::positive},
     {"extract-curves", "--smoothing", Kind::non_negative},
