@@ -109,6 +109,10 @@ TEST(Binning, ARampBinsToItsBlockMeansExactly) {
     for (std::int64_t y = 0; y < 2; ++y)
         for (std::int64_t x = 0; x < 3; ++x)
             EXPECT_EQ(bg(x, y, 0), g(3 * x + 1, 3 * y + 1, 1));
+    // 16-bit, b = 2: the means 2x + 1/2 round to the nearest level, halves up.
+    const auto h = bin(ramp<std::uint16_t>({8, 2, 2}, 1, 0, 0), 2);
+    for (std::int64_t x = 0; x < 4; ++x)
+        EXPECT_EQ(h(x, 0, 0), 2 * x + 1);
 }
 
 TEST(Binning, KeepsTheMeanOfADivisibleVolume) {
