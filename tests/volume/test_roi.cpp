@@ -152,10 +152,13 @@ TEST(RoiRead, EveryFormGivesTheSourceSubBox) {
     write_mhd(dir / "v.mhd", dir / "v.raw", "v.raw", v, 16);
     ScanReadOptions o;
     o.roi = parse_roi("1:8,2:,3:5");
-    const Box box = resolve_roi(*o.roi, v.dims);
     for (const auto& p : {dir / "slices", dir / "stack.tif", dir / "v.mhd"}) {
         const auto scan = read_scan(p, o);
-        EXPECT_EQ(scan.gray.values, crop(v, box).values) << p;
+        ASSERT_EQ(scan.gray.dims, (Dims{7, 5, 2})) << p;
+        for (std::int64_t z = 0; z < 2; ++z)
+            for (std::int64_t y = 0; y < 5; ++y)
+                for (std::int64_t x = 0; x < 7; ++x)
+                    ASSERT_EQ(scan.gray(x, y, z), v(x + 1, y + 2, z + 3)) << p;
         EXPECT_EQ(scan.box.text(), "1:8,2:7,3:5") << p;
         EXPECT_EQ(scan.source_dims, v.dims) << p;
         EXPECT_NE(input_error([&] {
@@ -179,5 +182,7 @@ TEST(RoiRead, SlicesOutsideTheBoxAreNotRead) {
     ScanReadOptions o;
     o.roi = parse_roi(":,:,1:5");
     const auto scan = read_scan(dir, o);
-    EXPECT_EQ(scan.gray.values, crop(v, resolve_roi(*o.roi, v.dims)).values);
+    ASSERT_EQ(scan.gray.dims, (Dims{5, 4, 4}));
+    EXPECT_EQ(scan.gray.values,
+              std::vector<std::uint16_t>(v.values.begin() + 20, v.values.begin() + 100));
 }
