@@ -3,9 +3,10 @@
 //   - A region of interest is a box of voxel indices, half-open on each axis: "x0:x1,y0:y1,z0:z1"
 //     keeps x0 <= i < x1 and so on; a missing bound is the scan's edge (":" keeps the axis).
 //   - Binning by b replaces each b x b x b block by its mean (rounded to the nearest value,
-//     halves away from zero, for integer types), so the voxel size is multiplied by b. A box whose extent is not a multiple
-//     of b on every axis is refused rather than cut: the last voxels would silently vanish, or a
-//     partial block would average fewer voxels (another noise level) than its neighbours.
+//     halves away from zero, for integer types), so the voxel size is multiplied by b. A box whose
+//     extent is not a multiple of b on every axis is refused rather than cut: the last voxels would
+//     silently vanish, or a partial block would average fewer voxels (another noise level) than its
+//     neighbours.
 // Every output keeps the convention of volume.hpp: its own voxel (0, 0, 0) has its corner at
 // the origin of its frame; the box's corner in the source's frame is box_origin_m.
 #include "volume/volume.hpp"
