@@ -3,6 +3,12 @@
 #   make test   install missing Debian packages, build, run every test (what .ci/run calls)
 # Other targets: build, bench, fuzz, format, clean, help.
 
+# Make exports every variable given on the command line to every recipe, expanded, so a value
+# holding a Make reference ($(shell ...)) would run at the first recipe, before the pipelines
+# check their parameters: such values are refused here, before anything runs.
+$(foreach v,$(.VARIABLES),$(if $(filter command line,$(origin $(v))),$(if $(findstring $$,$(value \
+  $(v))),$(error $(v) holds a '$$', which Make would expand and run: choose another value))))
+
 BUILD_DIR ?= build
 JOBS      ?= 2
 CMAKE_FLAGS ?=

@@ -80,10 +80,20 @@ $(foreach v,$(filter-out $(pattern_variables),$(.VARIABLES)),\
   $(if $(filter $(path_variables),$(v)),$(call check_path,$(v)),\
   $(if $(filter EXPERIMENTAL_%,$(v)),$(call check_paths,$(v)),$(call check_words,$(v))))))
 $(foreach v,$(path_variables),$(if $(filter environment%,$(origin $(v))),$(call check_path,$(v))))
-# The launcher reaches every dem-run recipe, from the environment too.
-$(if $(filter environment%,$(origin DEM_LAUNCH)),$(call check_words,DEM_LAUNCH))
 $(if $(call path_specials_in,$(PIPELINES)),$(error the pipelines are in '$(PIPELINES)', a path \
   with $(call path_specials_in,$(PIPELINES)) that Make cannot use: move or install them elsewhere))
+# A documented parameter (a `##   NAME` line of the pipelines), or its per-test form NAME_<test>,
+# set in the environment reaches the rules as well once a pipeline reads it: checked as the
+# command line's are. (The environment's other variables are passed through, never expanded.)
+documented_parameters := $(sort $(shell sed -n 's/^##   \([A-Z][A-Z0-9_]*[A-Z0-9]\)_*[=< ].*/\1/p' \
+  $(wildcard $(PIPELINES)/*.mk)))
+$(foreach v,$(filter-out $(path_variables) $(pattern_variables),$(foreach p,$(documented_parameters),\
+  $(filter $(p) $(p)_%,$(.VARIABLES)))),\
+  $(if $(filter environment%,$(origin $(v))),$(call check_words,$(v))))
+# A regular expression may hold a $ (an anchor), but not a Make reference, which would run.
+$(foreach v,$(pattern_variables),$(if $(filter command line environment%,$(origin $(v))),\
+  $(if $(or $(findstring $$$(open),$(value $(v))),$(findstring $${,$(value $(v)))),\
+  $(call refuse,$(v),$(value $(v)),Make would expand and run its $$$(open) or $${))))
 
 # A test's name gives its loading: uc, ut, hydro, tx<N> (triaxial at N MPa). Names come from
 # the command line and from folder names (curves.mk), so a name is checked before it reaches

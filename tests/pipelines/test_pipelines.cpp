@@ -203,6 +203,33 @@ TEST(CurvesPipeline, ABadResultFailsItsStageAndLeavesNoOutput) {
     EXPECT_TRUE(fs::exists(out / "07-curves" / "tx50" / "curves.csv")); // -k: the others go on
 }
 
+// Make expands a variable where it is read, and exports command-line variables, expanded, to
+// every recipe: a Make reference in a value would run. Each is refused before anything runs.
+TEST(Pipelines, AMakeReferenceInAParameterIsRefusedBeforeItRuns) {
+    const auto dir = test::scratch_dir();
+    const auto pwned = dir / "PWNED";
+    const std::string touch = "'$(shell touch " + pwned.string() + ")'";
+    const std::string concrete = "make --no-print-directory -n -f " +
+                                 (test::source_dir() / "pipelines" / "concrete.mk").string() +
+                                 " BIN=" + dir.string() + " OUT=" + (dir / "out").string();
+    const std::string demo = "make --no-print-directory -n -f " +
+                             (test::source_dir() / "pipelines" / "demo.mk").string() +
+                             " BIN=" + dir.string() + " OUT=" + (dir / "out").string();
+    for (const std::string& cmd :
+         {"make --no-print-directory -n -C " + test::source_dir().string() + " demo SCAN=" + touch,
+          concrete + " POROSITY=" + touch, "POROSITY=" + touch + " " + concrete,
+          "STRAIN_RATE_tx50=" + touch + " " + concrete,
+          "DEMO_EXPECTED_WARNINGS='x$$|$(shell touch " + pwned.string() + ")' " + demo}) {
+        const auto r = sh(cmd);
+        EXPECT_NE(r.exit_code, 0) << cmd;
+        EXPECT_NE(r.out.find("*** "), std::string::npos) << cmd << "\n" << r.out;
+        EXPECT_FALSE(fs::exists(pwned)) << cmd;
+    }
+    // A regular expression keeps its anchor.
+    const auto anchored = sh("DEMO_EXPECTED_WARNINGS='a$$' " + demo + " help");
+    EXPECT_EQ(anchored.exit_code, 0) << anchored.out;
+}
+
 TEST(Pipelines, HelpListsTargetsAndParameters) {
     for (const char* mk : {"curves.mk", "concrete.mk", "demo.mk"}) {
         const auto r = sh("make --no-print-directory -f " +
