@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 cmake_minimum_required(VERSION 3.22)
 # C is enabled because FindHDF5 runs a C test compile.
 project(tomodem VERSION 0.2.0 LANGUAGES C CXX)

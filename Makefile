@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # tomodem: the two commands a newcomer needs.
 #   make demo   install missing Debian packages, build, run the pipeline on the bundled sample
 #   make test   install missing Debian packages, build, run every test (what .ci/run calls)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Writes OUTPUT, the man page of TOOL, with help2man: NAME is the first sentence of the
 # description the tool's --help opens with, the rest of the page its --help and --version.
 execute_process(COMMAND ${TOOL} --help OUTPUT_VARIABLE help RESULT_VARIABLE rc)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Helpers that give every module, tool, test and benchmark the same shape.
 include(GNUInstallDirs)
 

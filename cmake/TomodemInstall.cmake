@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # What `cmake --install build [--prefix P]` (and `make install PREFIX=P`) puts where:
 #   bin/                          the tools (tomodem_tool() installs each)
 #   share/tomodem/pipelines/      the Make pipelines; installed, they take their tools from

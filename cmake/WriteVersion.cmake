@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Writes version.cpp: the release (CMake's project VERSION, passed as SEMANTIC) and the source
 # tree's `git describe`, touching the file only when they change. Run at every build, so a
 # rebuild after a commit updates the provenance written by every tool.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Reading tomodem files from Python: a dem-run result and a sphere packing (HDF5, with h5py)
 and a ParaView snapshot (.vtp: XML with raw appended arrays, with numpy).
 

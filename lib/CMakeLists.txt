@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # One static library per module (tomodem::<module>), each declared in lib/<module>/CMakeLists.txt.
 # Modules are added in dependency order; a new module appends its name here.
 set(TOMODEM_MODULES core provenance cli h5 vtk volume packing phantom)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pipelines/common.mk: what every pipeline shares (included once by each of them).
 ifndef COMMON_MK_INCLUDED
 COMMON_MK_INCLUDED := 1

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pipelines/concrete.mk: from a CT scan of concrete to triaxial curves, one stage per folder.
 #
 #   make -f pipelines/concrete.mk [-j2] [SCAN=...] [OUT=...] [BIN=...] [PARAM=value ...]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pipelines/curves.mk: curves, limit states and figures from dem-run results.
 #
 #   make -f pipelines/curves.mk RESULTS_DIR=<dir> [OUT=<dir>] [BIN=<dir>] [PARAM=value ...]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pipelines/demo.mk: `make demo` runs the concrete pipeline on the bundled sample
 # (sample_data/scan, a 128^3 phantom scan with 0.25 mm voxels) at a size that finishes in a few
 # minutes on two cores, then prints where the figures are. Called from the repository root as

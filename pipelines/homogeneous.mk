@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pipelines/homogeneous.mk: the stages shared by mortar.mk and rock.mk, a one-material specimen
 # (the untagged packing itself) through the tests, curves and figures.
 include $(dir $(lastword $(MAKEFILE_LIST)))packing.mk

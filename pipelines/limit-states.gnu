@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Limit states against confining pressure from extract-curves --summary (compression positive).
 #   gnuplot -e "summary='limit-states.csv'; png_out='limit-states.png'; svg_out='limit-states.svg'" limit-states.gnu
 if (!exists("summary")) summary = "limit-states.csv"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pipelines/mortar.mk: the homogeneous mortar specimen of the paper's §4.1 (Figures 8 and 9):
 # every sphere one material, loaded in uniaxial and triaxial compression, to identify the
 # mortar-mortar parameters (pipelines/materials/mortar.toml) against measured curves

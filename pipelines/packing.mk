@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pipelines/packing.mk: the specimen cube's tetrahedral mesh (03-mesh, mesh-cube) and its
 # sphere packing (04-packing, pack-spheres, Jerier et al. 2009). Included by concrete.mk (which
 # then tags the spheres with the scan's phases) and by the homogeneous mortar.mk and rock.mk

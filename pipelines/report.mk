@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pipelines/report.mk: `make report`, the error of the simulated test results against run time.
 #
 #   make -f pipelines/report.mk [BIN=...] [REPORT_OUT=out/report] [PARAM=value ...]

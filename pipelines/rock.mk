@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pipelines/rock.mk: the homogeneous rock specimen of the paper's §4.2 (Figure 10), the
 # quartzite sandstone of the aggregates: uniaxial compression, triaxial compression at 50 MPa
 # and hydrostatic compression, to identify the aggregate-aggregate parameters

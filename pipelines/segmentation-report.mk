@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pipelines/segmentation-report.mk: accuracy of the segmentation (paper §2.1) against its run
 # time, measured on make-phantom scans against their ground truth. For each scan (CASES: noise
 # level and seed), the segmentation runs with several standard-deviation windows, with the

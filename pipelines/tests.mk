@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pipelines/tests.mk: the loading tests of one specimen with dem-run, one folder per test.
 #
 # Included by concrete.mk, mortar.mk and rock.mk after they set SPECIMEN (the packing to load),

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Installs the Debian 12 packages tomodem needs, skipping those already present.
 # Idempotent; never prompts (CI=true or not); explains what to do when it cannot install.
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Rewrites the generated key tables of docs/scene.md from `dem-run --scene-keys` (the vocabulary
 # in lib/dem/io/scene_keys.cpp and lib/dem/model/material_keys.hpp). tests/docs checks that they
 # agree, so run this after changing a key:  scripts/update-scene-doc.sh [build/bin]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Tests mirror lib/ and tools/: one folder per module, tools/ for the executables' behaviour.
 include(GoogleTest)
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # One thin main per executable: parse arguments, call the library, report.
 tomodem_tool(make-phantom SOURCES make_phantom.cpp DEPS tomodem::cli tomodem::phantom tomodem::segment)
 tomodem_tool(import-packing SOURCES import_packing.cpp DEPS tomodem::cli tomodem::packing)

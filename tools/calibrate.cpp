@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // calibrate: the paper's identification of the micro-parameters (§3.3) on a packing, automated.
 // Runs the steps whose targets are given: E_micro and K_S/K_N from E and ν, the compaction
 // branch from a hydrostatic curve, T and C0 from the uniaxial compressive and tensile

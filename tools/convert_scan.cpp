@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // convert-scan: a CT scan from one supported form to another (slices, multipage TIFF, .mhd,
 // .vdb), keeping gray levels and voxel size, so scans from other software enter the pipeline.
 #include "cli/atomic_output.hpp"

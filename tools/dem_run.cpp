@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // dem-run: the discrete model of the paper on a sphere packing, under the loading a scene file
 // describes; writes the history (HDF5) and, when asked, ParaView snapshots.
 #include "cli/atomic_output.hpp"

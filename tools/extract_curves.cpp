@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // extract-curves: stress-strain curves, limit states and figures from dem-run results.
 #include "cli/atomic_output.hpp"
 #include "cli/option_checks.hpp"

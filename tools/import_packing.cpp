@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // import-packing: text packings (CSV and columns, YADE, LAMMPS/LIGGGHTS data and dump) <->
 // tomodem HDF5 packing, so packings made elsewhere can be simulated here and ours run there.
 #include "cli/atomic_output.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // make-phantom: a synthetic CT scan of a cylindrical concrete specimen and its ground truth.
 #include "cli/atomic_output.hpp"
 #include "cli/option_checks.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // mesh-cube: a quality tetrahedral mesh of the specimen cube (or box), the scaffold of the
 // Jerier packing (paper section 2.2).
 #include "cli/atomic_output.hpp"

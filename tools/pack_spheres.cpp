@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // pack-spheres: fill the meshed box with spheres by the geometric method of Jerier et al. 2009
 // (paper section 2.2), and report the figures the method is judged by.
 #include "cli/atomic_output.hpp"

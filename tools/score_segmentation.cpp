@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // score-segmentation: a three-phase segmentation against a ground-truth label volume (e.g.
 // make-phantom's truth): Dice per phase, phase-fraction errors, confusion matrix.
 #include "cli/option_checks.hpp"

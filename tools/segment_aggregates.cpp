@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // segment-aggregates: the paper's aggregates segmentation (§2.1, Figures 2-3) and the combined
 // three-phase volume (mortar, aggregate, pore).
 #include "cli/atomic_output.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // segment-pores: the paper's entrapped porosity segmentation (§2.1, Figure 1): a porosity-matched
 // (or given) gray-level threshold, background removal, small-pore removal.
 #include "cli/atomic_output.hpp"

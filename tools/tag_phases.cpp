@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // tag-phases: overlay the sphere packing on the segmented specimen (paper section 2.3): each
 // sphere takes a phase, spheres in pores are removed, aggregate spheres record their aggregate;
 // reports the paper's Table 1 for this specimen.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // tomodem-info: what a tomodem file holds (scan, VDB volume, packing), in a few lines.
 #include "cli/tool.hpp"
 #include "core/constants.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // How calibrate's accuracy trades against its cost, on a 3000-sphere random packing: for each
 // step, the loading rate of its runs (steps per ramp, steps per unit strain) against the wall
 // time and the error of the material it finds, measured by reference runs at a slower rate

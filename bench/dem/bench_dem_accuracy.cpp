@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // How the approximations of dem-run trade accuracy against cost, on a uniaxial compression test
 // that breaks links (500 spheres): the time-step safety factor, the strain rate (quasi-static
 // error) and the numerical damping. For each: CPU time, steps, peak stress and its deviation

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Speed of the discrete model: interaction updates per second (interactions × steps ÷ wall
 // seconds) on a 10,000-sphere packing with about 12 links per sphere, on one and two threads,
 // against YADE's concrete model (Law2_ScGeom_CpmPhys_Cpm) run in the same process on the same

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Whether the gauges' elastic constants depend on the apparatus, against specimen size: on
 // random packings of 1500, 4000 and 9000 spheres (radius ratio 3, the same mean size), E and ν
 // from quasi-static uniaxial compressions between walls of stiffness factor 1 and 40 and between

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Cost and quality of mesh-cube and pack-spheres (plain tables on stdout):
 //   1. packing speed (spheres per second) on one core and on all cores for 10k, 100k and 1M
 //      spheres, with the peak memory of each pack-spheres run and the growth of the cost with

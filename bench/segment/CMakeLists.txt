@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 tomodem_bench(bench_local_std SOURCES bench_local_std.cpp DEPS tomodem::segment OpenMP::OpenMP_CXX)
 
 # The tools' speed and memory: a script in bench/ beside the executables, run by `make bench`.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Speed of the cubic standard-deviation filter (voxels per second, one core and all cores),
 // beside the naive per-voxel window loop, in the same run. Usage: bench_local_std [size]
 #include "segment/local_std.hpp"

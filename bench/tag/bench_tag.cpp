@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The paper's Table 1 against the number of spheres: how close the assembly's phase fractions
 // (Laguerre-cell weighted) come to the segmented cube's, for the centre and volume rules, on
 // make-phantom scans (their ground truth stands in for the segmentation), with the cost of each

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Step 3 of the paper's identification (§3.3): the compaction branch of one material's links,
 // ε_el, K_N2/K_N, ε_cons and K_N3/K_N (eqs. 2-4), so that a homogeneous specimen of the packing

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "calibrate/elastic.hpp"
 
 #include "calibrate/measure.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Step 1 of the paper's identification (§3.3): E_micro and K_S/K_N of one material, so that a
 // homogeneous specimen of the packing has a target Young's modulus E and Poisson's ratio ν.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Step 4 of the paper's identification (§3.3): the friction angles of one material, φ_i of its
 // links and φ_c of its contacts, so that a homogeneous specimen of the packing has target limit

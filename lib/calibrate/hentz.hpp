@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The start of the elastic identification: the Hentz-type relations between the macroscopic E
 // and ν of an isotropic packing of about 12 links per sphere and its micro-parameters (Hentz,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // One evaluation of a calibration: a scene run in process on a packing (dem::prepare and its
 // loading protocol) and its history analysed as extract-curves analyses a result (curves/), so

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "calibrate/strength.hpp"
 
 #include "calibrate/measure.hpp"

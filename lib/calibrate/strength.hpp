@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Step 2 of the paper's identification (§3.3): the link strengths T and C0 of one material, so
 // that a homogeneous specimen of the packing has a target uniaxial compressive strength σ_c and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "calibrate/targets_file.hpp"
 
 #include "core/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A targets file: the macroscopic properties one material is calibrated to, each with its
 // source, so a calibration says what it was fitted to and on whose authority (docs/calibration.md,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Outputs are written under a temporary name and moved into place only when the tool succeeds,
 // so Make never mistakes a half-written file for a finished one, and an output never deletes

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli/option_checks.hpp"
 
 #include "core/text.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Checks of numeric options, shared by every tool. CLI11's own Range and PositiveNumber let NaN
 // through (every comparison with it is false), and CLI11 reads "-1" into an unsigned count as

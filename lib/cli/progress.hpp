@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Progress of long work on stderr: one rewriting line on a terminal, a plain line every few
 // seconds otherwise (logs, Make), nothing with --quiet.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli/tool.hpp"
 
 #include "cli/atomic_output.hpp"

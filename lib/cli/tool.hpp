@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The conventions every tomodem executable shares:
 //   --help (stdout, exit 0), --version, --quiet, --report FILE (JSON of the figures computed);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A range of admissible values for a parameter, with the words a message or a document uses
 // for it ("in [0, 1)", "> 0").

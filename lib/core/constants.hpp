@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Mathematical constants shared by every module (C++17 has no std::numbers), and the formulas
 // on them that several modules need.

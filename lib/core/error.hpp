@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Error kinds every tool maps to an exit status (see cli/tool.hpp):
 //   InputError -> 2 (bad usage or bad input), any other std::exception -> 1 (failed run).

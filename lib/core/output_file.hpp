@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A stream's buffered data reaches the disk only at flush or close, so a full disk or a file-size
 // limit shows there: every writer ends with finish_output instead of trusting the destructor.

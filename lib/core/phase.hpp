@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Phase codes shared by label volumes, packings and the discrete model (the paper's Figure 3b):
 // a voxel or sphere is background (untagged spheres count as mortar), mortar, aggregate or pore.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The 3-vector of positions, sizes and normals shared by the mesh, packer and tag modules, and
 // the few operations on it they need. The dem module keeps Eigen::Vector3d (dem/engine): its

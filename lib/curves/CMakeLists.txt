@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 tomodem_module(curves
   SOURCES units.cpp history.cpp curve_table.cpp history_csv.cpp curve.cpp smoothing.cpp
           limit_states.cpp path_stages.cpp curve_csv.cpp plot.cpp figure.cpp

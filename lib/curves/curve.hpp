@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Test curves in the geomechanics convention: compression positive, axial = the loading axis,
 // transverse/lateral = the mean of the two other axes (a cube's lateral walls), and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Curve tables: the CSV extract-curves writes (compression positive, MPa, '#' metadata lines,
 // one header row), the experimental CSVs it overlays, and the summary of limit states.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "curves/curve_table.hpp"
 
 #include "core/error.hpp"

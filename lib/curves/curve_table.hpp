@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The stress-strain tables extract-curves reads (measured curves to overlay, histories from
 // other codes or a press): '#' lines, one header row, comma-separated rows. Columns are

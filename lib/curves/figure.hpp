@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What extract-curves draws: the tests read from result files (or CSV histories), named and
 // labelled for the legend, and the figure of several of them with measured curves overlaid

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The loading history of one dem-run result file (docs/formats.md, "DEM result"), as stored:
 // SI units, tension-positive Voigt components (xx, yy, zz, yz, xz, xy).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A test history from a stress-strain CSV written by another code or by a press, so that its
 // limit states come from the same analysis as a dem-run result's (docs/formats.md, "Histories

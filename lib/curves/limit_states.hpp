@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Limit states of a test curve, as the paper's §4-5 compare them with experiments:
 //  - elastic constants from the initial slopes: E = dq/deps_a and nu = -deps_t/deps_a over a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A loading path analysed stage by stage, as a lab reads a multi-stage test (Gabet et al. 2008
 // on R30A7): the state each stage starts from and ends at, its modulus over a range of its

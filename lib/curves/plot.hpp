@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Figures in the paper's layout (Figures 8-12): (a) deviatoric stress against axial and
 // transverse strain, (b) deviatoric stress against volumetric strain; a uniaxial tension test

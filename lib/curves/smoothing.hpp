@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Small numerical tools for noisy test curves: least-squares lines, a quadratic
 // Savitzky-Golay smoother and a noise estimate. Samples are assumed equally spaced in time,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The units extract-curves accepts on input (HDF5 "unit" attributes, CSV column suffixes) and
 // their factors to SI, so a file written in MPa or in percent is converted rather than misread.

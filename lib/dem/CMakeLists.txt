@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The discrete model (paper §3): laws/ (pure laws), model/ (parameters, links, the concrete
 # interaction model), engine/ (arrays, neighbour search, integrator, time step), loading/ (walls,
 # servo, scenes, the limit-state stop rule, which analyses a stage as curves/ analyses a result), io/ (scene file, result file, ParaView snapshots).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What dem-run simulates, as read from a scene file (docs/scene.md): the packing, the materials,
 // the loading and its stop rules, the numerics and the output. The defaults written here are the

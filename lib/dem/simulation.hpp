@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // tomodem::dem — the discrete model of the paper (§3) and its loading tests. prepare() turns a
 // Scene (scene.hpp) and a packing into a ready Simulation: spheres, cohesive links (eq. 1), the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A thin RAII layer over the HDF5 C API: one File object per open file, objects named by
 // absolute path ("/spheres/radius"), every error an exception that names the file and object.

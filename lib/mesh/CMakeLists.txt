@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # CGAL Mesh_3 stays inside box_mesher.cpp (slow to compile); the rest is plain C++.
 tomodem_module(mesh SOURCES tet_mesh.cpp mesh_file.cpp box_mesher.cpp
   DEPS tomodem::packing tomodem::h5 tomodem::vtk fmt::fmt)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Quality tetrahedral mesh of a box with CGAL Mesh_3: the box surface is a polyhedral domain
 // whose 12 edges are protected (so the sharp edges stay sharp), refined to a radius-edge ratio

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The tetrahedral mesh file written by mesh-cube and read by pack-spheres (docs/formats.md,
 // "Tetrahedral mesh"): /nodes/position [N][3] (m), /tetrahedra/nodes [M][4] (0-based node

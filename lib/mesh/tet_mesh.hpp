@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A tetrahedral mesh of a box (the input of the Jerier packer) with its topology and quality
 // measures. Lengths in metres.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The CGAL Delaunay triangulation stays inside delaunay_cells.cpp.
 tomodem_module(packer SOURCES sphere_geometry.cpp jerier_packer.cpp delaunay_cells.cpp packing_stats.cpp sizing.cpp
   DEPS tomodem::mesh tomodem::packing OpenMP::OpenMP_CXX fmt::fmt)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // An incremental 3-D Delaunay triangulation of tagged points (CGAL, kept in
 // delaunay_cells.cpp) that reports each finite cell once: void filling only needs the cells

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "packer/jerier_packer.hpp"
 
 #include "core/constants.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The geometric sphere packer of Jerier et al. 2009 (Granular Matter 11:43-52), as in YADE's
 // SpherePadder pad_5() + densify(): spheres at the mesh nodes and edge middles, overlaps

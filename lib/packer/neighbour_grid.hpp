@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A uniform cell grid over the box for neighbour queries while spheres are being placed: one
 // singly linked list per cell (head per cell, next per sphere slot), so inserting a sphere

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The figures by which a packing is judged (Jerier et al. 2009, section 4): solid fraction,
 // overlaps, radius distribution, coordination and isotropy of the pair directions.

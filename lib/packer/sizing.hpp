@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Choosing sizes from a wanted number of spheres: the mesh edge for mesh-cube, and the radius
 // scale that brings a packing of a given mesh to the wanted count (pack-spheres --spheres).

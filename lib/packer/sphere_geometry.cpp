@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "packer/sphere_geometry.hpp"
 
 #include "core/constants.hpp"

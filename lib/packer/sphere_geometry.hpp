@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Small geometric kernels of the Jerier packer, pure functions on doubles:
 //   the sphere tangent to four constraints (spheres it touches from outside, or box planes it

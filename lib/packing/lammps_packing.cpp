@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // LAMMPS and LIGGGHTS files: the data file of atom_style sphere (read_data, write_data) and the
 // dump custom file (dump, read_dump). Both number atoms, types and molecules from 1.
 #include "core/error.hpp"

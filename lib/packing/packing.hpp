@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The sphere packing exchanged between pack-spheres, tag-phases and dem-run, and its HDF5 file.
 // Layout (docs/formats.md): /spheres/{position [N][3], radius [N], id [N], phase [N],

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The readers and writers behind text_packing.hpp, one per family of layouts: columns (csv,
 // yade) in text_packing.cpp, LAMMPS (data, dump) in lammps_packing.cpp.

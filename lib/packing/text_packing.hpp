@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Text packings, so packings move between tomodem and the codes researchers already use:
 //   csv          ours: x_m,y_m,z_m,radius_m,id,phase[,aggregate_id] with a header row; also any

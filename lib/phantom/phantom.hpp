@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A synthetic CT scan of a cylindrical concrete specimen with its ground truth, built to have
 // what the paper's segmentation relies on (its Figures 1-2): air around the cylinder; mortar

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Provenance written into every output file: which tool and version made it, from what, when.
 #include <cstdint>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Segmentation of CT scans into the paper's phases (§2.1): local statistics filters, histogram
 # and valley search, background removal, connected components, scoring against a truth volume.
 tomodem_module(segment

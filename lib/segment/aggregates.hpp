@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Aggregates segmentation (paper §2.1, Figures 2-3): the aggregates are the homogeneous regions
 // of the scan, so a cubic standard-deviation filter turns them into the low peak of a two-peak

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Background removal (paper §2.1, Figure 1c): the air around the cylindrical specimen, and any
 // air region connected to the scan's sides, is not porosity. What remains is the specimen mask:

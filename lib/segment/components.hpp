@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // 3-D connected components of a binary mask, face-connected (6-neighbourhood, skimage's
 // connectivity=1), for small-object removal and border tests.

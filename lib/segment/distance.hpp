@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Euclidean distances on masks: a dilation (the voxels whose centre lies within a distance of a
 // set voxel's centre), and the full distance transform.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The PNG figures of the aggregates segmentation, drawn with OpenCV: a slice of the scan beside
 // its colour-coded phases (the paper's Figure 3b), and the filtered histogram with its peaks and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Histograms of a volume inside a mask, and the thresholds read off them: the valley between two
 // peaks (the paper's aggregate threshold, "the minimal value between both peaks"), Otsu's split

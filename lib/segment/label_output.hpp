@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Where a segmentation tool writes its mask or label volume, chosen by the output's extension:
 // .tif/.tiff (one 8-bit multipage TIFF, read by Fiji, porespy and ParaView), .mhd (MetaImage

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The paper's cubic "standard deviation" filter (§2.1, aggregates segmentation): the standard
 // deviation of the gray levels in a box window centred on each voxel.

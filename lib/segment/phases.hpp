@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The three-phase label volume (the paper's Figure 3b) and its phase fractions.
 #include "volume/volume.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Entrapped porosity segmentation (paper §2.1, Figure 1): a gray-level threshold identified so
 // that the pore fraction of the specimen matches a target porosity measured experimentally (or

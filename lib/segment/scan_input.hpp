@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What the segmentation tools share about their scan input.
 #include "volume/scan_io.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A segmentation scored against a ground-truth label volume (make-phantom's truth): the
 // confusion matrix of phase codes, Dice per phase and the error of each phase fraction; and,

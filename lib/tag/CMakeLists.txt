@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # CGAL's regular triangulation stays inside laguerre.cpp.
 tomodem_module(tag SOURCES overlay.cpp laguerre.cpp
   DEPS tomodem::mesh tomodem::packing tomodem::volume tomodem::vtk OpenMP::OpenMP_CXX fmt::fmt)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Laguerre (power) cells of a sphere assembly clipped to its box: the cell of sphere i is the
 // set of points x with |x - c_i|^2 - r_i^2 <= |x - c_j|^2 - r_j^2 for all j. They tile the box,

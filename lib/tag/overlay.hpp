@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Overlay of a sphere packing on a segmented (phase-label) volume, paper section 2.3: the
 // packing's box is placed in the scan frame, each sphere takes a phase, spheres in pores are

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # OpenVDB, libtiff and OpenCV stay inside the .cpp files; users of volume/ only see dense volumes.
 tomodem_module(volume SOURCES roi.cpp scan_io.cpp vdb_io.cpp
   DEPS tomodem::core nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Region of interest and binning of a dense volume, as small pure functions.
 //   - A region of interest is a box of voxel indices, half-open on each axis: "x0:x1,y0:y1,z0:z1"

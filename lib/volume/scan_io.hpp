@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Reading and writing CT scans as gray-level volumes:
 //   - a directory of single-channel TIFF or PNG slices, in natural name order;

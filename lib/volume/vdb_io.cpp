@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "volume/vdb_io.hpp"
 
 #include "core/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // OpenVDB files exchanged between stages. Grid kinds:
 //   gray   FloatGrid  gray levels of a scan;

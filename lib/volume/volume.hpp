@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A dense voxel volume, x varying fastest, with its voxel size in metres.
 // Voxel (i, j, k) covers [i, i+1) x [j, j+1) x [k, k+1) voxel sizes, so its centre is at

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // ParaView-readable VTK XML files (.vtp, .vtu, .pvd) with raw appended binary data, written by
 // hand so the project does not depend on the VTK library. Provenance goes in an XML comment,

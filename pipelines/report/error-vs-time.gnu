@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The error of each result against its sweep's reference, over dem-run's wall time (log-log).
 #   gnuplot -e "errors='errors.csv'; png_out='e.png'; svg_out='e.svg'" error-vs-time.gnu
 if (!exists("errors")) errors = "errors.csv"

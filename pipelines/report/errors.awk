@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # errors.csv from runs.csv: each setting of the one-factor sweeps, with its errors against that
 # sweep's reference (most spheres, slowest rate, smallest safety factor): relative for E and q,
 # absolute for Poisson's ratio, which is near zero at high confinement (a relative error of

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # report.md from errors.csv: the runs, and the cheapest settings that reach 1 %, 2 % and 5 %.
 # usage: awk -F, -v base_spheres=N -v base_rate=R -v base_safety=S -v cube_mm=L \
 #            -f recommend.awk errors.csv

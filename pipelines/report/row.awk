@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # One row of runs.csv from a run's dem-run report (JSON, one key per line) and its
 # extract-curves summary (CSV): test,spheres,rate,safety,wall_time_s,steps,E,nu,q,limit_kind,turn.
 # usage: awk -F, -v test=uc -v spheres=N -v rate=R -v safety=S -v turn=K -f row.awk report.json \

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The compaction step of calibrate (calibrate/compaction.hpp): the three-branch fit recovers an
 // exact trilinear curve; a target curve made by the model itself on the packing is matched, the
 // parameters that made it are found again, and an independent run at half the loading rate

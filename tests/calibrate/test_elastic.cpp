@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The elastic step of calibrate (calibrate/elastic.hpp) on a 1500-sphere random packing: the
 // material it finds gives, in an independent run (read back from its material file, loaded at
 // half the rate, fitted here by least squares), E within 1.5 % and ν within 0.01 of the targets;

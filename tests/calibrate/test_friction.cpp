@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The friction step of calibrate (calibrate/friction.hpp): the limit deviator of a triaxial test
 // the model made with a known φ_i is matched from another start, with φ_i found again; targets
 // that are not positive are refused.

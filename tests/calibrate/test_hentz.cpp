@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The Hentz-type start (calibrate/hentz.hpp): its two relations read back to the E and ν they
 // came from, K_S/K_N falls from 1 at ν = 0, and a ν that needs negative shear springs is refused.
 #include "calibrate/hentz.hpp"

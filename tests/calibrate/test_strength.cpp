@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The strength step of calibrate (calibrate/strength.hpp) on a 1000-sphere random packing: the
 // T and C0 it finds give, in independent runs at half the rate (peaks taken here as the largest
 // wall stress), the target compressive and tensile strengths; inconsistent targets and a ratio

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Targets files (calibrate/targets_file.hpp): the shipped R30A7 mortar file names a source for
 // every target and its hydrostatic curve is one the compaction step can follow; bad files are
 // refused naming their line.

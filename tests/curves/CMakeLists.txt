@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Synthetic dem-run results with known slopes, peaks and transitions, shared with the tool and
 # pipeline tests.
 add_library(tomodem_curves_test_support STATIC synthetic_result.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "synthetic_result.hpp"
 
 #include "curves/curve.hpp"

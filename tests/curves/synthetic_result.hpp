@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Synthetic dem-run results (docs/formats.md, "DEM result") whose curves have known elastic
 // constants, peak, plateau, contractancy-dilatancy transition and residual strength, optionally

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The tests extract-curves draws: their legend labels and the figure they share.
 #include "core/error.hpp"
 #include "curves/figure.hpp"

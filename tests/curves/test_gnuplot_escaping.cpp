@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Labels, titles and file names reach the gnuplot script as text and nothing else: no quote,
 // backslash, newline, backquote or macro in them can end their string and run a command.
 #include "core/error.hpp"

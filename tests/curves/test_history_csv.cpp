@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/error.hpp"
 #include "curves/curve.hpp"
 #include "curves/history_csv.hpp"
@@ -114,8 +115,8 @@ TEST(HistoryCsv, GivesTheLimitStatesOfTheSameHistoryReadFromAResult) {
         test::write_synthetic_result(dir / "r.h5", spec);
         const auto from_result = read_result(dir / "r.h5", StressSource::walls);
         write_as_csv(dir / "h.csv", from_result, spec.write_phase);
-        const auto from_csv =
-            read_history(dir / "h.csv", StressSource::walls, StrainSource::gauges, HistoryFormat::automatic);
+        const auto from_csv = read_history(dir / "h.csv", StressSource::walls, StrainSource::gauges,
+                                           HistoryFormat::automatic);
         EXPECT_EQ(from_csv.loading, from_result.loading) << name;
         EXPECT_EQ(from_csv.size(), from_result.size()) << name;
         EXPECT_EQ(from_csv.phase, from_result.phase) << name;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A loading path read and analysed stage by stage, on a synthetic result with known moduli: a
 // hydrostatic ramp at K1, an unload at K2 > K1 that leaves a known residual volumetric strain, a
 // triaxial compression at E, nu to a peak, an unload at E_u and an oedometric stage at M. Bad

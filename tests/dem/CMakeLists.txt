@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Packings and materials the tests build for themselves (also used by bench/dem).
 add_library(tomodem_dem_test_packings STATIC support/test_packings.cpp support/test_materials.cpp)
 target_include_directories(tomodem_dem_test_packings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The press holds its loading and sees every contact, at the paper's highest confinement on a
 // random packing (as pack-spheres makes them): the lateral walls stay within 0.2 % of 650 MPa
 // and of 1 GPa through the axial loading, a hydrostatic ramp ends at its target by an independent

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Density scaling (numerics.density_scaling): the smallest spheres of a packing of radius ratio
 // 3 get the inertia that brings their critical step up to the median sphere's, so the time step
 // rises while the quasi-static response, measured as extract-curves measures it, stays put.

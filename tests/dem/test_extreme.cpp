@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Stiff and extreme cases: consolidation stiffness K_N3/K_N of 10 and 100 under hydrostatic ramps
 // to 650 MPa and 1 GPa, a radius ratio of 10, a specimen where most links break, and time steps
 // above the critical one. Each run must stay finite, keep every sphere in the box (the engine

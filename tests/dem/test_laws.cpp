@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The pure laws of lib/dem/laws: every branch loaded and unloaded, continuity at each switch,
 // the unloading slopes, and the energy identity work = stored + dissipated along arbitrary paths.
 #include "dem/laws/link_normal.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // What a scene does not use is not computed (rotations without a shear spring, the compaction
 // branches without compaction, the rupture checks without strengths); each shortcut must give
 // the full computation's result. The full one is forced by a parameter that changes nothing

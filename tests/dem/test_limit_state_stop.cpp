@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The limit-state stop rule (loading/limit_state_watch.hpp): a triaxial test with the rule ends
 // where the analysis of its own history (curves::find_limit_states, as extract-curves runs it)
 // finds a peak or plateau and the contractancy–dilatancy transition, long before its strain cap,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The exact static response of the link network (model/linear_network.hpp) as an oracle: first
 // checked itself on a lattice whose answer is known in closed form, then used to check what
 // dem-run measures: the quasi-static Young's modulus and Poisson's ratio of a random packing,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The loading scenes against the physics: energy balance (boundary work = stored + dissipated +
 // kinetic within 1 %) in an elastic test and in tests that break links, quasi-static behaviour
 // (halving the strain rate moves the peak by < 2 %, wall and internal stresses agree within

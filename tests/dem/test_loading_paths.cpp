@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Loading paths as sequences of stages, on a random packing in a cell of six walls: compaction
 // is irreversible at the specimen scale (a hydrostatic unload leaves a residual volumetric
 // strain and unloads stiffer than it loaded), an oedometric stage and a triaxial one obey one

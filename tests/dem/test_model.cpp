@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The interaction model and the engine against closed forms: pair types and eq. 5, cohesive
 // links (eq. 1 and the "auto" factor), the cell-grid search against brute force, objectivity of
 // the shear law under rigid rotation, two spheres through every regime, a polydisperse chain, and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The XDMF description of a result against the result itself: every DataItem names a dataset
 // that exists with the declared dimensions and number type, the history is one point per row
 // with every /history dataset as columns, the snapshots' spheres appear only when there are

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The scene file reader against its vocabulary (io/scene_keys.hpp, model/material_keys.hpp):
 // every example scene and every scene the pipelines write parses; every key of the vocabulary is
 // read (a value out of its range is refused, naming the key and its line); unknown keys and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The snapshot's sphere stresses against the engine's own Love-Weber moment: on a state that does
 // not move during the step (a vanishing time step), sum_i V_i sigma_i equals the specimen's
 // moment to round-off, the V_i add up to the specimen volume, and the walls are drawn where they

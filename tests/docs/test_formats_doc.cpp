@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Every name documented in docs/formats.md must be present in a file the tools produce.
 #include "h5/file.hpp"
 #include "test_support.hpp"

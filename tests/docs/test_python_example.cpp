@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // docs/read_with_python.py runs on files as the tools write them and reports what they hold.
 #include "packing/packing.hpp"
 #include "synthetic_result.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Small meshes built by hand for the mesh and packer tests.
 #include "mesh/tet_mesh.hpp"

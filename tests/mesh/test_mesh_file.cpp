@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/error.hpp"
 #include "h5/file.hpp"
 #include "mesh/mesh_file.hpp"

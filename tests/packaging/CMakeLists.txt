@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The package as users and packagers get it: --version, provenance, CITATION.cff, an install
 # into a scratch prefix, a build without tests, and the SPDX licence lines.
 get_property(tools GLOBAL PROPERTY TOMODEM_TOOLS)

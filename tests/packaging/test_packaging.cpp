@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The package as users and packagers get it: every tool's --version (the release and the git
 // commit, one source: CMake's project VERSION), provenance, CITATION.cff and LICENSE, an install
 // into a scratch prefix that runs from there, a build without GoogleTest, and the SPDX script.
@@ -148,6 +149,14 @@ TEST(Packaging, SpdxScriptChecksAndAddsTheLicenceLine) {
     fs::copy_file(src / "pipelines" / "common.mk", dir / "tree" / "common.mk");
     fs::copy_file(src / "tests" / "pipelines" / "fake-dem-run", dir / "tree" / "fake-dem-run");
     fs::copy_file(src / "README.md", dir / "tree" / "README.md");
+    // The copies without their licence line, as new files come.
+    for (const char* f : {"lib/text.hpp", "common.mk", "fake-dem-run"}) {
+        std::string kept;
+        for (const auto& line : lines_of(test::read_file(dir / "tree" / f)))
+            if (line.find("SPDX-License-Identifier") == std::string::npos)
+                kept += line + "\n";
+        std::ofstream(dir / "tree" / f) << kept;
+    }
     const std::string script = test::shell_quote((src / "scripts" / "spdx-headers").string());
     const std::string tree = test::shell_quote((dir / "tree").string());
     auto r = test::run_shell(script + " --check " + tree);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/error.hpp"
 #include "mesh/box_mesher.hpp"
 #include "mesh_fixtures.hpp"

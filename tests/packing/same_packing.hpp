@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The round-trip check of the packing tests: every field of two packings equal, to the bit.
 #include "packing/packing.hpp"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # A stand-in for dem-run's output, so the curve and figure stages run without it.
 add_executable(synthetic-result synthetic_result_main.cpp)
 set_target_properties(synthetic-result PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // synthetic-result: writes a dem-run result with a known curve (tests/curves/synthetic_result.hpp),
 // so the curve and figure stages of the pipelines can be run and tested without dem-run.
 #include "cli/tool.hpp"

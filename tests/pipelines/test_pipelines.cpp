@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The Make pipelines as a user runs them: what each target builds, what a change rebuilds, and
 // that a failure leaves no half-made output. The stages upstream of dem-run are stood in for
 // by synthetic-result, so these run in seconds.

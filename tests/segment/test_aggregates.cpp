@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Aggregates segmentation on small phantoms: accuracy, the valley, the override, small objects.
 #include "core/error.hpp"
 #include "phantom/phantom.hpp"

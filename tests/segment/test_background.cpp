@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Background removal: air connected to the sides, slice by slice or on the volume.
 #include "segment/background.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Face-connected components against a flood fill, and their bookkeeping.
 #include "segment/components.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The Euclidean dilation against brute force.
 #include "segment/distance.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The PNG figures: size, layout and colours read back with OpenCV.
 #include "core/error.hpp"
 #include "segment/figures.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Touching grains split by the watershed of the distance map, and object measures.
 #include "core/constants.hpp"
 #include "segment/components.hpp"

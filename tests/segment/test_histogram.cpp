@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Histograms, the two-peak valley, Otsu's split and quantiles.
 #include "core/constants.hpp"
 #include "segment/histogram.hpp"

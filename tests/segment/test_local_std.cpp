@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The O(1) standard-deviation filter against the window loop, analytic values and exactness.
 #include "segment/local_std.hpp"
 

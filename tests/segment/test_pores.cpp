@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Porosity-matched thresholding, background removal, small-pore removal and bad scans.
 #include "core/error.hpp"
 #include "segment/pores.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Dice, fractions and the confusion matrix on volumes small enough to count by hand.
 #include "core/error.hpp"
 #include "segment/scoring.hpp"

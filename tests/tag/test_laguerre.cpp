@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/constants.hpp"
 #include "tag/laguerre.hpp"
 #include "test_support.hpp"

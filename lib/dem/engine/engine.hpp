@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The explicit time stepping of rigid spheres (docs/model.md, "Time integration"): a force pass
 // through the interaction model, a gather of forces and torques per sphere (in a fixed order, so

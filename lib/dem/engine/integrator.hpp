@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The explicit leap-frog of rigid spheres with Cundall non-viscous damping (docs/model.md, "Time
 // integration"; YADE NewtonIntegrator): per degree of freedom,

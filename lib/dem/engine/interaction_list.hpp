@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What the engine knows of interactions: which two spheres, and the force and moment the force
 // pass wrote. Laws and their state live in the interaction model (model/), which owns this list

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The one door between the engine and the laws. The engine (integrator, neighbour search, time
 // step, walls) calls these hooks once per pass; a model loops over its interactions with its laws

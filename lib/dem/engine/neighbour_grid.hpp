@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Pair search on a uniform cell grid. Cells are sized for the typical sphere (90th percentile
 // radius) so wide size distributions stay fast: spheres larger than that search the box of cells

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Kinematics of a sphere pair over one step, shared by every law: normal, contact point arms,
 // relative tangential displacement at the contact point, and the rotation that carries a shear

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The rigid spheres as a structure of arrays: one flat array per quantity, indexed by sphere.
 // Angular velocities exist only when some law transmits a shear force (rotations are left out

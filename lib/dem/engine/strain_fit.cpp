@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "dem/engine/strain_fit.hpp"
 
 #include "core/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The least-squares homogeneous strain of a set of spheres: the displacement gradient G that
 // best fits u_i ≈ u_0 + G (X_i − X̄) over their initial positions X_i, symmetrised. It is the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Rigid frictionless planar walls normal to the axes (docs/model.md, "Loading"). A sphere touching
 // wall w (axis a, side s = −1 low or +1 high, position P) overlaps it by R − s (P − x_a) and is

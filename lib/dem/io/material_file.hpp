@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A material file: the body of a scene's [materials.mortar] or [materials.aggregate] table, as
 // calibrate writes it and the pipelines paste it into the scenes they write (docs/scene.md):

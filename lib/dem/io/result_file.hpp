@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The DEM result file (HDF5) read by extract-curves, and its XDMF description for ParaView; their
 // layout is documented in docs/formats.md "DEM result". Stresses and strains are tension

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The scene file of dem-run (TOML, SI units, angles in degrees): packing, phase materials,
 // interface, loading, stop criteria, numerics and output, one reader per table, every key

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "dem/io/scene_keys.hpp"
 
 #include "dem/model/material_keys.hpp"

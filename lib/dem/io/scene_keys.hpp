@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The vocabulary of the scene file as one table, after YADE's attribute tables: every key of
 // every table with its unit, whether it is required, its range, its default and its meaning.

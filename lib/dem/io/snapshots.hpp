@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // ParaView snapshots of a run, at requested strains or every N steps: per snapshot a .vtp of the
 // spheres as points (radius, id, phase, aggregate id, displacement, velocity, their share of the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "dem/io/toml_text.hpp"
 
 #include "core/error.hpp"

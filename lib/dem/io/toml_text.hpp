@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // TOML text as the scene and the calibration targets read it: refused in one line, naming the
 // file and line, when it is not UTF-8, nests deeper than any of ours, or does not parse.

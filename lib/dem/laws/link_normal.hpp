@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Normal law of a cohesive link, both signs (paper §3.2, Fig. 6; docs/model.md, "Tensile law of
 // links"): the compression law (normal_compression.hpp) and the tensile law (tension_softening.hpp)

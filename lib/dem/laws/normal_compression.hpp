@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Normal law in compression of cohesive links and contacts (paper §3.2, eqs. 2-4 and Fig. 6;
 // docs/model.md, "Normal law in compression"). δ = D_ref − D is the closing, F ≥ 0 the compressive

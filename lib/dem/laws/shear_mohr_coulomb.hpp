@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Shear law of links and contacts (paper §3.2, Fig. 7 "modified Mohr-Coulomb"; Tran et al. 2011
 // as drawn in Stránský 2018; docs/model.md, "Shear law"). The shear force is incremental,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Tensile law of cohesive links (paper §3.2 "elastic brittle with damage", softening ζ; the
 // Tran et al. 2011 law as drawn in Stránský 2018; docs/model.md). u ≥ 0 is the opening, F_t ≥ 0

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Contact of a sphere with a rigid frictionless wall (docs/model.md, "Walls"). The wall is the
 // apparatus: elastic, never dissipating and never pulling. A sphere overlapping it by h feels

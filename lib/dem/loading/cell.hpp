@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The loading cell around a cubic specimen (docs/model.md, "Loading"): on each axis the faces
 // carry rigid frictionless walls, clamped platen layers (as YADE's UniaxialStrainer) or nothing.

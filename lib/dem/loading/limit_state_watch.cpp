@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "dem/loading/limit_state_watch.hpp"
 
 #include "core/error.hpp"

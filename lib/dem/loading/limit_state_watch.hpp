@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The limit-state stop rule of an axial stage (docs/model.md, "Stopping at the limit state"):
 // the stage's history rows so far, analysed as extract-curves analyses a result

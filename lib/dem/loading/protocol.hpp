@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The loading protocol of the paper's tests on a cubic specimen (docs/model.md, "Loading"),
 // run in the loading cell (cell.hpp) as a sequence of stages, each with its own controls and

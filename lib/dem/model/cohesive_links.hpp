@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Cohesive links created before any motion between spheres with λ_coh (R_a + R_b) ≥ D_init
 // (paper eq. 1). λ_coh is given, or chosen so that the mean number of links per sphere is a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The discrete model of the paper (§3): cohesive links created at t = 0 and contacts that appear
 // during the run, each with the normal law of laws/link_normal.hpp (links) or

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The exact static response of the cohesive-link network in its linear elastic range, the
 // oracle the dynamic runs are checked against (and a fast elastic estimate for calibration):

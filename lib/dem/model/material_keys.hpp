@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The micro-parameters of an interaction type as one table: the scene file's key, the paper's
 // symbol, the unit in the file, the member of InteractionMaterial it sets, its range and its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Parameters of the discrete model per interaction type (paper §3.3 and §5.1; docs/model.md).
 // A phase material gives micro-parameters; each interaction then derives its stiffnesses from

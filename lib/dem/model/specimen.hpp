@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // From a sphere packing to the spheres the engine moves: masses from the phase densities, the
 // stiffness and law of each sphere's contact with a rigid wall, and a spatial order of the spheres

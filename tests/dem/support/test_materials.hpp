@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The materials and scenes the dem tests and benchmarks start from: the illustrative mortar of
 // examples/scenes (not fitted to any concrete), and a scene with one material for every pair type.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Packings the dem tests and benchmarks build for themselves: regular lattices and small random
 // ones, so dem-run is tested without the packing stage.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Checks an XDMF file against the HDF5 files it names, as ParaView would need them: parsed by
 // Python's XML parser (an independent reader), each HDF5 DataItem's dataset present with the

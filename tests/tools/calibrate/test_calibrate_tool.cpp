@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // calibrate as a user runs it: a material file that a scene takes as its [materials.mortar]
 // and that carries the targets, the measured values and its provenance; a report of every
 // evaluation; unreachable targets (a Poisson's ratio, a strength ratio), a packing too small for

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // convert-scan from the command line: float and signed reconstructions in, micrometre voxels
 // through VDB, masks and labels out as TIFF and MetaImage.
 #include "test_support.hpp"

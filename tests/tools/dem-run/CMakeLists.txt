@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 tomodem_test(test_dem_run_tool SOURCES test_dem_run.cpp
   DEPS tomodem::h5 tomodem::packing tomodem_dem_test_packings tomodem_dem_test_xdmf
   nlohmann_json::nlohmann_json

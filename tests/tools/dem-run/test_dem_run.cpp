@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // dem-run as a user runs it: help, scene errors naming key and line, a run whose result carries
 // every name docs/formats.md documents, snapshots for ParaView, its XDMF description (loaded by
 // ParaView itself when pvpython is installed), a forced unstable time step that fails cleanly,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // extract-curves on stress-strain CSVs from other codes or a press: the same limit states as
 // for the dem-run result they came from.
 #include "synthetic_result.hpp"

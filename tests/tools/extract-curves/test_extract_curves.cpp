@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // extract-curves as a user runs it: outputs, warnings and errors on synthetic dem-run results.
 #include "synthetic_result.hpp"
 #include "test_support.hpp"

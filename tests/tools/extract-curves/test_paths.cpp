@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // extract-curves on a loading path that dem-run ran on a small packing: a hydrostatic ramp past
 // the onset of compaction and an unload, a triaxial compression, its unload and a reload past
 // the peak. The curves carry the stage index and the stages' kinds and ends, the limit states

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Command-line behaviour of the foundation tools: make-phantom, convert-scan, import-packing,
 # tomodem-info (conventions shared by every tool: help, version, exit codes, atomic outputs).
 tomodem_test(test_foundation_tools SOURCES test_conventions.cpp test_bad_input.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Bad input to the foundation's readers, through the tools: each case checks the exit status,
 // the one-line message, and that no output (not even a temporary) is left behind.
 #include "packing/packing.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Never lose a user's data, never leave a corrupt output: directory outputs keep what is at
 // their path, a failed write leaves no file under the final name, outputs onto devices,
 // inputs or each other are refused, and a signal leaves no temporaries.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "packing/packing.hpp"
 #include "test_support.hpp"
 #include "volume/scan_io.hpp"

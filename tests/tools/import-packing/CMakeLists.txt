@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # import-packing's text formats, and the peer codes that read and write them (LIGGGHTS, LAMMPS
 # and YADE, each tested when installed).
 tomodem_test(test_import_packing SOURCES test_import_packing.cpp

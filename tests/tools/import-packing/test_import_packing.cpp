@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // import-packing as a user runs it, and the codes the packings go to: each text format round
 // trips a tagged packing exactly, and LIGGGHTS, LAMMPS and YADE (when installed) read what we
 // write and give back what they read.

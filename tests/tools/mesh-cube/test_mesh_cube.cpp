@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // mesh-cube on the command line: outputs, report, the documented file layout, bad input.
 #include "h5/file.hpp"
 #include "mesh/mesh_file.hpp"

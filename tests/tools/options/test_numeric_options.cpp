@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Every numeric option of every tool refuses what it cannot mean (NaN, infinities, negative or
 // zero counts, fractions outside [0, 1]) with one line naming the option, before any work
 // (tests/cli/test_option_checks.cpp: which values pass).

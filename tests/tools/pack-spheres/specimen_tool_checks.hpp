@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Checks shared by the tests of mesh-cube, pack-spheres and tag-phases.
 #include "test_support.hpp"

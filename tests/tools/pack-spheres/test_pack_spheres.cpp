@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // pack-spheres on the command line: the figures of its report, --spheres, determinism and bad
 // input.
 #include "mesh/mesh_file.hpp"

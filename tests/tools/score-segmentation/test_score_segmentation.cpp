@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // score-segmentation from the command line.
 #include "segment_test_helpers.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // segment-aggregates from the command line: the accuracy targets on 256^3 phantoms (default
 // noise, twice the noise, a seed no development run used), outputs, figures, bad input.
 #include "segment_test_helpers.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Inputs for the segmentation tools' tests: phantom scans made with make-phantom, raw volumes
 // written as MetaImage, JSON reports read back.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // segment-pores from the command line: outputs, porosity matching, modes, bad and extreme scans.
 #include "phantom/phantom.hpp"
 #include "segment/scoring.hpp"

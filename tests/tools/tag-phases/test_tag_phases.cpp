@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // tag-phases on the command line: the paper's 9449-sphere specimen on the bundled phantom
 // (its ground truth stands in for segment-aggregates' output), and bad input.
 #include "packing/packing.hpp"
