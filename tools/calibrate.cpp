@@ -2,10 +2,12 @@
 // calibrate: the paper's identification of the micro-parameters (§3.3) on a packing, automated.
 // Runs the steps whose targets are given: E_micro and K_S/K_N from E and ν, the compaction
 // branch from a hydrostatic curve, T and C0 from the uniaxial compressive and tensile
-// strengths, then φ_i and φ_c from triaxial limit deviators (lib/calibrate).
+// strengths, then φ_i and φ_c from triaxial limit deviators; or, on a concrete, the ITZ factor
+// from its compressive strength (lib/calibrate).
 #include "calibrate/compaction.hpp"
 #include "calibrate/elastic.hpp"
 #include "calibrate/friction.hpp"
+#include "calibrate/interface.hpp"
 #include "calibrate/strength.hpp"
 #include "calibrate/targets_file.hpp"
 #include "cli/atomic_output.hpp"
@@ -80,6 +82,13 @@ int main(int argc, char** argv) {
             ->check(cli::positive());
     compressive_opt->needs(tensile_opt);
     tensile_opt->needs(compressive_opt);
+    double concrete_strength = 0;
+    auto* concrete_opt =
+        app.add_option("--concrete-compressive-strength", concrete_strength,
+                       "Target uniaxial compressive strength of the concrete, Pa: find the ITZ "
+                       "degradation factor on the scene's tagged specimen, its materials as they "
+                       "are, and write the body of an [interface] table (no other target)")
+            ->check(cli::positive());
     app.add_option("--targets", targets_path,
                    "Targets file (TOML, docs/calibration.md): each target with its source; "
                    "targets given as options replace the file's");
@@ -162,6 +171,55 @@ int main(int argc, char** argv) {
         const int n_threads = threads >= 0 ? threads : static_cast<int>(sf.scene.numerics.threads);
         if (n_threads > 0)
             omp_set_num_threads(n_threads);
+        auto& r = run.report();
+        if (concrete_opt->count() > 0) {
+            if (young_opt->count() > 0 || compressive_opt->count() > 0 ||
+                hydrostatic_opt->count() > 0 || !triaxial_limits.empty() || !targets_path.empty())
+                throw InputError("--concrete-compressive-strength runs alone: the ITZ factor is "
+                                 "found on the concrete, its materials calibrated before");
+            if (!sf.has_aggregate_material)
+                throw InputError(scene_path + ": the ITZ factor needs the scene's "
+                                              "[materials.aggregate] (a concrete scene)");
+            calibrate::InterfaceTargets targets;
+            targets.compressive_strength = concrete_strength;
+            targets.tolerance = strength_tolerance;
+            targets.steps_per_strain = steps_per_strain;
+            const double specimen_young =
+                calibrate::static_elastic_constants(sf.scene, packing).young_modulus;
+            const auto c = calibrate::calibrate_interface(
+                sf.scene, packing, specimen_young, targets, [&](const auto& l) { run.info(l); });
+            auto& e = r["interface"];
+            e["target_compressive_strength_pa"] = concrete_strength;
+            e["degradation_factor"] = c.degradation_factor;
+            e["compressive_strength_pa"] = c.compressive_strength;
+            e["compressive_strength_relative_error"] =
+                c.compressive_strength / concrete_strength - 1;
+            e["runs"] = c.evaluations.size();
+            e["wall_time_s"] = c.wall_time_s;
+            auto& evaluations = e["evaluations"] = nlohmann::json::array();
+            for (const auto& v : c.evaluations)
+                evaluations.push_back({{"degradation_factor", v.degradation_factor},
+                                       {"compressive_strength_pa", v.compressive_strength},
+                                       {"peak_found", v.peak_found},
+                                       {"wall_time_s", v.wall_time_s}});
+            run.info(fmt::format("ITZ factor {:.5g} in {} runs ({:.1f} s): sigma_c {:.4g} MPa",
+                                 c.degradation_factor, c.evaluations.size(), c.wall_time_s,
+                                 c.compressive_strength / 1e6));
+            std::ofstream f(out.temp_path());
+            f << fmt::format(
+                "# ITZ degradation factor found by calibrate (docs/calibration.md) on {} spheres:\n"
+                "# the body of the scene's [interface] table, with its materials as they are.\n"
+                "# Measured: sigma_c {} Pa ({:+.2f} %) against the concrete's {} Pa\n"
+                "# provenance: {}\n"
+                "degradation_factor = {:<24} # the interface's T and C0: the mortar's over it\n",
+                packing.size(), c.compressive_strength,
+                100 * (c.compressive_strength / concrete_strength - 1), concrete_strength,
+                run.provenance().to_json_string(), c.degradation_factor);
+            finish_output(f, out.temp_path());
+            out.commit();
+            r["calibrated"] = {"degradation_factor"};
+            return;
+        }
 
         bool have_elastic = young_opt->count() > 0, have_strength = compressive_opt->count() > 0,
              have_hydrostatic = hydrostatic_opt->count() > 0;
@@ -178,7 +236,6 @@ int main(int argc, char** argv) {
                                  "' is not CONFINEMENT:DEVIATOR (Pa, or 50MPa:170MPa)");
             triaxial_targets.push_back({conf->value, q->value});
         }
-        auto& r = run.report();
         std::string targets_header;
         if (!targets_path.empty()) {
             run.add_input(targets_path);

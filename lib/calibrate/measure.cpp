@@ -92,6 +92,22 @@ Measurement measure_uniaxial(dem::Scene scene, const packing::Packing& packing,
                    });
 }
 
+UniaxialPeak uniaxial_peak(dem::Scene s, const packing::Packing& packing,
+                           dem::loading::LoadingType type, double stop_strain,
+                           double steps_per_strain) {
+    s.loading.type = type;
+    if (type == dem::loading::LoadingType::uniaxial_tension)
+        s.loading.platens = dem::loading::Platens::clamped;
+    s.loading.stop_axial_strain = stop_strain;
+    // Only the peak is wanted: a drop of 10 % ends the run (extract-curves needs 3 %).
+    s.loading.stop_post_peak_fraction = 0.9;
+    s.loading.post_peak_min_strain.reset();
+    const auto steps = static_cast<std::int64_t>(std::ceil(steps_per_strain * stop_strain));
+    const auto m = measure_uniaxial(s, packing, steps, curves::LimitStateOptions{});
+    const bool peak = m.states.limit_kind == curves::LimitKind::peak;
+    return {peak ? std::abs(m.states.limit.sigma_a) : m.summary.peak_stress, peak};
+}
+
 Measurement measure_hydrostatic(dem::Scene scene, const packing::Packing& packing,
                                 std::int64_t steps_to_target,
                                 const curves::LimitStateOptions& options) {

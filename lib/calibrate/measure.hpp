@@ -29,6 +29,18 @@ dem::Scene homogeneous(dem::Scene scene, const dem::model::InteractionMaterial& 
 Measurement measure_uniaxial(dem::Scene scene, const packing::Packing& packing,
                              std::int64_t steps_to_stop, const curves::LimitStateOptions& options);
 
+struct UniaxialPeak {
+    double stress = 0; // Pa: the peak, or the largest stress of a run without one
+    bool found = false;
+};
+
+/// The strength of `scene` in a uniaxial loading of `type` to `stop_strain` at
+/// `steps_per_strain` time steps per unit strain, stopped 10 % past its peak (tension between
+/// clamped platens): the peak extract-curves finds.
+UniaxialPeak uniaxial_peak(dem::Scene scene, const packing::Packing& packing,
+                           dem::loading::LoadingType type, double stop_strain,
+                           double steps_per_strain);
+
 /// Runs a hydrostatic ramp of `scene` to its confining pressure in `steps_to_target` time steps
 /// and finds its states (bulk modulus, maximum pressure) with `options`. Throws InputError for a
 /// scene whose loading is not hydrostatic.

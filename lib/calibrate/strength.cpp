@@ -23,28 +23,6 @@ using dem::loading::LoadingType;
 // fail in tension or friction first).
 constexpr double smallest_cohesion_ratio = 0.25, largest_cohesion_ratio = 64;
 
-struct Peak {
-    double stress = 0; // Pa: the peak, or the largest stress of a run without one
-    bool found = false;
-};
-
-/// The strength of one run: the peak extract-curves finds.
-Peak peak_strength(dem::Scene s, const packing::Packing& packing, LoadingType type,
-                   double stop_strain, double steps_per_strain) {
-    s.loading.type = type;
-    if (type == LoadingType::uniaxial_tension)
-        s.loading.platens = dem::loading::Platens::clamped;
-    s.loading.stop_axial_strain = stop_strain;
-    // Only the peak is wanted: a drop of 10 % ends the run (extract-curves needs 3 %).
-    s.loading.stop_post_peak_fraction = 0.9;
-    s.loading.post_peak_min_strain.reset();
-    const auto steps = static_cast<std::int64_t>(std::ceil(steps_per_strain * stop_strain));
-    const auto m = measure_uniaxial(s, packing, steps, curves::LimitStateOptions{});
-    return {m.states.limit_kind == curves::LimitKind::peak ? std::abs(m.states.limit.sigma_a)
-                                                           : m.summary.peak_stress,
-            m.states.limit_kind == curves::LimitKind::peak};
-}
-
 /// The search ran out of evaluations. When two of them closer than twice the tolerance in C0/T
 /// straddle the target ratio, σ_c/σ_t jumps there (a few links' failure order changes): the
 /// packing is too small for the tolerance.
@@ -95,7 +73,7 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
         const auto pair_start = std::chrono::steady_clock::now();
         const auto run = [&](LoadingType type, double strength, int threads) {
             omp_set_num_threads(threads);
-            return peak_strength(s, packing, type, strain_cap * strength / young_modulus,
+            return uniaxial_peak(s, packing, type, strain_cap * strength / young_modulus,
                                  targets.steps_per_strain);
         };
         // The two runs are independent: with two threads or more each takes half of them, so
@@ -106,7 +84,7 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
             int count;
             ~RestoreThreads() { omp_set_num_threads(count); }
         } restore{threads};
-        Peak compression, tension;
+        UniaxialPeak compression, tension;
         if (threads >= 2) {
             auto pulled =
                 std::async(std::launch::async, run, LoadingType::uniaxial_tension, st, threads / 2);

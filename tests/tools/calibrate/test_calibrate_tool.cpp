@@ -253,6 +253,50 @@ source = "a handbook, p. 12"
     EXPECT_FALSE(fs::exists(dir / "x.toml"));
 }
 
+TEST(CalibrateTool, TheConcreteStrengthSetsTheItzFactorOfAnInterfaceTable) {
+    const auto dir = test::scratch_dir();
+    const auto plain = write_scene(dir);
+    auto pk = dem::test::random_packing(500, 0.008, 3);
+    dem::test::tag_aggregates(pk, 10, 0.0016, 11);
+    packing::write_packing(dir / "concrete.h5", pk, "{}");
+    std::string text = test::read_file(plain);
+    text.replace(text.find("packing.h5"), 10, "concrete.h5");
+    text.replace(text.find("[loading]"), 0,
+                 "[materials.aggregate]\ndensity = 2650\nmicro_young_modulus = 36e9\n"
+                 "shear_normal_stiffness_ratio = 0.2\ntensile_strength = 7e6\nsoftening = 2\n"
+                 "cohesion = 20e6\nlink_friction_angle = 30\ncontact_friction_angle = 20\n"
+                 "[interface]\ndegradation_factor = 1.5\n");
+    std::ofstream(dir / "concrete.toml") << text;
+    const auto out = dir / "interface.toml";
+    const auto r = test::run_tool("calibrate", {(dir / "concrete.toml").string(), "-o",
+                                                out.string(), "--concrete-compressive-strength",
+                                                "22e6", "--strength-tolerance", "0.05", "--report",
+                                                (dir / "r.json").string(), "--threads", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream in(dir / "r.json");
+    const auto j = nlohmann::json::parse(in);
+    const double f = j["interface"]["degradation_factor"].get<double>();
+    EXPECT_LE(std::abs(j["interface"]["compressive_strength_relative_error"].get<double>()), 0.05);
+    // The body pasted as the scene's [interface] gives the interface the mortar's T over f.
+    std::string pasted = text;
+    pasted.replace(pasted.find("degradation_factor = 1.5\n"), 25, test::read_file(out));
+    const auto sf = dem::io::parse_scene(pasted, "pasted.toml", dir);
+    EXPECT_NEAR(sf.scene.parameters.pair[2].tensile_strength, 3.5e6 / f, 1e-6);
+    EXPECT_NE(f, 1.5);
+
+    for (const auto& args : std::vector<std::vector<std::string>>{
+             {(dir / "concrete.toml").string(), "--concrete-compressive-strength", "22e6",
+              "--young-modulus", "25e9", "--poisson-ratio", "0.2"},
+             {plain.string(), "--concrete-compressive-strength", "22e6"}}) {
+        auto a = args;
+        a.insert(a.end(), {"-o", (dir / "x.toml").string(), "-q"});
+        const auto bad = test::run_tool("calibrate", a);
+        EXPECT_EQ(bad.exit_code, 2) << bad.err;
+        EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+    }
+    EXPECT_FALSE(fs::exists(dir / "x.toml"));
+}
+
 TEST(CalibrateTool, UnreachableTargetsAndBadScenesAreOneLineWithStatus2AndNoOutput) {
     const auto dir = test::scratch_dir();
     const auto scene = write_scene(dir);
