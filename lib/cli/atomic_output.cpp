@@ -12,6 +12,7 @@
 #include <pthread.h>
 #include <string>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <system_error>
 #include <unistd.h>
 #include <vector>
@@ -82,6 +83,14 @@ void remove_temporary(const Slot& s) {
 }
 
 extern "C" void on_stop_signal(int s) {
+    // Only the main thread writes outputs, and a process's signal may reach any of its threads
+    // (OpenMP's, OpenVDB's): it is passed on to the main thread, so the temporaries are removed
+    // while nothing is writing to them (else a slice written meanwhile stays behind).
+    const pid_t pid = ::getpid();
+    if (static_cast<pid_t>(::syscall(SYS_gettid)) != pid) {
+        ::syscall(SYS_tgkill, pid, pid, s);
+        return;
+    }
     if (defer_signal != 0 && received_signal == 0) {
         received_signal = s;
         return;
