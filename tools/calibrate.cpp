@@ -8,6 +8,7 @@
 #include "calibrate/elastic.hpp"
 #include "calibrate/friction.hpp"
 #include "calibrate/interface.hpp"
+#include "calibrate/report.hpp"
 #include "calibrate/strength.hpp"
 #include "calibrate/targets_file.hpp"
 #include "cli/atomic_output.hpp"
@@ -188,20 +189,7 @@ int main(int argc, char** argv) {
                 calibrate::static_elastic_constants(sf.scene, packing).young_modulus;
             const auto c = calibrate::calibrate_interface(
                 sf.scene, packing, specimen_young, targets, [&](const auto& l) { run.info(l); });
-            auto& e = r["interface"];
-            e["target_compressive_strength_pa"] = concrete_strength;
-            e["degradation_factor"] = c.degradation_factor;
-            e["compressive_strength_pa"] = c.compressive_strength;
-            e["compressive_strength_relative_error"] =
-                c.compressive_strength / concrete_strength - 1;
-            e["runs"] = c.evaluations.size();
-            e["wall_time_s"] = c.wall_time_s;
-            auto& evaluations = e["evaluations"] = nlohmann::json::array();
-            for (const auto& v : c.evaluations)
-                evaluations.push_back({{"degradation_factor", v.degradation_factor},
-                                       {"compressive_strength_pa", v.compressive_strength},
-                                       {"peak_found", v.peak_found},
-                                       {"wall_time_s", v.wall_time_s}});
+            r["interface"] = calibrate::report(targets, c);
             run.info(fmt::format("ITZ factor {:.5g} in {} runs ({:.1f} s): sigma_c {:.4g} MPa",
                                  c.degradation_factor, c.evaluations.size(), c.wall_time_s,
                                  c.compressive_strength / 1e6));
@@ -327,38 +315,12 @@ int main(int argc, char** argv) {
             achieved.push_back(fmt::format("E {} Pa ({:+.2f} %), nu {:.4f} ({:+.4f})",
                                            c.young_modulus, 100 * (c.young_modulus / young - 1),
                                            c.poisson_ratio, c.poisson_ratio - poisson));
-            auto& e = r["elastic"];
-            e["target_young_modulus_pa"] = young;
-            e["target_poisson_ratio"] = poisson;
-            e["start_micro_young_modulus_pa"] = c.start.micro_young_modulus;
-            e["start_shear_normal_stiffness_ratio"] = c.start.shear_normal_stiffness_ratio;
-            e["micro_young_modulus_pa"] = c.result.micro_young_modulus;
-            e["shear_normal_stiffness_ratio"] = c.result.shear_normal_stiffness_ratio;
-            e["young_modulus_pa"] = c.young_modulus;
-            e["poisson_ratio"] = c.poisson_ratio;
-            e["young_modulus_relative_error"] = c.young_modulus / young - 1;
-            e["poisson_ratio_error"] = c.poisson_ratio - poisson;
-            e["largest_poisson_ratio"] = c.largest_poisson_ratio;
-            e["smallest_poisson_ratio"] = c.smallest_poisson_ratio;
-            e["static_solves"] = c.static_solves;
-            e["runs"] = c.runs;
-            e["wall_time_s"] = c.wall_time_s;
+            r["elastic"] = calibrate::report(targets, c);
             run.info(fmt::format("E_micro {:.6g} GPa, K_S/K_N {:.5f} in {} runs and {} static "
                                  "solves ({:.1f} s): E {:.5g} GPa, nu {:.4f}",
                                  c.result.micro_young_modulus / 1e9,
                                  c.result.shear_normal_stiffness_ratio, c.runs, c.static_solves,
                                  c.wall_time_s, c.young_modulus / 1e9, c.poisson_ratio));
-            auto& evaluations = e["evaluations"] = nlohmann::json::array();
-            for (const auto& v : c.evaluations) {
-                const bool is_run = v.kind == calibrate::ElasticEvaluation::Kind::run;
-                evaluations.push_back(
-                    {{"kind", is_run ? "run" : "static"},
-                     {"micro_young_modulus_pa", v.micro.micro_young_modulus},
-                     {"shear_normal_stiffness_ratio", v.micro.shear_normal_stiffness_ratio},
-                     {is_run ? "young_modulus_pa" : "young_modulus_per_micro", v.young_modulus},
-                     {"poisson_ratio", v.poisson_ratio},
-                     {"wall_time_s", v.wall_time_s}});
-            }
         }
         if (hydrostatic_target) {
             calibrate::CompactionTargets targets;
@@ -386,45 +348,8 @@ int main(int argc, char** argv) {
                 c.achieved.onset_pressure, 100 * err[0], c.achieved.compaction_modulus,
                 100 * err[1], c.achieved.consolidation_strain, 100 * err[2],
                 c.achieved.consolidated_modulus, 100 * err[3], 100 * c.curve_strain_error));
-            auto fit_json = [](const calibrate::ThreeBranchFit& f) {
-                return nlohmann::json{{"bulk_modulus_pa", f.bulk_modulus},
-                                      {"onset_strain", f.onset_strain},
-                                      {"onset_pressure_pa", f.onset_pressure},
-                                      {"compaction_modulus_pa", f.compaction_modulus},
-                                      {"consolidation_strain", f.consolidation_strain},
-                                      {"consolidation_pressure_pa", f.consolidation_pressure},
-                                      {"consolidated_modulus_pa", f.consolidated_modulus},
-                                      {"rms_misfit_pa", f.rms_misfit_pa}};
-            };
-            auto micro_json = [](const calibrate::CompactionParameters& m) {
-                return nlohmann::json{
-                    {"compaction_onset_strain", m.compaction_onset_strain},
-                    {"compaction_stiffness_ratio", m.compaction_stiffness_ratio},
-                    {"consolidation_strain", m.consolidation_strain},
-                    {"consolidation_stiffness_ratio", m.consolidation_stiffness_ratio}};
-            };
-            auto& e = r["compaction"];
-            e["target_curve"] = hydrostatic_curve;
-            e["target_points"] = targets.mean_stress.size();
-            e["target_fit"] = fit_json(c.target);
-            e["fit"] = fit_json(c.achieved);
-            e["start"] = micro_json(c.start);
-            e["result"] = micro_json(c.result);
-            e["feature_relative_errors"] = {{"onset_pressure", err[0]},
-                                            {"compaction_modulus", err[1]},
-                                            {"consolidation_strain", err[2]},
-                                            {"consolidated_modulus", err[3]}};
-            e["bulk_modulus_relative_error"] = c.achieved.bulk_modulus / c.target.bulk_modulus - 1;
-            e["curve_strain_error"] = c.curve_strain_error;
-            e["runs"] = c.evaluations.size();
-            e["wall_time_s"] = c.wall_time_s;
-            auto& evaluations = e["evaluations"] = nlohmann::json::array();
-            for (const auto& v : c.evaluations)
-                evaluations.push_back({{"micro", micro_json(v.micro)},
-                                       {"fit", fit_json(v.fit)},
-                                       {"curve_strain_error", v.curve_strain_error},
-                                       {"links_broken", v.links_broken},
-                                       {"wall_time_s", v.wall_time_s}});
+            r["compaction"] = calibrate::report(targets, c);
+            r["compaction"]["target_curve"] = hydrostatic_curve;
             run.info(fmt::format(
                 "eps_el {:.5g}, K_N2/K_N {:.4g}, eps_cons {:.5g}, K_N3/K_N {:.4g} in {} runs "
                 "({:.1f} s): curve within {:.2f} % of the largest strain; bulk modulus {:.4g} GPa "
@@ -452,25 +377,7 @@ int main(int argc, char** argv) {
                 "sigma_c {} Pa ({:+.2f} %), sigma_t {} Pa ({:+.2f} %)", c.compressive_strength,
                 100 * (c.compressive_strength / compressive - 1), c.tensile_strength,
                 100 * (c.tensile_strength / tensile - 1)));
-            auto& e = r["strength"];
-            e["target_compressive_strength_pa"] = compressive;
-            e["target_tensile_strength_pa"] = tensile;
-            e["tensile_link_strength_pa"] = c.tensile_link_strength;
-            e["cohesion_pa"] = c.cohesion;
-            e["compressive_strength_pa"] = c.compressive_strength;
-            e["tensile_strength_pa"] = c.tensile_strength;
-            e["compressive_strength_relative_error"] = c.compressive_strength / compressive - 1;
-            e["tensile_strength_relative_error"] = c.tensile_strength / tensile - 1;
-            e["run_pairs"] = c.evaluations.size();
-            e["wall_time_s"] = c.wall_time_s;
-            auto& evaluations = e["evaluations"] = nlohmann::json::array();
-            for (const auto& v : c.evaluations)
-                evaluations.push_back({{"tensile_link_strength_pa", v.tensile_link_strength},
-                                       {"cohesion_pa", v.cohesion},
-                                       {"compressive_strength_pa", v.compressive_strength},
-                                       {"compressive_peak_found", v.compressive_peak_found},
-                                       {"tensile_strength_pa", v.tensile_strength},
-                                       {"wall_time_s", v.wall_time_s}});
+            r["strength"] = calibrate::report(targets, c);
             run.info(fmt::format("T {:.5g} MPa, C0 {:.5g} MPa in {} pairs of runs ({:.1f} s): "
                                  "sigma_c {:.4g} MPa, sigma_t {:.4g} MPa",
                                  c.tensile_link_strength / 1e6, c.cohesion / 1e6,
@@ -495,37 +402,18 @@ int main(int argc, char** argv) {
                 material.contact_friction_angle = c.contact_friction_angle;
                 calibrated.push_back("contact_friction_angle");
             }
-            auto& e = r["friction"];
-            e["link_friction_angle_deg"] = c.link_friction_angle * 180 / pi;
-            e["contact_friction_angle_deg"] = c.contact_friction_angle * 180 / pi;
-            auto& tests = e["targets"] = nlohmann::json::array();
+            r["friction"] = calibrate::report(targets, c);
             for (std::size_t i = 0; i < targets.tests.size(); ++i) {
                 const auto& t = targets.tests[i];
                 const double q = c.limit_deviators[i];
-                tests.push_back({{"confining_pressure_pa", t.confining_pressure},
-                                 {"target_limit_deviator_pa", t.limit_deviator},
-                                 {"limit_deviator_pa", q},
-                                 {"relative_error", q / t.limit_deviator - 1}});
                 achieved.push_back(fmt::format("q_lim {} Pa at {} Pa confinement ({:+.2f} %)", q,
                                                t.confining_pressure,
                                                100 * (q / t.limit_deviator - 1)));
             }
-            e["runs"] = c.evaluations.size();
-            e["wall_time_s"] = c.wall_time_s;
-            auto& evaluations = e["evaluations"] = nlohmann::json::array();
-            for (const auto& v : c.evaluations)
-                evaluations.push_back(
-                    {{"link_friction_angle_deg", v.link_friction_angle * 180 / pi},
-                     {"contact_friction_angle_deg", v.contact_friction_angle * 180 / pi},
-                     {"confining_pressure_pa", v.confining_pressure},
-                     {"limit_deviator_pa", v.limit_deviator},
-                     {"limit_kind", v.limit_kind},
-                     {"limit_axial_strain", v.limit_axial_strain},
-                     {"wall_time_s", v.wall_time_s}});
-            run.info(
-                fmt::format("phi_i {:.3f} deg, phi_c {:.3f} deg in {} triaxial runs ({:.1f} s)",
-                            c.link_friction_angle * 180 / pi, c.contact_friction_angle * 180 / pi,
-                            c.evaluations.size(), c.wall_time_s));
+            run.info(fmt::format(
+                "phi_i {:.3f} deg, phi_c {:.3f} deg in {} triaxial runs ({:.1f} s)",
+                radians_to_degrees(c.link_friction_angle),
+                radians_to_degrees(c.contact_friction_angle), c.evaluations.size(), c.wall_time_s));
         }
 
         // The links the calibration ran on: λ_coh as the scene gives it, or as "auto" found it.

@@ -19,10 +19,6 @@ namespace {
 // The angles searched: beyond them q_lim no longer follows the angle, or the law degenerates.
 constexpr double smallest_angle = 1 * pi / 180, largest_angle = 75 * pi / 180;
 
-double degrees(double rad) {
-    return rad * 180 / pi;
-}
-
 /// Equal angles, but for the round-off of a search's atan(tan(a)).
 bool same(double a, double b) {
     return std::abs(a - b) <= 1e-12 * std::abs(b);
@@ -72,8 +68,8 @@ FrictionCalibration calibrate_friction(const dem::Scene& scene, const packing::P
             log(fmt::format(
                 "run {}: phi_i {:.3f} deg, phi_c {:.3f} deg at {:.4g} MPa: q {:.5g} MPa "
                 "({}, {:+.2f} %) at eps_a {:.4g}, {:.1f} s",
-                out.evaluations.size(), degrees(e.link_friction_angle),
-                degrees(e.contact_friction_angle), t.confining_pressure / 1e6,
+                out.evaluations.size(), radians_to_degrees(e.link_friction_angle),
+                radians_to_degrees(e.contact_friction_angle), t.confining_pressure / 1e6,
                 e.limit_deviator / 1e6, e.limit_kind,
                 100 * (e.limit_deviator / t.limit_deviator - 1), e.limit_axial_strain,
                 e.wall_time_s));
@@ -115,15 +111,8 @@ FrictionCalibration calibrate_friction(const dem::Scene& scene, const packing::P
             material.*angle = a;
             const double q = latest(t);
             seen.push_back(q);
-            // Three runs on one side of the target, within the tolerance of each other: q_lim
-            // no longer follows the angle (another mechanism sets it), so no angle reaches it.
-            if (seen.size() >= 3) {
-                const auto last = seen.end() - 3;
-                const auto [lo, hi] = std::minmax_element(last, seen.end());
-                const bool one_side = (*lo - t.limit_deviator) * (*hi - t.limit_deviator) > 0;
-                if (one_side && *hi - *lo < targets.tolerance * t.limit_deviator)
-                    throw OutOfRange{};
-            }
+            if (stalled_on_one_side(seen, t.limit_deviator, targets.tolerance))
+                throw OutOfRange{};
             return within(q, t) ? 0.0 : std::log(q / t.limit_deviator);
         };
         const double start_angle = material.*angle;
@@ -147,8 +136,8 @@ FrictionCalibration calibrate_friction(const dem::Scene& scene, const packing::P
                 angle == &dem::model::InteractionMaterial::link_friction_angle ? "phi_i" : "phi_c",
                 *lo / 1e6, *hi / 1e6,
                 angle == &dem::model::InteractionMaterial::link_friction_angle ? "phi_i" : "phi_c",
-                degrees(std::min(material.*angle, start_angle)),
-                degrees(std::max(material.*angle, start_angle))));
+                radians_to_degrees(std::min(material.*angle, start_angle)),
+                radians_to_degrees(std::max(material.*angle, start_angle))));
         }
     };
 

@@ -78,13 +78,9 @@ InterfaceCalibration calibrate_interface(const dem::Scene& scene, const packing:
                 "the concrete's compression run at ITZ factor {:.4g} reached no peak within {:.3g} "
                 "axial strain, below the target",
                 f, 3 * target / young_modulus));
-        // Three runs on one side of the target within the tolerance of each other: σ_c no
-        // longer follows the interface (the mortar or the aggregates set it).
-        if (seen.size() >= 3) {
-            const auto [lo, hi] = std::minmax_element(seen.end() - 3, seen.end());
-            if ((*lo - target) * (*hi - target) > 0 && *hi - *lo < targets.tolerance * target)
-                throw OutOfRange{};
-        }
+        // The mortar or the aggregates set σ_c, no longer the interface.
+        if (stalled_on_one_side(seen, target, targets.tolerance))
+            throw OutOfRange{};
         return error_of(e);
     };
     try {

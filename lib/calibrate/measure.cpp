@@ -3,8 +3,10 @@
 
 #include "core/error.hpp"
 #include "curves/curve.hpp"
+#include "dem/loading/limit_state_watch.hpp"
 #include "dem/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -30,13 +32,8 @@ curves::TestHistory to_test_history(const dem::Scene& scene, const dem::loading:
     h.status = dem::loading::status_name(run.status);
     h.stop_reason = run.stop_reason;
     h.strain_dataset = "gauges";
-    for (const auto& r : rows) {
-        h.step.push_back(r.step);
-        h.time_s.push_back(r.time);
-        h.strain.push_back(r.strain_gauges);
-        h.stress_pa.push_back(r.stress_walls);
-        h.phase.push_back(static_cast<std::int64_t>(r.phase));
-    }
+    for (const auto& r : rows)
+        dem::loading::append_row(h, r);
     return h;
 }
 
@@ -136,6 +133,13 @@ Measurement measure_triaxial(dem::Scene scene, const packing::Packing& packing,
                 (duration * static_cast<double>(ramp_steps) / static_cast<double>(axial_steps));
         },
         1000);
+}
+
+bool stalled_on_one_side(const std::vector<double>& measured, double target, double tolerance) {
+    if (measured.size() < 3)
+        return false;
+    const auto [lo, hi] = std::minmax_element(measured.end() - 3, measured.end());
+    return (*lo - target) * (*hi - target) > 0 && *hi - *lo < tolerance * target;
 }
 
 } // namespace tomodem::calibrate

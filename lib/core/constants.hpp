@@ -10,6 +10,10 @@ inline constexpr double degrees_to_radians(double degrees) {
     return degrees * pi / 180.0;
 }
 
+inline constexpr double radians_to_degrees(double radians) {
+    return radians * 180.0 / pi;
+}
+
 inline constexpr double sphere_volume(double radius) {
     return 4.0 / 3.0 * pi * radius * radius * radius;
 }

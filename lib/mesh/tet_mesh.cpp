@@ -109,7 +109,6 @@ MeshQuality measure_quality(const TetMesh& mesh, double sliver_angle_deg) {
         q.edge_min_m = 0;
     }
 
-    const double to_deg = 180.0 / pi;
     double angle_sum = 0;
     q.dihedral_min_deg = mesh.tetrahedra.empty() ? 0 : 180;
     for (const auto& t : mesh.tetrahedra) {
@@ -120,7 +119,7 @@ MeshQuality measure_quality(const TetMesh& mesh, double sliver_angle_deg) {
         q.volume_m3 += std::abs(tetrahedron_volume(a, b, c, d));
         double tet_min = 180;
         for (double th : dihedral_angles(a, b, c, d)) {
-            const double deg = th * to_deg;
+            const double deg = radians_to_degrees(th);
             tet_min = std::min(tet_min, deg);
             q.dihedral_max_deg = std::max(q.dihedral_max_deg, deg);
             angle_sum += deg;

@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "curves/curve.hpp"
 #include "curves/limit_states.hpp"
+#include "dem/loading/limit_state_watch.hpp"
 #include "dem/simulation.hpp"
 #include "test_materials.hpp"
 #include "test_packings.hpp"
@@ -56,13 +57,8 @@ Run run(const Scene& s) {
     h.loading = curves::Loading::triaxial;
     h.confining_pressure_pa = s.loading.confining_pressure;
     h.axial_axis = s.loading.axis;
-    for (const auto& row : r.rows) {
-        h.step.push_back(row.step);
-        h.time_s.push_back(row.time);
-        h.strain.push_back(row.strain_gauges);
-        h.stress_pa.push_back(row.stress_walls);
-        h.phase.push_back(static_cast<std::int64_t>(row.phase));
-    }
+    for (const auto& row : r.rows)
+        loading::append_row(h, row);
     r.states = curves::find_limit_states(h, curves::to_compression_positive(h),
                                          curves::LimitStateOptions{});
     return r;

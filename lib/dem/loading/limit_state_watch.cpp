@@ -10,6 +10,14 @@
 
 namespace tomodem::dem::loading {
 
+void append_row(curves::TestHistory& history, const HistoryRecord& row) {
+    history.step.push_back(row.step);
+    history.time_s.push_back(row.time);
+    history.strain.push_back(row.strain_gauges);
+    history.stress_pa.push_back(row.stress_walls);
+    history.phase.push_back(static_cast<std::int64_t>(row.phase));
+}
+
 LimitStateWatch::LimitStateWatch(StageKind kind, bool unload, int axis,
                                  const HistoryRecord& start) {
     const bool triaxial = kind == StageKind::triaxial_compression;
@@ -33,11 +41,8 @@ LimitStateWatch::LimitStateWatch(StageKind kind, bool unload, int axis,
 }
 
 void LimitStateWatch::add(const HistoryRecord& row) {
-    history_.step.push_back(row.step);
-    history_.time_s.push_back(row.time);
-    history_.strain.push_back(row.strain_gauges);
-    history_.stress_pa.push_back(row.stress_walls);
-    history_.phase.push_back(1);
+    append_row(history_, row);
+    history_.phase.back() = 1; // the analysis' code for the loading rows, whatever the stage
 }
 
 bool LimitStateWatch::reached() {

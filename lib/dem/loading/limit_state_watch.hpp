@@ -14,6 +14,10 @@
 
 namespace tomodem::dem::loading {
 
+/// Appends `row` to `history` as extract-curves reads a result's row: the gauges' strain and the
+/// walls' stress, with the row's phase.
+void append_row(curves::TestHistory& history, const HistoryRecord& row);
+
 class LimitStateWatch {
 public:
     /// Watches a stage of `kind` (uniaxial or triaxial compression, or uniaxial tension when
