@@ -190,7 +190,9 @@ int main(int argc, char** argv) {
                         {"density_scaling_mass_increase", sim.engine->mass_increase()},
                         {"confinement_error_max", summary.guards.confinement_error},
                         {"energy_balance_error_max", summary.guards.energy_balance_error},
-                        {"unbalanced_force_ratio_max", summary.guards.unbalanced_force_ratio}};
+                        {"unbalanced_force_ratio_max", summary.guards.unbalanced_force_ratio},
+                        {"unbalanced_force_ratio_softening_max",
+                         summary.guards.unbalanced_force_ratio_softening}};
         const auto* spheres = snap ? &snap->spheres() : nullptr;
         dem::io::write_result(result_out.temp_path(), meta, history, spheres);
         dem::io::write_result_xdmf(xmf_out.temp_path(),
@@ -247,7 +249,9 @@ int main(int argc, char** argv) {
         r["snapshots"] = snap ? snap->count() : 0;
         r["guards"] = {{"confinement_error_max", summary.guards.confinement_error},
                        {"energy_balance_error_max", summary.guards.energy_balance_error},
-                       {"unbalanced_force_ratio_max", summary.guards.unbalanced_force_ratio}};
+                       {"unbalanced_force_ratio_max", summary.guards.unbalanced_force_ratio},
+                       {"unbalanced_force_ratio_softening_max",
+                        summary.guards.unbalanced_force_ratio_softening}};
         for (const auto& w : dem::loading::guard_warnings(summary.guards))
             run.warn(w);
         if (summary.status == dem::loading::RunStatus::interrupted)

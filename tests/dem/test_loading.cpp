@@ -279,3 +279,41 @@ TEST(Scenes, AClampedLayerThatHoldsNoSphereIsBadInput) {
     s.loading.clamped_layer_thickness = 1e-6; // thinner than any sphere's distance to the face
     EXPECT_THROW(prepare(s, specimen()), InputError);
 }
+
+TEST(QuasiStatic, TheUnbalancedForceGuardStopsAtTheSofteningOfABrittleFailure) {
+    omp_set_num_threads(1);
+    // A uniaxial compression slow enough to be quasi-static up to its peak, whose brittle
+    // failure then releases energy faster than the platens take it. The guard covers the first,
+    // the softening figure the second; the platens' start, where the forces are still too small
+    // for their ratio to mean anything, is neither.
+    auto s = make_scene(LoadingType::uniaxial_compression, mortar(true), specimen(), 0.006, 30000);
+    s.loading.stop_post_peak_fraction = 0.5;
+    s.output.history_interval = 20;
+    const auto r = run(s, specimen());
+    ASSERT_EQ(r.summary.stop_reason, "post_peak_stress_fraction");
+    const auto& g = r.summary.guards;
+    double peak = 0;
+    for (const auto& h : r.history)
+        peak = std::max(peak, std::abs(h.stress_walls[2]));
+    // The loading part past its start transient (10 % of the peak, where the fit of E starts),
+    // and the softening beyond 80 % of the peak.
+    double loading = 0, deep_softening = 0, start_ratio = 0, peak_so_far = 0;
+    for (const auto& h : r.history) {
+        const double stress = std::abs(h.stress_walls[2]);
+        peak_so_far = std::max(peak_so_far, stress);
+        if (stress < 0.1 * peak && peak_so_far < 0.1 * peak)
+            start_ratio = std::max(start_ratio, h.unbalanced_force_ratio);
+        else if (stress >= peak_so_far)
+            loading = std::max(loading, h.unbalanced_force_ratio);
+        else if (stress < 0.8 * peak)
+            deep_softening = std::max(deep_softening, h.unbalanced_force_ratio);
+    }
+    // Both ends of the run are far from quasi-static, the loading between them is not: the guard
+    // reads the loading, up to the peak, where the ratio is near the bound at any rate (0.051 at
+    // this rate and at half of it) as the failure starts.
+    EXPECT_GT(start_ratio, 10 * g.unbalanced_force_ratio);
+    EXPECT_GE(g.unbalanced_force_ratio, loading);
+    EXPECT_LT(g.unbalanced_force_ratio, 1.2 * loading::unbalanced_force_ratio_bound);
+    EXPECT_GE(g.unbalanced_force_ratio_softening, deep_softening);
+    EXPECT_GT(g.unbalanced_force_ratio_softening, 2 * g.unbalanced_force_ratio);
+}

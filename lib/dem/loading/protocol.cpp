@@ -136,7 +136,11 @@ struct LoadingProtocol::Progress {
     double axial_strain = 0, stress = 0; // after the latest step
     HistoryRecord last;
     bool have_last = false;
-    double largest_work = 0;           // max |boundary work| so far, J
+    double largest_work = 0;       // max |boundary work| so far, J
+    double stage_start_stress = 0; // the current axial stage's first sampled loading stress
+    // The current axial stage's samples: the change of its loading stress since its first
+    // sample (Pa) and the unbalanced force ratio, folded into the guards at its end.
+    std::vector<std::array<double, 2>> stage_samples;
     const char* pending_end = nullptr; // why the stage ends after the next (measured) step
 };
 
@@ -229,9 +233,10 @@ void LoadingProtocol::end_stage(Progress& run, const std::string& reason, RunSum
     summary.stage_ends.push_back(reason);
     summary.stop_reason = reason;
     if (stage_ + 1 == stages_.size()) {
-        run.stopping = true;
+        run.stopping = true; // its last row is yet to come: its guards close with the run
         return;
     }
+    close_stage_guards(run, summary.guards);
     begin_stage(stage_ + 1, run);
     run.peak = 0;
     run.peak_step = -1;
@@ -370,9 +375,32 @@ void LoadingProtocol::watch_guards(Progress& run, RunGuards& guards) const {
         guards.energy_balance_error =
             std::max(guards.energy_balance_error,
                      std::abs(r.boundary_work - stored - dissipated) / run.largest_work);
-    if (stage().axial())
-        guards.unbalanced_force_ratio =
-            std::max(guards.unbalanced_force_ratio, r.unbalanced_force_ratio);
+    if (!stage().axial())
+        return;
+    const double stress = loading_stress_now();
+    if (run.stage_samples.empty())
+        run.stage_start_stress = stress;
+    run.stage_samples.push_back(
+        {std::abs(stress - run.stage_start_stress), r.unbalanced_force_ratio});
+}
+
+void LoadingProtocol::close_stage_guards(Progress& run, RunGuards& guards) {
+    auto& samples = run.stage_samples;
+    if (samples.empty())
+        return;
+    const auto peak = std::max_element(samples.begin(), samples.end(),
+                                       [](const auto& a, const auto& b) { return a[0] < b[0]; });
+    const double largest_change = (*peak)[0];
+    const bool softened = samples.back()[0] < softening_fraction * largest_change;
+    for (auto it = samples.begin(); it != samples.end(); ++it) {
+        const auto [change, ratio] = *it;
+        if (softened && it > peak)
+            guards.unbalanced_force_ratio_softening =
+                std::max(guards.unbalanced_force_ratio_softening, ratio);
+        else if (change >= guarded_stress_fraction * largest_change)
+            guards.unbalanced_force_ratio = std::max(guards.unbalanced_force_ratio, ratio);
+    }
+    samples.clear();
 }
 
 HistoryRecord LoadingProtocol::record(const engine::StepMeasures& m) const {
@@ -510,6 +538,7 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
         if (run.stopping && output.snapshot_at_end)
             run.take_snapshot = true;
     }
+    close_stage_guards(run, summary.guards);
     summary.steps = engine_.steps();
     summary.time = engine_.time();
     summary.last = run.last;

@@ -157,9 +157,24 @@ struct RunGuards {
     /// Largest |W − E − K − D| / max |W| over the samples: boundary work W against stored
     /// elastic E, kinetic K and dissipated D energies.
     double energy_balance_error = 0;
-    /// Largest unbalanced force ratio over the samples of the axial stage.
+    /// Largest unbalanced force ratio over the samples of the axial stages from which a figure
+    /// is read: once the stage's stress change passed guarded_stress_fraction of its largest,
+    /// and, in a stage that softened (it ends below softening_fraction of its largest change),
+    /// up to its peak.
     double unbalanced_force_ratio = 0;
+    /// The same after the peak of a stage that softened: not a guard, since a brittle failure
+    /// under strain control is dynamic in the laboratory too (the ratio passes 0.05 within 1 %
+    /// of stress loss after the peak whatever the loading rate, test_loading.cpp); the strength
+    /// was read before it.
+    double unbalanced_force_ratio_softening = 0;
 };
+
+/// Below this fraction of its largest stress change an axial stage is in its start transient,
+/// where the forces are too small for their ratio to mean anything; E is fitted from 10 % of the
+/// peak (extract-curves' default), so no reported figure comes from there.
+inline constexpr double guarded_stress_fraction = 0.05;
+/// An axial stage that ends below this fraction of its largest stress change softened.
+inline constexpr double softening_fraction = 0.95;
 
 /// The bounds beyond which a guard says the run is not to be trusted (docs/model.md).
 inline constexpr double confinement_error_bound = 0.01;
@@ -229,6 +244,8 @@ private:
 
     /// Updates the guards from the latest sample.
     void watch_guards(Progress& run, RunGuards& guards) const;
+    /// Adds the unbalanced force ratios of the axial stage that ends to the guards.
+    static void close_stage_guards(Progress& run, RunGuards& guards);
 
     double axial_strain_now() const;
     /// Compressive axial stress and mean lateral stress from the walls or platens, Pa.
