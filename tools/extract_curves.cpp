@@ -7,6 +7,7 @@
 #include "curves/curve.hpp"
 #include "curves/curve_csv.hpp"
 #include "curves/figure.hpp"
+#include "curves/findings.hpp"
 #include "curves/history.hpp"
 #include "curves/history_csv.hpp"
 #include "curves/limit_states.hpp"
@@ -201,6 +202,16 @@ int main(int argc, char** argv) {
                 write_curve_csv(f, t.history, t.curve, t.states.loading_start_row, prov);
             });
         }
+        std::vector<SummaryRow> summary_rows;
+        for (const auto& t : tests)
+            if (!t.path)
+                summary_rows.push_back({test_name(t.history.source), &t.history, &t.states});
+        nlohmann::json findings = nlohmann::json::array();
+        for (const auto& f : confinement_findings(summary_rows)) {
+            run.info("finding: " + f.statement);
+            findings.push_back(
+                {{"id", f.id}, {"verdict", verdict_name(f.verdict)}, {"statement", f.statement}});
+        }
         nlohmann::json all = nlohmann::json::array();
         for (const auto& t : tests) {
             nlohmann::json j = {
@@ -221,15 +232,13 @@ int main(int argc, char** argv) {
                                       {"provenance", run.provenance().to_json()},
                                       {"sign_convention", "compression positive"},
                                       {"units", "stresses MPa, moduli GPa, strains dimensionless"},
-                                      {"tests", all}};
+                                      {"tests", all},
+                                      {"findings", findings}};
                 f << doc.dump(2) << '\n';
             });
         if (summary_out) {
-            std::vector<SummaryRow> rows;
-            for (const auto& t : tests)
-                rows.push_back({test_name(t.history.source), &t.history, &t.states});
             write_text(*summary_out, "summary",
-                       [&](std::ostream& f) { write_summary_csv(f, rows, prov); });
+                       [&](std::ostream& f) { write_summary_csv(f, summary_rows, prov); });
         }
         if (stages_out) {
             std::vector<StageRows> rows;
@@ -269,6 +278,7 @@ int main(int argc, char** argv) {
                 (*out)->commit();
 
         run.report()["tests"] = all;
+        run.report()["findings"] = findings;
         run.info(fmt::format("{} test(s): {}", tests.size(), [&] {
             std::string s;
             for (const auto& t : tests)

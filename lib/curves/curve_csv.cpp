@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "curves/curve_table.hpp"
+#include "curves/findings.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -145,8 +146,10 @@ void write_summary_csv(std::ostream& out, const std::vector<SummaryRow>& rows,
         << "# provenance: " << provenance << '\n'
         << "# sign_convention: compression positive; strains from the start of the axial "
            "loading\n"
-        << "# units: stresses MPa, moduli GPa, strains dimensionless; nan = does not apply\n"
-        << "test,loading,confining_pressure_MPa,status,young_modulus_GPa,poisson_ratio,"
+        << "# units: stresses MPa, moduli GPa, strains dimensionless; nan = does not apply\n";
+    for (const auto& f : confinement_findings(rows))
+        out << "# finding: " << f.statement << '\n';
+    out << "test,loading,confining_pressure_MPa,status,young_modulus_GPa,poisson_ratio,"
            "bulk_modulus_GPa,limit_kind,q_limit_MPa,p_limit_MPa,eps_a_limit,eps_t_limit,"
            "eps_v_limit,q_transition_MPa,p_transition_MPa,eps_a_transition,eps_v_transition,"
            "q_residual_MPa,residual_stabilised,warnings\n";

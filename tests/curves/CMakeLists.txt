@@ -7,6 +7,6 @@ target_compile_options(tomodem_curves_test_support PRIVATE ${TOMODEM_WARNINGS})
 target_link_libraries(tomodem_curves_test_support PUBLIC tomodem::curves tomodem::h5)
 
 tomodem_test(test_curves
-  SOURCES test_smoothing.cpp test_history.cpp test_history_csv.cpp test_limit_states.cpp
+  SOURCES test_smoothing.cpp test_findings.cpp test_history.cpp test_history_csv.cpp test_limit_states.cpp
           test_path_stages.cpp test_curve_csv.cpp test_plot.cpp test_gnuplot_escaping.cpp test_figure.cpp
   DEPS tomodem::curves tomodem_curves_test_support LABELS curves)

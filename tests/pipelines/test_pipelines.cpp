@@ -458,7 +458,7 @@ TEST(DemoPipeline, ExpectedWarningsAreOneLineAndEveryOtherStandsOut) {
         if (line.find("warning:") != std::string::npos) {
             EXPECT_EQ(line.rfind("demo: not expected: ", 0), 0u) << line;
         }
-        summary += line.rfind("demo: 1 expected warnings from its short tests", 0) == 0;
+        summary += line.rfind("demo: 1 expected warnings about what its tests do not reach", 0) == 0;
         unexpected += line == "demo: not expected: dem-run: warning: simulated warning (uc)";
     }
     EXPECT_EQ(summary, 1u) << r.out;

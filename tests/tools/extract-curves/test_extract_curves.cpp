@@ -145,6 +145,13 @@ TEST(ExtractCurves, SeveralConfinementsShareOneFigureWithAMeasuredCurve) {
     const std::string summary = test::read_file(dir / "summary.csv");
     EXPECT_EQ(lines_with(summary, ",triaxial,"), 3u);
     EXPECT_NE(summary.find("tx100,triaxial,100,completed,30"), std::string::npos) << summary;
+    // The paper's findings on them, with their numbers, in the table and on the terminal.
+    EXPECT_NE(summary.find("# finding: the strength rises with the confinement (q at the limit "
+                           "state 150 MPa at 50 MPa, 280 MPa at 100 MPa, 450 MPa at 200 MPa): "),
+              std::string::npos)
+        << summary;
+    EXPECT_EQ(lines_with(summary, "# finding: "), 4u) << summary;
+    EXPECT_EQ(lines_with(r.err, "extract-curves: finding: "), 4u) << r.err;
 }
 
 TEST(ExtractCurves, AnInterruptedRunGivesCurvesAndAWarning) {
