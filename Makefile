@@ -51,6 +51,14 @@ concrete: build
 	  runs the bundled sample))
 	@$(MAKE) --no-print-directory -f pipelines/concrete.mk BIN=$(abspath $(BUILD_DIR))/bin
 
+.PHONY: campaign
+## campaign  : build, calibrate the mortar, the rock and the interface from their targets, then
+##             run the concrete campaign with them (docs/calibration.md, "Campaign"); the
+##             bundled sample unless SCAN=
+##             [OUT=<dir>, default out/campaign] [any pipelines/campaign.mk parameter]
+campaign: build
+	@$(MAKE) --no-print-directory -f pipelines/campaign.mk BIN=$(abspath $(BUILD_DIR))/bin
+
 ## bench     : build and run every benchmark in $(BUILD_DIR)/bench/ (figures on stdout)
 bench: build
 	@set -e; for b in $(BUILD_DIR)/bench/*; do \

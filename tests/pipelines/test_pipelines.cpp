@@ -248,7 +248,7 @@ TEST(Pipelines, HelpListsTargetsAndParameters) {
 namespace {
 
 /// A BIN directory for concrete.mk: the real specimen tools and extract-curves behind wrappers
-/// that log each call, and fake-dem-run for dem-run.
+/// that log each call, and fake-dem-run and fake-calibrate for dem-run and calibrate.
 struct ConcreteBin {
     fs::path dir, log;
 
@@ -265,6 +265,8 @@ struct ConcreteBin {
             fs::permissions(dir / tool, fs::perms::owner_all, fs::perm_options::add);
         }
         fs::copy_file(test::source_dir() / "tests" / "pipelines" / "fake-dem-run", dir / "dem-run");
+        fs::copy_file(test::source_dir() / "tests" / "pipelines" / "fake-calibrate",
+                      dir / "calibrate");
     }
 
     /// make -f concrete.mk with this BIN and a small specimen, tagged from the phantom's true
@@ -458,7 +460,8 @@ TEST(DemoPipeline, ExpectedWarningsAreOneLineAndEveryOtherStandsOut) {
         if (line.find("warning:") != std::string::npos) {
             EXPECT_EQ(line.rfind("demo: not expected: ", 0), 0u) << line;
         }
-        summary += line.rfind("demo: 1 expected warnings about what its tests do not reach", 0) == 0;
+        summary +=
+            line.rfind("demo: 1 expected warnings about what its tests do not reach", 0) == 0;
         unexpected += line == "demo: not expected: dem-run: warning: simulated warning (uc)";
     }
     EXPECT_EQ(summary, 1u) << r.out;
@@ -466,6 +469,65 @@ TEST(DemoPipeline, ExpectedWarningsAreOneLineAndEveryOtherStandsOut) {
     const std::string kept = test::read_file(out / "warnings.txt");
     EXPECT_NE(kept.find("simulated warning (tx50)"), std::string::npos) << kept;
     EXPECT_NE(kept.find("simulated warning (uc)"), std::string::npos) << kept;
+}
+
+TEST(CampaignPipeline, CalibratesTheConstituentsThenLoadsTheConcreteWithThem) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    const auto out = dir / "out";
+    const auto targets = test::source_dir() / "pipelines" / "targets";
+    const std::string args = "CONFINEMENTS=50 TESTS='uc tx50'";
+    auto r = sh(bin.make(out, args, false, "campaign.mk"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    auto calls = bin.take();
+    const auto cal = out / "05-calibration";
+    EXPECT_EQ(calls_of(calls, "calibrate"), 3u) << calls;
+    EXPECT_NE(calls.find("calibrate " + (cal / "mortar-scene.toml").string() + " --targets " +
+                         (targets / "r30a7-mortar.toml").string()),
+              std::string::npos)
+        << calls;
+    EXPECT_NE(calls.find("calibrate " + (cal / "rock-scene.toml").string() + " --targets " +
+                         (targets / "r30a7-rock.toml").string()),
+              std::string::npos)
+        << calls;
+    EXPECT_NE(calls.find("calibrate " + (cal / "interface-scene.toml").string() +
+                         " --targets  --concrete-compressive-strength 29e6"),
+              std::string::npos)
+        << calls;
+    // The mortar and the rock are calibrated before the interface, which starts from them, and
+    // the tests run with all three.
+    EXPECT_LT(calls.find("rock-scene.toml"), calls.find("interface-scene.toml")) << calls;
+    EXPECT_LT(calls.find("interface-scene.toml"), calls.find("dem-run ")) << calls;
+    const std::string interface_scene = test::read_file(cal / "interface-scene.toml");
+    EXPECT_NE(interface_scene.find("[materials.aggregate]\n# fake calibration of " +
+                                   (cal / "rock-scene.toml").string()),
+              std::string::npos)
+        << interface_scene;
+    for (const char* t : {"uc", "tx50"}) {
+        const std::string scene = test::read_file(out / "06-tests" / t / "scene.toml");
+        EXPECT_NE(scene.find("# fake calibration of " + (cal / "mortar-scene.toml").string()),
+                  std::string::npos)
+            << scene;
+        EXPECT_NE(scene.find("[interface]\n# fake calibration of"), std::string::npos) << scene;
+        EXPECT_NE(scene.find("degradation_factor = 2.5"), std::string::npos) << scene;
+    }
+    EXPECT_TRUE(fs::exists(out / "08-figures" / "limit-states.csv"));
+
+    // Nothing reruns; a changed rock target recalibrates the rock, and since its material came
+    // out the same, nothing after it.
+    r = sh(bin.make(out, args, false, "campaign.mk"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    calls = bin.take();
+    EXPECT_EQ(calls_of(calls, "calibrate") + calls_of(calls, "dem-run"), 0u) << calls;
+    const auto rock = dir / "rock.toml";
+    fs::copy_file(targets / "r30a7-rock.toml", rock);
+    std::ofstream(rock, std::ios::app) << "# edited\n";
+    r = sh(bin.make(out, args + " TARGETS_ROCK=" + rock.string(), false, "campaign.mk"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    calls = bin.take();
+    EXPECT_EQ(calls_of(calls, "calibrate"), 1u) << calls;
+    EXPECT_NE(calls.find("--targets " + rock.string()), std::string::npos) << calls;
+    EXPECT_EQ(calls_of(calls, "dem-run"), 0u) << calls;
 }
 
 TEST(ConcretePipeline, DryRunShowsTheWiringWithoutRunningAnything) {

@@ -1,0 +1,91 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# pipelines/campaign.mk: the paper's result in one target. The constituents are identified
+# first, then the concrete is loaded (paper §4-5; docs/calibration.md, "Campaign"):
+#   1. the mortar's micro-parameters, by calibrate from TARGETS_MORTAR on the specimen's own
+#      packing with every sphere mortar;
+#   2. the rock's, the same way from TARGETS_ROCK;
+#   3. the interface's ITZ degradation factor, by calibrate on the tagged specimen with those
+#      two materials, so the concrete's uniaxial strength is CONCRETE_STRENGTH;
+#   4. the concrete tests (concrete.mk) with the three calibrated fragments, then the curves,
+#      the figures, the limit states against confinement and the paper's findings.
+#
+#   make -f pipelines/campaign.mk [-j2] [OUT=out/campaign] [PARAM=value ...]
+#
+# Every concrete.mk parameter applies (SCAN, SPHERES, CONFINEMENTS, ...). A calibration reruns
+# when its targets, start values, packing or CALIBRATE_FLAGS change, and the tests after it.
+
+## The campaign (campaign.mk):
+include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
+##   OUT=<dir>          where every stage writes its folder        [out/campaign]
+OUT ?= out/campaign
+##   TARGETS_MORTAR=<toml> the mortar's targets, each with its source
+##                      [pipelines/targets/r30a7-mortar.toml]
+TARGETS_MORTAR ?= $(PIPELINES)/targets/r30a7-mortar.toml
+##   TARGETS_ROCK=<toml> the rock's targets                [pipelines/targets/r30a7-rock.toml]
+TARGETS_ROCK ?= $(PIPELINES)/targets/r30a7-rock.toml
+##   CONCRETE_STRENGTH=<Pa> the concrete's uniaxial compressive strength, the interface's target
+##                      (R30A7: 29 MPa, Malecot, Vu and Daudeville, DYMAT 2009)     [29e6]
+CONCRETE_STRENGTH ?= 29e6
+##   CALIBRATE_FLAGS='...'  more calibrate options for every calibration (tolerances, run
+##                      counts, steps: calibrate --help)                            [none]
+CALIBRATE_FLAGS ?=
+
+CALIBRATION_DIR := $(OUT)/05-calibration
+# The starting values of the searches, and what calibrate leaves as it is.
+START_MORTAR    ?= $(PIPELINES)/materials/mortar.toml
+START_ROCK      ?= $(PIPELINES)/materials/rock.toml
+START_INTERFACE ?= $(PIPELINES)/materials/interface.toml
+MATERIALS_MORTAR    := $(CALIBRATION_DIR)/mortar.toml
+MATERIALS_AGGREGATE := $(CALIBRATION_DIR)/rock.toml
+MATERIALS_INTERFACE := $(CALIBRATION_DIR)/interface.toml
+CALIBRATE := $(BIN)/calibrate
+include $(PIPELINES)/concrete.mk
+
+# A calibration scene: the model, the materials as the step starts from them, and a loading
+# that calibrate replaces with its own.
+define calibration_scene
+	@mkdir -p $(@D)
+	@{ echo '# calibration scene written by pipelines/campaign.mk'; \
+	   echo '[model]'; cat $(MATERIALS_MODEL); \
+	   echo '[materials.mortar]'; cat $(1); \
+	   $(if $(2),echo '[materials.aggregate]'; cat $(2);) \
+	   $(if $(3),echo '[interface]'; cat $(3);) \
+	   printf '%s\n' '[loading]' 'type = "uniaxial_compression"' 'axial_strain_rate = 1' \
+	     '[stop]' 'axial_strain = 0.01'; } > $@.new
+	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
+endef
+
+$(CALIBRATION_DIR)/mortar-scene.toml: FORCE $(MATERIALS_MODEL) $(START_MORTAR)
+	$(call calibration_scene,$(START_MORTAR))
+$(CALIBRATION_DIR)/rock-scene.toml: FORCE $(MATERIALS_MODEL) $(START_ROCK)
+	$(call calibration_scene,$(START_ROCK))
+$(CALIBRATION_DIR)/interface-scene.toml: FORCE $(MATERIALS_MODEL) $(CALIBRATION_DIR)/mortar.toml \
+    $(CALIBRATION_DIR)/rock.toml $(START_INTERFACE)
+	$(call calibration_scene,$(CALIBRATION_DIR)/mortar.toml,$(CALIBRATION_DIR)/rock.toml,\
+	  $(START_INTERFACE))
+$(CALIBRATION_DIR)/params: FORCE
+	$(call write_params,$(CALIBRATE_FLAGS))
+
+# Steps 1 and 2 on the packing before tagging: the specimen's own spheres, all of one material.
+# Calibrations go through DEM_LAUNCH as the tests do: their runs are dem-run's.
+targets_of.mortar = $(TARGETS_MORTAR)
+targets_of.rock = $(TARGETS_ROCK)
+$(CALIBRATION_DIR)/mortar.toml: $(TARGETS_MORTAR)
+$(CALIBRATION_DIR)/rock.toml: $(TARGETS_ROCK)
+$(CALIBRATION_DIR)/%.toml: $(CALIBRATION_DIR)/%-scene.toml $(PACKING) $(CALIBRATION_DIR)/params \
+    $(CALIBRATE)
+	$(DEM_LAUNCH) $(CALIBRATE) $< --packing $(PACKING) --targets $(targets_of.$*) -o $@ \
+	  --threads $(dem_threads) --report $(@D)/$*-report.json -q $(CALIBRATE_FLAGS) $(keep_warnings)
+
+$(CALIBRATION_DIR)/interface.toml: $(CALIBRATION_DIR)/interface-scene.toml $(SPECIMEN) \
+    $(CALIBRATION_DIR)/params $(CALIBRATE)
+	$(DEM_LAUNCH) $(CALIBRATE) $< --packing $(SPECIMEN) --concrete-compressive-strength $(CONCRETE_STRENGTH) \
+	  -o $@ --threads $(dem_threads) --report $(@D)/interface-report.json -q $(CALIBRATE_FLAGS) \
+	  $(keep_warnings)
+
+.PHONY: calibration campaign
+##   calibration the three calibrated fragments (05-calibration/{mortar,rock,interface}.toml)
+calibration: $(MATERIALS_MORTAR) $(MATERIALS_AGGREGATE) $(MATERIALS_INTERFACE)
+##   campaign    the calibration, then every test, curve and figure (default)
+campaign: all
+.DEFAULT_GOAL := campaign
