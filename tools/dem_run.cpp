@@ -5,12 +5,14 @@
 #include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
+#include "dem/io/checkpoint.hpp"
 #include "dem/io/result_file.hpp"
 #include "dem/io/scene_file.hpp"
 #include "dem/io/scene_keys.hpp"
 #include "dem/io/snapshots.hpp"
 #include "dem/simulation.hpp"
 #include "packing/packing.hpp"
+#include "provenance/provenance.hpp"
 
 #include <chrono>
 #include <csignal>
@@ -29,11 +31,16 @@ int main(int argc, char** argv) {
         "Stresses and strains in the result are tension positive, SI units. See docs/scene.md for "
         "the scene keys and docs/formats.md for the result layout. SIGINT, SIGTERM or "
         "SIGHUP stops the run at the end of the current step and writes the partial "
-        "history (status = interrupted); a second one ends it at once, leaving no "
-        "output.");
+        "history (status = interrupted), and the checkpoint when --checkpoint is given; a "
+        "second one ends it at once, leaving no output. A run resumed from a checkpoint "
+        "(--resume, with the same scene, packing and thread count) ends with the same history "
+        "and final state, bit for bit, as the run never stopped; its result holds the whole "
+        "history.");
     // From the start, so a signal during setup still ends the run after its first step.
     cli::defer_first_signal();
-    std::string scene_path, output, packing_override, snapshots;
+    std::string scene_path, output, packing_override, snapshots, checkpoint_path, resume_path;
+    std::int64_t checkpoint_every = 0;
+    double checkpoint_minutes = 0;
     int threads = -1;
     bool scene_keys = false;
     std::int64_t max_steps = -1;
@@ -54,6 +61,20 @@ int main(int argc, char** argv) {
         ->check(cli::non_negative());
     app.add_option("--max-steps", max_steps, "Stop after this many steps (overrides the scene)")
         ->check(cli::positive());
+    app.add_option("--checkpoint", checkpoint_path,
+                   "Checkpoint file (.h5) to write the run's complete state to, replaced at each "
+                   "--checkpoint-every or --checkpoint-minutes and at SIGINT, SIGTERM or SIGHUP "
+                   "(only then if neither is given); docs/formats.md \"DEM checkpoint\"");
+    app.add_option("--checkpoint-every", checkpoint_every,
+                   "Write the checkpoint every this many steps")
+        ->check(cli::positive());
+    app.add_option("--checkpoint-minutes", checkpoint_minutes,
+                   "Write the checkpoint when this many minutes of wall time have passed since "
+                   "the last (or the start)")
+        ->check(cli::positive());
+    app.add_option("--resume", resume_path,
+                   "Continue the run saved in this checkpoint (written by --checkpoint for the "
+                   "same scene, packing and --threads; refused otherwise)");
     tool.add_force_flag(force);
 
     const int status = tool.run(argc, argv, [&](cli::Run& run) {
@@ -72,6 +93,8 @@ int main(int argc, char** argv) {
             throw InputError(scene_path + ": missing key 'packing.file' (or give --packing)");
         if (max_steps >= 0)
             scene.loading.max_steps = max_steps;
+        if ((checkpoint_every > 0 || checkpoint_minutes > 0) && checkpoint_path.empty())
+            throw InputError("--checkpoint-every and --checkpoint-minutes need --checkpoint FILE");
         const auto packing = packing::read_packing(packing_path);
         run.add_input(packing_path.string());
         if (packing::has_phase(packing, Phase::aggregate) && !sf.has_aggregate_material)
@@ -79,15 +102,24 @@ int main(int argc, char** argv) {
                                          "has no [materials.aggregate] table",
                                          scene_path, packing_path.string()));
 
+        const bool want_snapshots = !scene.output.snapshot_strains.empty() ||
+                                    scene.output.snapshot_interval > 0 ||
+                                    scene.output.snapshot_at_end;
+        if (want_snapshots && (!checkpoint_path.empty() || !resume_path.empty()))
+            throw InputError("--checkpoint and --resume do not carry snapshots (the .vtp files "
+                             "of the steps before the checkpoint): leave out the scene's "
+                             "output.snapshot_* keys");
+        if (!resume_path.empty())
+            run.add_input(resume_path);
+
         // Every output path is checked before the run starts.
         cli::AtomicOutput result_out(output);
         dem::io::require_xdmf_nameable(output);
         // ParaView's description of the result, beside it (it names the result by file name).
         cli::AtomicOutput xmf_out(std::filesystem::path(output).replace_extension(".xmf"));
-        const bool want_snapshots = !scene.output.snapshot_strains.empty() ||
-                                    scene.output.snapshot_interval > 0 ||
-                                    scene.output.snapshot_at_end;
-        std::optional<cli::AtomicOutput> pvd_out, vtp_dir;
+        std::optional<cli::AtomicOutput> pvd_out, vtp_dir, checkpoint_out;
+        if (!checkpoint_path.empty())
+            checkpoint_out.emplace(checkpoint_path);
         std::string vtp_name;
         if (want_snapshots) {
             std::filesystem::path pvd =
@@ -136,7 +168,13 @@ int main(int argc, char** argv) {
         if (want_snapshots)
             snap.emplace(vtp_dir->temp_path(), vtp_name, prov);
 
+        const dem::io::CheckpointIdentity identity{sf.text, provenance::sha256_file(packing_path),
+                                                   omp_get_max_threads()};
         std::vector<dem::loading::HistoryRecord> history;
+        if (!resume_path.empty()) {
+            history = dem::io::read_checkpoint(resume_path, identity, *sim.protocol);
+            run.info(fmt::format("resumed from {} at step {}", resume_path, sim.engine->steps()));
+        }
         std::unique_ptr<cli::Progress> progress;
         std::string progress_phase;
         dem::loading::RunCallbacks cb;
@@ -157,6 +195,32 @@ int main(int argc, char** argv) {
             progress->update(static_cast<std::uint64_t>(10000 * fraction), detail);
         };
         cb.interrupted = [] { return cli::stop_signal() != 0; };
+        using clock = std::chrono::steady_clock;
+        auto last_checkpoint = clock::now();
+        std::int64_t checkpoints = 0;
+        double checkpoint_seconds = 0;
+        cb.checkpoint = [&](bool interrupted) {
+            if (!checkpoint_out)
+                return;
+            const auto now = clock::now();
+            const bool due =
+                interrupted ||
+                (checkpoint_every > 0 && sim.engine->steps() % checkpoint_every == 0) ||
+                (checkpoint_minutes > 0 &&
+                 std::chrono::duration<double>(now - last_checkpoint).count() >=
+                     60 * checkpoint_minutes);
+            if (!due)
+                return;
+            dem::io::write_checkpoint(checkpoint_out->temp_path(), prov, identity, *sim.protocol,
+                                      history);
+            checkpoint_out->commit();
+            // The next checkpoint replaces this one through a temporary of its own.
+            checkpoint_out.reset();
+            checkpoint_out.emplace(checkpoint_path);
+            last_checkpoint = clock::now();
+            checkpoint_seconds += std::chrono::duration<double>(last_checkpoint - now).count();
+            ++checkpoints;
+        };
 
         const auto t0 = std::chrono::steady_clock::now();
         const auto summary = sim.protocol->run(scene.output, cb);
@@ -192,7 +256,7 @@ int main(int argc, char** argv) {
                         {"energy_balance_error_max", summary.guards.energy_balance_error},
                         {"unbalanced_force_ratio_max", summary.guards.unbalanced_force_ratio}};
         const auto* spheres = snap ? &snap->spheres() : nullptr;
-        dem::io::write_result(result_out.temp_path(), meta, history, spheres);
+        dem::io::write_result(result_out.temp_path(), meta, history, spheres, sim.engine.get());
         dem::io::write_result_xdmf(xmf_out.temp_path(),
                                    std::filesystem::path(output).filename().string(),
                                    history.size(), spheres, prov);
@@ -245,6 +309,8 @@ int main(int argc, char** argv) {
                       last.boundary_work
                 : 0.0;
         r["snapshots"] = snap ? snap->count() : 0;
+        r["checkpoints"] = checkpoints;
+        r["checkpoint_write_time_s"] = checkpoint_seconds;
         r["guards"] = {{"confinement_error_max", summary.guards.confinement_error},
                        {"energy_balance_error_max", summary.guards.energy_balance_error},
                        {"unbalanced_force_ratio_max", summary.guards.unbalanced_force_ratio}};
@@ -252,8 +318,11 @@ int main(int argc, char** argv) {
             run.warn(w);
         if (summary.status == dem::loading::RunStatus::interrupted)
             run.warn(fmt::format("interrupted at step {}: the partial history is in {} "
-                                 "(status = interrupted)",
-                                 summary.steps, output));
+                                 "(status = interrupted){}",
+                                 summary.steps, output,
+                                 checkpoint_path.empty()
+                                     ? ""
+                                     : "; dem-run --resume " + checkpoint_path + " continues it"));
         run.info(fmt::format("{} after {} steps ({}): peak {:.3f} MPa, {} links broken in tension, "
                              "{} in shear; wrote {}",
                              summary.stop_reason, summary.steps, cli::format_duration(seconds),

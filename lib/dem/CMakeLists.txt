@@ -4,8 +4,8 @@
 # servo, scenes, the limit-state stop rule, which analyses a stage as curves/ analyses a result), io/ (scene file, result file, ParaView snapshots).
 tomodem_module(dem SOURCES
   model/parameters.cpp model/cohesive_links.cpp model/concrete_model.cpp model/linear_network.cpp model/specimen.cpp
-  engine/neighbour_grid.cpp engine/strain_fit.cpp engine/engine.cpp loading/cell.cpp loading/protocol.cpp loading/limit_state_watch.cpp simulation.cpp
-  io/toml_text.cpp io/scene_keys.cpp io/scene_file.cpp io/material_file.cpp io/result_file.cpp io/snapshots.cpp
+  engine/neighbour_grid.cpp engine/strain_fit.cpp engine/engine.cpp engine/state_io.cpp loading/cell.cpp loading/protocol.cpp loading/limit_state_watch.cpp simulation.cpp
+  io/toml_text.cpp io/scene_keys.cpp io/scene_file.cpp io/material_file.cpp io/result_file.cpp io/snapshots.cpp io/checkpoint.cpp
   DEPS tomodem::core tomodem::curves tomodem::packing tomodem::h5 tomodem::vtk tomodem_toml Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)
 if(TOMODEM_NATIVE)
   target_compile_options(tomodem_dem PRIVATE -march=native)

@@ -194,8 +194,9 @@ void File::write(const std::string& dataset, const std::vector<T>& data,
     Id d(H5Dcreate2(id(), dataset.c_str(), native_type<T>(), space.get(), H5P_DEFAULT, plist.get(),
                     H5P_DEFAULT),
          H5Dclose);
-    if (!d.valid() ||
-        H5Dwrite(d.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+    // An empty dataset has nothing to write (and HDF5 refuses the null buffer of an empty vector).
+    if (!d.valid() || (count > 0 && H5Dwrite(d.get(), native_type<T>(), H5S_ALL, H5S_ALL,
+                                             H5P_DEFAULT, data.data()) < 0))
         throw std::runtime_error("'" + path_ + "': cannot write dataset " + dataset);
     if (!unit.empty())
         set_attribute(dataset, "unit", unit);

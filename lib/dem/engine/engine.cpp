@@ -2,6 +2,7 @@
 #include "dem/engine/engine.hpp"
 
 #include "dem/engine/integrator.hpp"
+#include "dem/engine/state_io.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -529,6 +530,142 @@ StepMeasures Engine::step(bool measure) {
     if (events.stiffened || walls_stiffened || rebuilt || steps_ >= next_time_step_update_)
         update_time_step();
     return out;
+}
+
+void Engine::save(const StateWriter& out) const {
+    auto spheres = out.group("spheres");
+    spheres.put("position", p_.position);
+    spheres.put("velocity", p_.velocity);
+    spheres.put("angular_velocity", p_.angular_velocity);
+    // Scaled by density scaling at the start.
+    spheres.put("mass", p_.mass);
+    spheres.put("inverse_mass", p_.inverse_mass);
+    spheres.put("inverse_inertia", p_.inverse_inertia);
+    spheres.put("damping_work", p_.damping_work);
+    spheres.put("clamp", p_.clamp);
+
+    auto walls = out.group("walls");
+    std::array<std::uint8_t, 6> active{};
+    std::array<double, 6> position{}, velocity{}, force{}, stiffness{}, energy{};
+    for (std::size_t w = 0; w < 6; ++w) {
+        active[w] = walls_[w].active;
+        position[w] = walls_[w].position;
+        velocity[w] = walls_[w].velocity;
+        force[w] = walls_[w].force;
+        stiffness[w] = walls_[w].stiffness;
+        energy[w] = walls_[w].energy;
+    }
+    walls.put("active", active);
+    walls.put("position", position);
+    walls.put("velocity", velocity);
+    walls.put("force", force);
+    walls.put("stiffness", stiffness);
+    walls.put("energy", energy);
+    walls.put("previous_force", wall_previous_force_);
+    walls.put("previous_move", wall_previous_move_);
+    walls.put("platen_velocity", platen_velocity_);
+    walls.put("platen_reaction", platen_reaction_);
+    walls.put("platen_previous_reaction", platen_previous_reaction_);
+    walls.put("platen_previous_move", platen_previous_move_);
+    walls.put("platen_displacement", platen_displacement_);
+
+    auto counters = out.group("counters");
+    counters.put("time", time_);
+    counters.put("time_step", dt_);
+    counters.put("time_step_previous", dt_previous_);
+    counters.put("critical_time_step", dt_critical_);
+    counters.put("steps", steps_);
+    counters.put("next_time_step_update", next_time_step_update_);
+    counters.put("boundary_work", boundary_work_);
+    counters.put("mass_increase", mass_increase_);
+    counters.put("inertia_scaled_spheres", inertia_scaled_);
+
+    auto verlet = out.group("neighbours");
+    verlet.put("reference_position", reference_position_);
+    verlet.put("reference_wall_position", reference_wall_position_);
+    verlet.put("near_walls", near_walls_);
+    for (std::size_t w = 0; w < 6; ++w) {
+        verlet.put(fmt::format("wall_{}_spheres", w), wall_contacts_[w].sphere);
+        verlet.put(fmt::format("wall_{}_stiffened_counted", w),
+                   wall_contacts_[w].stiffened_counted);
+    }
+    verlet.put("detection_active", detection_active_);
+    verlet.put("dormant_gap", dormant_gap_);
+    verlet.put("dormant_travel", dormant_travel_);
+    verlet.put("max_displacement", max_displacement_);
+
+    auto interactions = out.group("interactions");
+    model_->save(interactions);
+}
+
+void Engine::restore(const StateReader& in) {
+    if (!prepared_)
+        throw std::logic_error("Engine::restore before prepare()");
+    const std::size_t n = p_.size();
+    const auto spheres = in.group("spheres");
+    spheres.get("position", p_.position, n);
+    spheres.get("velocity", p_.velocity, n);
+    spheres.get("angular_velocity", p_.angular_velocity, p_.has_rotations() ? n : 0);
+    spheres.get("mass", p_.mass, n);
+    spheres.get("inverse_mass", p_.inverse_mass, n);
+    spheres.get("inverse_inertia", p_.inverse_inertia, n);
+    spheres.get("damping_work", p_.damping_work, n);
+    spheres.get("clamp", p_.clamp, n);
+
+    const auto walls = in.group("walls");
+    std::array<std::uint8_t, 6> active{};
+    std::array<double, 6> position{}, velocity{}, force{}, stiffness{}, energy{};
+    walls.get("active", active);
+    walls.get("position", position);
+    walls.get("velocity", velocity);
+    walls.get("force", force);
+    walls.get("stiffness", stiffness);
+    walls.get("energy", energy);
+    for (std::size_t w = 0; w < 6; ++w) {
+        walls_[w].active = active[w] != 0;
+        walls_[w].position = position[w];
+        walls_[w].velocity = velocity[w];
+        walls_[w].force = force[w];
+        walls_[w].stiffness = stiffness[w];
+        walls_[w].energy = energy[w];
+    }
+    walls.get("previous_force", wall_previous_force_);
+    walls.get("previous_move", wall_previous_move_);
+    walls.get("platen_velocity", platen_velocity_);
+    walls.get("platen_reaction", platen_reaction_);
+    walls.get("platen_previous_reaction", platen_previous_reaction_);
+    walls.get("platen_previous_move", platen_previous_move_);
+    walls.get("platen_displacement", platen_displacement_);
+
+    const auto counters = in.group("counters");
+    counters.get("time", time_);
+    counters.get("time_step", dt_);
+    counters.get("time_step_previous", dt_previous_);
+    counters.get("critical_time_step", dt_critical_);
+    counters.get("steps", steps_);
+    counters.get("next_time_step_update", next_time_step_update_);
+    counters.get("boundary_work", boundary_work_);
+    counters.get("mass_increase", mass_increase_);
+    counters.get("inertia_scaled_spheres", inertia_scaled_);
+
+    const auto verlet = in.group("neighbours");
+    verlet.get("reference_position", reference_position_, n);
+    verlet.get("reference_wall_position", reference_wall_position_);
+    verlet.get("near_walls", near_walls_, n);
+    for (std::size_t w = 0; w < 6; ++w) {
+        auto& c = wall_contacts_[w];
+        verlet.get(fmt::format("wall_{}_spheres", w), c.sphere);
+        verlet.get(fmt::format("wall_{}_stiffened_counted", w), c.stiffened_counted,
+                   c.sphere.size());
+    }
+    verlet.get("detection_active", detection_active_);
+    verlet.get("dormant_gap", dormant_gap_);
+    verlet.get("dormant_travel", dormant_travel_);
+    verlet.get("max_displacement", max_displacement_);
+
+    model_->restore(in.group("interactions"));
+    // The gather follows the restored interactions at the next step.
+    gathered_version_ = ~std::uint64_t(0);
 }
 
 Eigen::Matrix3d Engine::stress_moment() const {

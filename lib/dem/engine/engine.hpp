@@ -122,6 +122,14 @@ public:
     void set_gauge_spheres(std::vector<std::int32_t> spheres);
     const StrainFit& gauges() const { return gauges_; }
 
+    /// The state a run resumes from (io/checkpoint.hpp): the spheres' motion and scaled inertia,
+    /// the walls and platens, the counters, time step and energies, the neighbour bookkeeping
+    /// and the interaction model's state. restore() needs an engine built and prepared as the
+    /// saved one was (same scene, packing and gauges); what prepare() derives from those alone
+    /// (gauges, the strain fit, the clamped layers) is not saved.
+    void save(const StateWriter& out) const;
+    void restore(const StateReader& in);
+
     /// Σ k_n D² / 3 over the interactions, with their current tangent normal stiffness, N·m:
     /// divided by the specimen volume, the kinematic (Voigt) estimate of its normal modulus.
     double voigt_stiffness_moment() const;

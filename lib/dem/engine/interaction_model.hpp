@@ -11,6 +11,9 @@
 
 namespace tomodem::dem::engine {
 
+class StateWriter;
+class StateReader;
+
 /// Energies held or dissipated by the interactions, J.
 struct InteractionEnergies {
     double elastic = 0;    // recoverable, in normal and shear springs
@@ -57,6 +60,11 @@ public:
     virtual void add_contacts(const std::vector<Pair>& pairs, const Particles& p) = 0;
     /// Drops contacts that never were links and are further apart than `gap` (m).
     virtual void remove_separated_contacts(const Particles& p, double gap) = 0;
+
+    /// Every interaction with its law state, for a checkpoint (Engine::save); restore() takes
+    /// the state saved by a model built from the same scene and packing.
+    virtual void save(const StateWriter& out) const = 0;
+    virtual void restore(const StateReader& in) = 0;
 
     virtual InteractionEnergies energies(const Particles& p) const = 0;
     virtual InteractionCounts counts(const Particles& p) const = 0;

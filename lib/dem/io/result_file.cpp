@@ -3,6 +3,7 @@
 
 #include "core/error.hpp"
 #include "core/output_file.hpp"
+#include "dem/engine/state_io.hpp"
 #include "h5/file.hpp"
 #include "vtk/vtk_xml.hpp"
 
@@ -187,8 +188,108 @@ std::string spheres_grid(const Items& items, const SphereSnapshots& s) {
 
 } // namespace
 
+void write_history(h5::File& f, const std::string& group,
+                   const std::vector<loading::HistoryRecord>& h) {
+    const std::size_t t = h.size();
+    auto column = [&](auto get) {
+        using T = decltype(get(loading::HistoryRecord{}));
+        std::vector<T> v;
+        v.reserve(t);
+        for (const auto& r : h)
+            v.push_back(get(r));
+        return v;
+    };
+    auto six = [&](auto get) {
+        std::vector<double> v;
+        v.reserve(6 * t);
+        for (const auto& r : h)
+            for (double x : get(r))
+                v.push_back(x);
+        return v;
+    };
+    using R = loading::HistoryRecord;
+    const std::string g = group + "/";
+    f.create_group(g + "energy");
+    f.write(g + "step", column([](const R& r) { return r.step; }));
+    f.write(g + "time", column([](const R& r) { return r.time; }), "s");
+    f.write(g + "time_step", column([](const R& r) { return r.time_step; }), "s");
+    f.write(g + "phase", column([](const R& r) { return static_cast<std::int64_t>(r.phase); }));
+    f.write(g + "stage", column([](const R& r) { return std::int64_t{r.stage}; }));
+    f.write(g + "strain_gauges", six([](const R& r) { return r.strain_gauges; }), {t, 6}, "1");
+    f.write(g + "strain_platens", six([](const R& r) { return r.strain_platens; }), {t, 6}, "1");
+    f.write(g + "stress_walls", six([](const R& r) { return r.stress_walls; }), {t, 6}, "Pa");
+    f.write(g + "stress_internal", six([](const R& r) { return r.stress_internal; }), {t, 6}, "Pa");
+    f.write(g + "wall_position", six([](const R& r) { return r.wall_position; }), {t, 6}, "m");
+    f.write(g + "unbalanced_force_ratio",
+            column([](const R& r) { return r.unbalanced_force_ratio; }), "1");
+    f.write(g + "energy/boundary_work", column([](const R& r) { return r.boundary_work; }), "J");
+    f.write(g + "energy/elastic", column([](const R& r) { return r.elastic; }), "J");
+    f.write(g + "energy/damping", column([](const R& r) { return r.damping; }), "J");
+    f.write(g + "energy/friction", column([](const R& r) { return r.friction; }), "J");
+    f.write(g + "energy/fracture", column([](const R& r) { return r.fracture; }), "J");
+    f.write(g + "energy/compaction", column([](const R& r) { return r.compaction; }), "J");
+    f.write(g + "energy/kinetic", column([](const R& r) { return r.kinetic; }), "J");
+    f.write(g + "links_intact", column([](const R& r) { return r.links_intact; }));
+    f.write(g + "links_broken_tension", column([](const R& r) { return r.links_broken_tension; }));
+    f.write(g + "links_broken_shear", column([](const R& r) { return r.links_broken_shear; }));
+    f.write(g + "contacts", column([](const R& r) { return r.contacts; }));
+}
+
+std::vector<loading::HistoryRecord> read_history(const h5::File& f, const std::string& group) {
+    const std::string g = group + "/";
+    const auto step = f.read<std::int64_t>(g + "step");
+    const std::size_t t = step.size();
+    std::vector<loading::HistoryRecord> h(t);
+    // Each column is checked for its length before it is spread over the rows.
+    auto column = [&](const std::string& name, auto member) {
+        using T = std::remove_reference_t<decltype(h[0].*member)>;
+        const auto v =
+            f.read<std::conditional_t<std::is_integral_v<T>, std::int64_t, double>>(g + name);
+        if (v.size() != t)
+            throw InputError(f.path() + ": " + g + name + " does not have a row per step");
+        for (std::size_t i = 0; i < t; ++i)
+            h[i].*member = static_cast<T>(v[i]);
+    };
+    auto six = [&](const std::string& name, auto member) {
+        const auto v = f.read<double>(g + name);
+        if (v.size() != 6 * t)
+            throw InputError(f.path() + ": " + g + name + " does not have six values per step");
+        for (std::size_t i = 0; i < t; ++i)
+            std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(6 * i), 6, (h[i].*member).begin());
+    };
+    using R = loading::HistoryRecord;
+    column("step", &R::step);
+    column("time", &R::time);
+    column("time_step", &R::time_step);
+    const auto phase = f.read<std::int64_t>(g + "phase");
+    if (phase.size() != t)
+        throw InputError(f.path() + ": " + g + "phase does not have a row per step");
+    for (std::size_t i = 0; i < t; ++i)
+        h[i].phase = static_cast<loading::LoadingPhase>(phase[i]);
+    column("stage", &R::stage);
+    six("strain_gauges", &R::strain_gauges);
+    six("strain_platens", &R::strain_platens);
+    six("stress_walls", &R::stress_walls);
+    six("stress_internal", &R::stress_internal);
+    six("wall_position", &R::wall_position);
+    column("unbalanced_force_ratio", &R::unbalanced_force_ratio);
+    column("energy/boundary_work", &R::boundary_work);
+    column("energy/elastic", &R::elastic);
+    column("energy/damping", &R::damping);
+    column("energy/friction", &R::friction);
+    column("energy/fracture", &R::fracture);
+    column("energy/compaction", &R::compaction);
+    column("energy/kinetic", &R::kinetic);
+    column("links_intact", &R::links_intact);
+    column("links_broken_tension", &R::links_broken_tension);
+    column("links_broken_shear", &R::links_broken_shear);
+    column("contacts", &R::contacts);
+    return h;
+}
+
 void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
-                  const std::vector<loading::HistoryRecord>& h, const SphereSnapshots* snapshots) {
+                  const std::vector<loading::HistoryRecord>& h, const SphereSnapshots* snapshots,
+                  const engine::Engine* final_state) {
     auto f = h5::File::create(path);
     f.set_attribute("/", "format", std::string(result_format));
     f.set_attribute("/", "format_version", result_format_version);
@@ -205,30 +306,7 @@ void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
     for (const auto& [name, value] : meta.numbers)
         f.set_attribute("/", name, value);
 
-    const std::size_t t = h.size();
-    auto column = [&](auto get) {
-        using T = decltype(get(h[0]));
-        std::vector<T> v;
-        v.reserve(t);
-        for (const auto& r : h)
-            v.push_back(get(r));
-        return v;
-    };
-    auto six = [&](auto get) {
-        std::vector<double> v;
-        v.reserve(6 * t);
-        for (const auto& r : h)
-            for (double x : get(r))
-                v.push_back(x);
-        return v;
-    };
-    using R = loading::HistoryRecord;
-    f.create_group("/history/energy");
-    f.write("/history/step", column([](const R& r) { return r.step; }));
-    f.write("/history/time", column([](const R& r) { return r.time; }), "s");
-    f.write("/history/time_step", column([](const R& r) { return r.time_step; }), "s");
-    f.write("/history/phase",
-            column([](const R& r) { return static_cast<std::int64_t>(r.phase); }));
+    write_history(f, "/history", h);
     f.set_attribute("/history/phase", "codes",
                     std::string("0 hydrostatic ramp and hold, 1 axial loading"));
     const auto joined = [](const std::vector<std::string>& v) {
@@ -237,40 +315,19 @@ void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
             out += (out.empty() ? "" : "; ") + x;
         return out;
     };
-    f.write("/history/stage", column([](const R& r) { return std::int64_t{r.stage}; }));
     f.set_attribute("/history/stage", "kinds", joined(meta.stage_names));
     f.set_attribute("/history/stage", "ends", joined(meta.stage_ends));
-    f.write("/history/strain_gauges", six([](const R& r) { return r.strain_gauges; }), {t, 6}, "1");
     f.set_attribute("/history/strain_gauges", "measure",
                     std::string("least-squares homogeneous strain of the spheres farther than "
                                 "the gauge margin from every face (the specimen's middle)"));
-    f.write("/history/strain_platens", six([](const R& r) { return r.strain_platens; }), {t, 6},
-            "1");
     f.set_attribute("/history/strain_platens", "measure",
                     std::string("from the positions of the walls or clamped layers (the fitted "
                                 "strain of all spheres on an axis with free faces)"));
-    f.write("/history/stress_walls", six([](const R& r) { return r.stress_walls; }), {t, 6}, "Pa");
-    f.write("/history/stress_internal", six([](const R& r) { return r.stress_internal; }), {t, 6},
-            "Pa");
-    f.write("/history/wall_position", six([](const R& r) { return r.wall_position; }), {t, 6}, "m");
     f.set_attribute("/history/wall_position", "order", std::string("x- x+ y- y+ z- z+"));
-    f.write("/history/unbalanced_force_ratio",
-            column([](const R& r) { return r.unbalanced_force_ratio; }), "1");
-    f.write("/history/energy/boundary_work", column([](const R& r) { return r.boundary_work; }),
-            "J");
-    f.write("/history/energy/elastic", column([](const R& r) { return r.elastic; }), "J");
-    f.write("/history/energy/damping", column([](const R& r) { return r.damping; }), "J");
-    f.write("/history/energy/friction", column([](const R& r) { return r.friction; }), "J");
-    f.write("/history/energy/fracture", column([](const R& r) { return r.fracture; }), "J");
-    f.write("/history/energy/compaction", column([](const R& r) { return r.compaction; }), "J");
-    f.write("/history/energy/kinetic", column([](const R& r) { return r.kinetic; }), "J");
-    f.write("/history/links_intact", column([](const R& r) { return r.links_intact; }));
-    f.write("/history/links_broken_tension",
-            column([](const R& r) { return r.links_broken_tension; }));
-    f.write("/history/links_broken_shear", column([](const R& r) { return r.links_broken_shear; }));
-    f.write("/history/contacts", column([](const R& r) { return r.contacts; }));
     if (snapshots && !snapshots->at.empty())
         write_snapshots(f, *snapshots);
+    if (final_state)
+        final_state->save(engine::StateWriter(f, "/final_state"));
     f.close();
 }
 

@@ -10,6 +10,10 @@
 #include <string>
 #include <vector>
 
+namespace tomodem::h5 {
+class File;
+}
+
 namespace tomodem::dem::io {
 
 inline constexpr const char* result_format = "tomodem-result";
@@ -48,10 +52,19 @@ struct SphereSnapshots {
     std::vector<SphereSnapshot> at;
 };
 
-/// Writes the result; with `snapshots` that hold any, also their /snapshots group.
+/// Writes the result; with `snapshots` that hold any, also their /snapshots group; with
+/// `final_state`, that engine's state (Engine::save) as /final_state.
 void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
                   const std::vector<loading::HistoryRecord>& history,
-                  const SphereSnapshots* snapshots = nullptr);
+                  const SphereSnapshots* snapshots = nullptr,
+                  const engine::Engine* final_state = nullptr);
+
+/// The history rows as the datasets of a result's /history group (docs/formats.md), written in
+/// `group` (without its attributes), and read back exactly; read_history throws InputError for a
+/// missing dataset or one whose length does not match /step.
+void write_history(h5::File& f, const std::string& group,
+                   const std::vector<loading::HistoryRecord>& history);
+std::vector<loading::HistoryRecord> read_history(const h5::File& f, const std::string& group);
 
 /// Throws InputError for a result file name the XDMF description cannot name: XDMF points at a
 /// dataset as `file:/path`, so a ':' in the name would cut it.

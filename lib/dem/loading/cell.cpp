@@ -2,6 +2,7 @@
 #include "dem/loading/cell.hpp"
 
 #include "core/error.hpp"
+#include "dem/engine/state_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -219,6 +220,24 @@ void Cell::drive(const std::array<AxisControl, 3>& control, double dt) {
             0.5 * control[static_cast<std::size_t>(axis_)].strain_rate * platen_gauge0_;
         engine_.platen_velocity() = {v, -v};
     }
+}
+
+void Cell::save(const engine::StateWriter& out) const {
+    out.put("fitted_strain", fitted_strain_);
+    out.put("modulus", modulus_);
+    out.put("wave_speed", wave_speed_);
+    out.put("servo_integral", servo_integral_);
+    out.put("goal_error", goal_error_);
+    out.put("integral_share", integral_share_);
+}
+
+void Cell::restore(const engine::StateReader& in) {
+    in.get("fitted_strain", fitted_strain_);
+    in.get("modulus", modulus_);
+    in.get("wave_speed", wave_speed_);
+    in.get("servo_integral", servo_integral_);
+    in.get("goal_error", goal_error_);
+    in.get("integral_share", integral_share_);
 }
 
 } // namespace tomodem::dem::loading

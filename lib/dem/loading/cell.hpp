@@ -81,6 +81,11 @@ public:
     /// change of their goal while it is not small.
     double integral_share() const { return integral_share_; }
 
+    /// The servo's state and the latest measures it drives from (for a checkpoint; what the
+    /// constructor derives from the spheres is not saved).
+    void save(const engine::StateWriter& out) const;
+    void restore(const engine::StateReader& in);
+
 private:
     engine::Engine& engine_;
     int axis_;

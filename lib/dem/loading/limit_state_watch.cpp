@@ -3,6 +3,7 @@
 
 #include "core/error.hpp"
 #include "curves/curve.hpp"
+#include "dem/engine/state_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -57,6 +58,43 @@ bool LimitStateWatch::reached() {
                        states_->limit_kind == curves::LimitKind::plateau;
     reached_ = limit && (!needs_transition_ || states_->transition.has_value());
     return reached_;
+}
+
+void LimitStateWatch::save(const engine::StateWriter& out) const {
+    out.put("confining_pressure", history_.confining_pressure_pa);
+    out.put("step", history_.step);
+    out.put("time", history_.time_s);
+    std::vector<double> strain, stress;
+    for (std::size_t i = 0; i < history_.size(); ++i) {
+        strain.insert(strain.end(), history_.strain[i].begin(), history_.strain[i].end());
+        stress.insert(stress.end(), history_.stress_pa[i].begin(), history_.stress_pa[i].end());
+    }
+    out.put("strain", strain);
+    out.put("stress", stress);
+    out.put("phase", history_.phase);
+    out.put("analysed_rows", analysed_rows_);
+    out.put("reached", reached_);
+}
+
+void LimitStateWatch::restore(const engine::StateReader& in) {
+    in.get("confining_pressure", history_.confining_pressure_pa);
+    in.get("step", history_.step);
+    const std::size_t n = history_.step.size();
+    in.get("time", history_.time_s, n);
+    in.get("phase", history_.phase, n);
+    std::vector<double> strain, stress;
+    in.get("strain", strain, 6 * n);
+    in.get("stress", stress, 6 * n);
+    history_.strain.assign(n, {});
+    history_.stress_pa.assign(n, {});
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t c = 0; c < 6; ++c) {
+            history_.strain[i][c] = strain[6 * i + c];
+            history_.stress_pa[i][c] = stress[6 * i + c];
+        }
+    in.get("analysed_rows", analysed_rows_);
+    in.get("reached", reached_);
+    states_.reset();
 }
 
 } // namespace tomodem::dem::loading

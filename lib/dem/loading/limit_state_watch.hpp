@@ -28,8 +28,14 @@ public:
     /// by 16 or by a 64th, so the rule costs a small fraction of a run.
     bool reached();
 
-    /// The limit states of the latest analysis (empty before the first).
+    /// The limit states of the latest analysis (empty before the first, and after a restore
+    /// until the next).
     const std::optional<curves::LimitStates>& states() const { return states_; }
+
+    /// The rows so far and where the analysis stands, for a checkpoint; restore() takes what a
+    /// watch of the same stage saved.
+    void save(const engine::StateWriter& out) const;
+    void restore(const engine::StateReader& in);
 
 private:
     curves::TestHistory history_;

@@ -2,6 +2,8 @@
 #include "dem/loading/protocol.hpp"
 
 #include "core/error.hpp"
+#include "dem/engine/state_io.hpp"
+#include "dem/io/result_file.hpp"
 #include "dem/loading/limit_state_watch.hpp"
 
 #include <algorithm>
@@ -136,8 +138,8 @@ struct LoadingProtocol::Progress {
     double axial_strain = 0, stress = 0; // after the latest step
     HistoryRecord last;
     bool have_last = false;
-    double largest_work = 0;           // max |boundary work| so far, J
-    const char* pending_end = nullptr; // why the stage ends after the next (measured) step
+    double largest_work = 0; // max |boundary work| so far, J
+    std::string pending_end; // why the stage ends after the next (measured) step; empty: none
 };
 
 LoadingProtocol::LoadingProtocol(engine::Engine& engine, const LoadingSpec& spec,
@@ -145,7 +147,8 @@ LoadingProtocol::LoadingProtocol(engine::Engine& engine, const LoadingSpec& spec
     : engine_(engine), spec_(spec), stages_(stages_of(spec)),
       cell_(engine, faces_of(spec), spec.axis,
             spec.clamped_layer_thickness.value_or(2 * mean_radius),
-            spec.gauge_margin * 2 * mean_radius, spec.servo_transits) {
+            spec.gauge_margin * 2 * mean_radius, spec.servo_transits),
+      progress_(std::make_unique<Progress>()) {
     if (stages_.empty())
         throw InputError("the loading has no stage");
     for (const auto& s : stages_)
@@ -273,7 +276,7 @@ std::array<AxisControl, 3> LoadingProtocol::controls(double t) const {
     return c;
 }
 
-void LoadingProtocol::request_end(Progress& run, const char* reason, bool measured,
+void LoadingProtocol::request_end(Progress& run, const std::string& reason, bool measured,
                                   RunSummary& summary) {
     // A stage's last history row is the state it ended at: ended on a step that was not
     // measured, it runs one step more, measured.
@@ -416,19 +419,22 @@ HistoryRecord LoadingProtocol::record(const engine::StepMeasures& m) const {
 }
 
 RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb) {
-    engine_.prepare();
-    cell_.update_modulus();
-    RunSummary summary;
-    Progress run;
+    if (!resumed_) {
+        engine_.prepare();
+        cell_.update_modulus();
+    }
+    RunSummary& summary = summary_;
+    Progress& run = *progress_;
     run.snapshots = output.snapshot_strains;
     std::sort(run.snapshots.begin(), run.snapshots.end());
-    begin_stage(0, run);
+    if (!resumed_)
+        begin_stage(0, run);
 
     for (;;) {
         const double t = engine_.time() - stage_start_time_;
         cell_.drive(controls(t), engine_.time_step());
 
-        const bool measure = run.stopping || run.take_snapshot || run.pending_end ||
+        const bool measure = run.stopping || run.take_snapshot || !run.pending_end.empty() ||
                              engine_.steps() % output.history_interval == 0;
         const auto m = engine_.step(measure);
         if (stage().axial() && cell_.face((spec_.axis + 1) % 3) == Face::wall)
@@ -456,9 +462,9 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
         if (run.stopping)
             break;
         const std::size_t stage_before = stage_;
-        if (run.pending_end) {
+        if (!run.pending_end.empty()) {
             end_stage(run, run.pending_end, summary);
-            run.pending_end = nullptr;
+            run.pending_end.clear();
         }
 
         run.axial_strain = axial_strain_now();
@@ -490,7 +496,11 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
             summary.stop_reason = "max_steps";
             run.stopping = true;
         }
-        if (!run.stopping && cb.interrupted && cb.interrupted()) {
+        const bool interrupted = !run.stopping && cb.interrupted && cb.interrupted();
+        // Between two steps, before a signal stops the run: resumed, it runs on as if none came.
+        if (!run.stopping && cb.checkpoint)
+            cb.checkpoint(interrupted);
+        if (interrupted) {
             summary.status = RunStatus::interrupted;
             summary.stop_reason = "interrupted by a signal";
             run.stopping = true;
@@ -514,6 +524,106 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
     summary.time = engine_.time();
     summary.last = run.last;
     return summary;
+}
+
+void LoadingProtocol::save(const engine::StateWriter& out) const {
+    engine_.save(out.group("engine"));
+    cell_.save(out.group("cell"));
+
+    auto stage = out.group("stage");
+    stage.put("index", stage_);
+    stage.put("start_time", stage_start_time_);
+    stage.put("axial_strain_at_start", axial_strain_at_stage_start_);
+    stage.put("start_stress", start_stress_);
+    stage.put("start_axial_stress", start_axial_stress_);
+    stage.put("start_deviator", start_deviator_);
+    stage.put("ramp_time", ramp_time_);
+    stage.put("ramp_end_time", ramp_end_time_);
+    if (limit_watch_)
+        limit_watch_->save(stage.group("limit_state_watch"));
+
+    const Progress& run = *progress_;
+    auto progress = out.group("progress");
+    progress.put("next_snapshot", run.next_snapshot);
+    progress.put("peak", run.peak);
+    progress.put("peak_step", run.peak_step);
+    progress.put("take_snapshot", run.take_snapshot);
+    progress.put("axial_strain", run.axial_strain);
+    progress.put("stress", run.stress);
+    progress.put("have_last", run.have_last);
+    if (run.have_last)
+        io::write_history(out.file(), progress.path("last"), {run.last});
+    progress.put("largest_work", run.largest_work);
+    progress.put("pending_end", run.pending_end);
+
+    auto summary = out.group("summary");
+    summary.put("stop_reason", summary_.stop_reason);
+    summary.put("peak_stress", summary_.peak_stress);
+    summary.put("strain_at_peak", summary_.strain_at_peak);
+    std::string ends;
+    for (const auto& e : summary_.stage_ends)
+        ends += e + '\n';
+    summary.put("stage_ends", ends);
+    summary.put("confinement_error", summary_.guards.confinement_error);
+    summary.put("energy_balance_error", summary_.guards.energy_balance_error);
+    summary.put("unbalanced_force_ratio", summary_.guards.unbalanced_force_ratio);
+}
+
+void LoadingProtocol::restore(const engine::StateReader& in) {
+    engine_.restore(in.group("engine"));
+    cell_.restore(in.group("cell"));
+
+    const auto stage = in.group("stage");
+    stage.get("index", stage_);
+    if (stage_ >= stages_.size())
+        throw InputError(
+            fmt::format("checkpoint: stage {} of a loading of {} stages", stage_, stages_.size()));
+    stage.get("start_time", stage_start_time_);
+    stage.get("axial_strain_at_start", axial_strain_at_stage_start_);
+    stage.get("start_stress", start_stress_);
+    stage.get("start_axial_stress", start_axial_stress_);
+    stage.get("start_deviator", start_deviator_);
+    stage.get("ramp_time", ramp_time_);
+    stage.get("ramp_end_time", ramp_end_time_);
+    limit_watch_.reset();
+    if (stage.has("limit_state_watch")) {
+        limit_watch_ = std::make_unique<LimitStateWatch>(this->stage().kind, this->stage().unload,
+                                                         spec_.axis, HistoryRecord{});
+        limit_watch_->restore(stage.group("limit_state_watch"));
+    }
+
+    Progress& run = *progress_;
+    const auto progress = in.group("progress");
+    progress.get("next_snapshot", run.next_snapshot);
+    progress.get("peak", run.peak);
+    progress.get("peak_step", run.peak_step);
+    progress.get("take_snapshot", run.take_snapshot);
+    progress.get("axial_strain", run.axial_strain);
+    progress.get("stress", run.stress);
+    progress.get("have_last", run.have_last);
+    if (run.have_last) {
+        const auto last = io::read_history(in.file(), progress.path("last"));
+        if (last.size() != 1)
+            throw InputError(in.file().path() + ": " + progress.path("last") +
+                             " does not hold one row");
+        run.last = last[0];
+    }
+    progress.get("largest_work", run.largest_work);
+    progress.get("pending_end", run.pending_end);
+
+    const auto summary = in.group("summary");
+    summary.get("stop_reason", summary_.stop_reason);
+    summary.get("peak_stress", summary_.peak_stress);
+    summary.get("strain_at_peak", summary_.strain_at_peak);
+    std::string ends;
+    summary.get("stage_ends", ends);
+    summary_.stage_ends.clear();
+    for (std::size_t at = 0, next; (next = ends.find('\n', at)) != std::string::npos; at = next + 1)
+        summary_.stage_ends.push_back(ends.substr(at, next - at));
+    summary.get("confinement_error", summary_.guards.confinement_error);
+    summary.get("energy_balance_error", summary_.guards.energy_balance_error);
+    summary.get("unbalanced_force_ratio", summary_.guards.unbalanced_force_ratio);
+    resumed_ = true;
 }
 
 } // namespace tomodem::dem::loading

@@ -140,6 +140,10 @@ struct RunCallbacks {
     std::function<void(const std::string&, double, const std::string&)> progress;
     /// Polled every step; true stops the run cleanly (status "interrupted").
     std::function<bool()> interrupted;
+    /// Called between two steps, where LoadingProtocol::save captures a state the run can be
+    /// resumed from, unless the run is about to stop; `interrupted` when `interrupted()` has
+    /// just said so (the run then stops after one more step).
+    std::function<void(bool interrupted)> checkpoint;
 };
 
 struct OutputSpec {
@@ -190,7 +194,16 @@ public:
     LoadingProtocol(engine::Engine& engine, const LoadingSpec& spec, double mean_radius);
     ~LoadingProtocol();
 
+    /// Runs the stages from the start, or on from the state restore() set.
     RunSummary run(const OutputSpec& output, const RunCallbacks& callbacks);
+
+    /// Everything the run changes (the engine's, the cell's and the protocol's own state: stage,
+    /// its start values, the limit-state watch, the stop and peak bookkeeping, the summary so far),
+    /// for a checkpoint taken in the `checkpoint` callback. restore() takes the state saved by
+    /// a run of the same scene on the same packing, on a protocol whose engine is prepared; run()
+    /// then continues from it.
+    void save(const engine::StateWriter& out) const;
+    void restore(const engine::StateReader& in);
 
     /// Macroscopic state from the measures of a step.
     HistoryRecord record(const engine::StepMeasures& m) const;
@@ -208,7 +221,7 @@ private:
 
     /// Ends the current stage for `reason` now if its last row is in the history (the step was
     /// `measured`, or this is the last stage, whose end is always measured), else after one step.
-    void request_end(Progress& run, const char* reason, bool measured, RunSummary& summary);
+    void request_end(Progress& run, const std::string& reason, bool measured, RunSummary& summary);
     /// The axis controls of the current stage at time t of it (s).
     std::array<AxisControl, 3> controls(double t) const;
     /// Hydrostatic stage: whether every wall holds the target and the forces balance.
@@ -250,6 +263,9 @@ private:
     double ramp_time_ = 0, ramp_end_time_ = -1;
     // The current stage's limit-state rule, when it has one (made at its first row).
     std::unique_ptr<LimitStateWatch> limit_watch_;
+    std::unique_ptr<Progress> progress_;
+    RunSummary summary_;
+    bool resumed_ = false; // restore() set the state run() starts from
 };
 
 } // namespace tomodem::dem::loading

@@ -3,6 +3,7 @@
 
 #include "core/constants.hpp"
 #include "dem/engine/pair_kinematics.hpp"
+#include "dem/engine/state_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -83,7 +84,7 @@ void ConcreteModel::append(std::int32_t a, std::int32_t b, InteractionState s, d
 
 void ConcreteModel::sort_by_pair() {
     const std::size_t n = list_.size();
-    for_each_column([&](const auto& v) {
+    for_each_column(*this, [&](const char*, const auto& v) {
         if (v.size() != n)
             throw std::logic_error("ConcreteModel: an interaction column was not appended");
     });
@@ -93,7 +94,7 @@ void ConcreteModel::sort_by_pair() {
         return std::tie(list_.first[x], list_.second[x]) <
                std::tie(list_.first[y], list_.second[y]);
     });
-    for_each_column([&](auto& v) {
+    for_each_column(*this, [&](const char*, auto& v) {
         auto copy = v;
         for (std::size_t k = 0; k < n; ++k)
             v[k] = copy[order[k]];
@@ -365,12 +366,27 @@ void ConcreteModel::remove_separated_contacts(const engine::Particles& p, double
                 laws_[type_[k]].compression(kn_[k], d_ref_[k]), {delta_max_[k]});
             continue;
         }
-        for_each_column([&](auto& v) { v[out] = v[k]; });
+        for_each_column(*this, [&](const char*, auto& v) { v[out] = v[k]; });
         ++out;
     }
     if (out == n)
         return;
-    for_each_column([&](auto& v) { v.resize(out); });
+    for_each_column(*this, [&](const char*, auto& v) { v.resize(out); });
+    ++version_;
+}
+
+void ConcreteModel::save(const engine::StateWriter& out) const {
+    for_each_column(*this, [&](const char* name, const auto& v) { out.put(name, v); });
+    out.put("retired_friction", retired_friction_);
+    out.put("retired_compaction", retired_compaction_);
+}
+
+void ConcreteModel::restore(const engine::StateReader& in) {
+    std::vector<std::int32_t> first;
+    in.get("first", first);
+    for_each_column(*this, [&](const char* name, auto& v) { in.get(name, v, first.size()); });
+    in.get("retired_friction", retired_friction_);
+    in.get("retired_compaction", retired_compaction_);
     ++version_;
 }
 

@@ -64,6 +64,8 @@ public:
                            std::vector<double>& shear) const override;
     void add_contacts(const std::vector<engine::Pair>& pairs, const engine::Particles& p) override;
     void remove_separated_contacts(const engine::Particles& p, double gap) override;
+    void save(const engine::StateWriter& out) const override;
+    void restore(const engine::StateReader& in) override;
     engine::InteractionEnergies energies(const engine::Particles& p) const override;
     engine::InteractionCounts counts(const engine::Particles& p) const override;
 
@@ -86,23 +88,23 @@ private:
     void append(std::int32_t a, std::int32_t b, InteractionState s, double d_ref,
                 const engine::Particles& p);
     void sort_by_pair();
-    /// Calls f on every per-interaction column (the list's and the laws' state), so that sorting
-    /// and removal never forget one.
-    template <class F> void for_each_column(F&& f) {
-        f(list_.first);
-        f(list_.second);
-        f(list_.force);
-        f(list_.moment);
-        f(type_);
-        f(state_);
-        f(d_ref_);
-        f(kn_);
-        f(area_);
-        f(delta_max_);
-        f(u_max_);
-        f(shear_force_);
-        f(friction_work_);
-        f(rupture_release_);
+    /// Calls f(name, column) on every per-interaction column (the list's and the laws' state),
+    /// so that sorting, removal and checkpoints never forget one.
+    template <class Self, class F> static void for_each_column(Self& self, F&& f) {
+        f("first", self.list_.first);
+        f("second", self.list_.second);
+        f("force", self.list_.force);
+        f("moment", self.list_.moment);
+        f("type", self.type_);
+        f("state", self.state_);
+        f("reference_distance", self.d_ref_);
+        f("normal_stiffness", self.kn_);
+        f("cross_section", self.area_);
+        f("compaction_delta_max", self.delta_max_);
+        f("tension_u_max", self.u_max_);
+        f("shear_force", self.shear_force_);
+        f("friction_work", self.friction_work_);
+        f("rupture_release", self.rupture_release_);
     }
 
     ModelParameters parameters_;

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "dem/io/checkpoint.hpp"
+
+#include "core/error.hpp"
+#include "dem/engine/state_io.hpp"
+#include "dem/io/result_file.hpp"
+#include "h5/file.hpp"
+
+#include <fmt/format.h>
+
+namespace tomodem::dem::io {
+
+void write_checkpoint(const std::filesystem::path& path, const std::string& provenance_json,
+                      const CheckpointIdentity& identity, const loading::LoadingProtocol& protocol,
+                      const std::vector<loading::HistoryRecord>& history) {
+    auto f = h5::File::create(path);
+    f.set_attribute("/", "format", std::string(checkpoint_format));
+    f.set_attribute("/", "format_version", checkpoint_format_version);
+    f.set_attribute("/", "provenance", provenance_json);
+    f.set_attribute("/", "scene", identity.scene_text);
+    f.set_attribute("/", "packing_sha256", identity.packing_sha256);
+    f.set_attribute("/", "threads", identity.threads);
+    write_history(f, "/history", history);
+    protocol.save(engine::StateWriter(f, "/state"));
+    f.close();
+}
+
+std::vector<loading::HistoryRecord> read_checkpoint(const std::filesystem::path& path,
+                                                    const CheckpointIdentity& identity,
+                                                    loading::LoadingProtocol& protocol) {
+    const std::string name = "checkpoint '" + path.string() + "'";
+    try {
+        const auto f = h5::File::open_read(path);
+        if (!f.has_attribute("/", "format") ||
+            f.string_attribute("/", "format") != checkpoint_format)
+            throw InputError(name + " is not a dem-run checkpoint (no format = \"" +
+                             checkpoint_format + "\")");
+        if (f.double_attribute("/", "format_version") != checkpoint_format_version)
+            throw InputError(fmt::format("{} has format version {}; this dem-run reads version {}",
+                                         name, f.double_attribute("/", "format_version"),
+                                         checkpoint_format_version));
+        if (f.string_attribute("/", "scene") != identity.scene_text)
+            throw InputError(name + " was written for another scene (its scene text differs)");
+        if (f.string_attribute("/", "packing_sha256") != identity.packing_sha256)
+            throw InputError(name + " was written for another packing (its SHA-256 differs)");
+        const double threads = f.double_attribute("/", "threads");
+        if (threads != static_cast<double>(identity.threads))
+            throw InputError(fmt::format("{} was written by a run on {} threads, this one has {}: "
+                                         "the sums, and so the results, depend on it (--threads)",
+                                         name, threads, identity.threads));
+        auto history = read_history(f, "/history");
+        protocol.restore(engine::StateReader(f, "/state"));
+        return history;
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::exception& e) {
+        // A state cut short or damaged: whatever failed, the file is at fault.
+        throw InputError(name + " is incomplete or damaged: " + e.what());
+    }
+}
+
+} // namespace tomodem::dem::io

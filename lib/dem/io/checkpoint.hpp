@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// The checkpoint of a dem-run (docs/formats.md "DEM checkpoint"): the complete state of a run
+// between two steps (LoadingProtocol::save: spheres, interactions, walls, servo, counters,
+// stage and stop bookkeeping) and the history rows written so far, so that a run resumed from
+// it ends with the same history and final state, bit for bit, as one never stopped. It records
+// what the run was made of (scene text, packing hash, thread count) and is refused for any
+// other.
+#include "dem/loading/protocol.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace tomodem::dem::io {
+
+inline constexpr const char* checkpoint_format = "tomodem-checkpoint";
+inline constexpr std::int64_t checkpoint_format_version = 1;
+
+/// What a resumed run must share with the run that wrote the checkpoint.
+struct CheckpointIdentity {
+    std::string scene_text;     // the scene file as read
+    std::string packing_sha256; // of the packing file
+    std::int64_t threads = 0;   // OpenMP threads (sums are added in thread order)
+};
+
+void write_checkpoint(const std::filesystem::path& path, const std::string& provenance_json,
+                      const CheckpointIdentity& identity, const loading::LoadingProtocol& protocol,
+                      const std::vector<loading::HistoryRecord>& history);
+
+/// Restores `protocol` (built from the same scene and packing, its engine prepared) from the
+/// checkpoint at `path` and returns the history rows written before it. Throws InputError, one
+/// line, for a file that is not a complete checkpoint or one of another scene, packing or
+/// thread count.
+std::vector<loading::HistoryRecord> read_checkpoint(const std::filesystem::path& path,
+                                                    const CheckpointIdentity& identity,
+                                                    loading::LoadingProtocol& protocol);
+
+} // namespace tomodem::dem::io

@@ -1,0 +1,358 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// dem-run's checkpoints: a run stopped at a checkpoint (in the middle of a stage, after contact
+// detection started and the neighbour lists were rebuilt; at a stage boundary; at a SIGTERM)
+// and resumed ends with the history and final state of a run never stopped, bit for bit; a
+// checkpoint of another scene, packing or thread count, a truncated or a foreign file is
+// refused with one line and exit 2.
+#include "h5/file.hpp"
+#include "packing/packing.hpp"
+#include "test_packings.hpp"
+#include "test_support.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <regex>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+using namespace tomodem;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Links that break in tension and shear, so the interactions' histories (damage, shear force,
+// contacts that appear) are part of the state.
+const char* scene_text = R"([packing]
+file = "packing.h5"
+
+[materials.mortar]
+density = 2250
+micro_young_modulus = 18e9
+shear_normal_stiffness_ratio = 0.2
+tensile_strength = 2e6
+softening = 2
+cohesion = 5e6
+link_friction_angle = 30
+contact_friction_angle = 20
+
+[loading]
+type = "path"
+[[loading.stage]]
+kind = "hydrostatic"
+mean_stress = 2e6
+stress_rate = 2e10
+[[loading.stage]]
+kind = "triaxial_compression"
+axial_strain_rate = {rate}
+stop_axial_strain = 4e-3
+stop_at_limit_state = true
+
+[output]
+history_interval = 20
+)";
+
+/// The scene (with the axial strain rate `rate`, 1/s) and its packing of 256 spheres in `dir`.
+fs::path write_scene(const fs::path& dir, const std::string& rate = "5.0") {
+    packing::write_packing(dir / "packing.h5", dem::test::jittered_fcc(4, 1e-3, 0.2, 0.25, 7),
+                           "{}");
+    std::string text = scene_text;
+    text.replace(text.find("{rate}"), 6, rate);
+    std::ofstream(dir / "scene.toml") << text;
+    return dir / "scene.toml";
+}
+
+/// The datasets under `group`, by path.
+std::vector<std::string> datasets_under(const h5::File& f, const std::string& group) {
+    std::vector<std::string> names;
+    struct Visit {
+        hid_t file;
+        std::string group;
+        std::vector<std::string>* names;
+    } visit{f.id(), group, &names};
+    const auto callback = [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+        auto* v = static_cast<Visit*>(data);
+        const std::string path = v->group + "/" + name;
+        const hid_t o = H5Oopen(v->file, path.c_str(), H5P_DEFAULT);
+        if (o >= 0) {
+            if (H5Iget_type(o) == H5I_DATASET)
+                v->names->push_back(path);
+            H5Oclose(o);
+        }
+        return 0;
+    };
+    const hid_t g = H5Gopen2(f.id(), group.c_str(), H5P_DEFAULT);
+    EXPECT_GE(g, 0) << group;
+    H5Lvisit(g, H5_INDEX_NAME, H5_ITER_INC, callback, &visit);
+    H5Gclose(g);
+    return names;
+}
+
+/// Every dataset under `group` of the two files holds the same bytes (the same names too).
+void expect_identical(const fs::path& a, const fs::path& b, const std::string& group) {
+    const auto fa = h5::File::open_read(a), fb = h5::File::open_read(b);
+    const auto names = datasets_under(fa, group);
+    ASSERT_EQ(names, datasets_under(fb, group)) << group;
+    ASSERT_GE(names.size(), 10u) << group;
+    for (const auto& name : names) {
+        ASSERT_EQ(fa.shape(name), fb.shape(name)) << name;
+        if (fa.element_type(name).kind == "float") {
+            const auto x = fa.read<double>(name), y = fb.read<double>(name);
+            EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(double)), 0) << name;
+        } else {
+            EXPECT_EQ(fa.read<std::int64_t>(name), fb.read<std::int64_t>(name)) << name;
+        }
+    }
+}
+
+/// The result resumed from `checkpoint` against the straight run's `reference`.
+void expect_resumes_to(const fs::path& scene, const fs::path& checkpoint, const fs::path& reference,
+                       const std::vector<std::string>& extra = {}) {
+    const auto resumed = checkpoint.parent_path() / (checkpoint.stem().string() + "_resumed.h5");
+    std::vector<std::string> args = {
+        scene.string(), "-o", resumed.string(), "--resume", checkpoint.string(), "--threads", "1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = test::run_tool("dem-run", args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("resumed from"), std::string::npos) << r.err;
+    expect_identical(reference, resumed, "/history");
+    expect_identical(reference, resumed, "/final_state");
+    const auto fa = h5::File::open_read(reference), fb = h5::File::open_read(resumed);
+    for (const char* a : {"stop_reason", "status"})
+        EXPECT_EQ(fa.string_attribute("/", a), fb.string_attribute("/", a)) << a;
+    EXPECT_EQ(fa.string_attribute("/history/stage", "ends"),
+              fb.string_attribute("/history/stage", "ends"));
+    for (const char* a : {"initial_time_step", "energy_balance_error_max", "confinement_error_max",
+                          "unbalanced_force_ratio_max"})
+        EXPECT_EQ(fa.double_attribute("/", a), fb.double_attribute("/", a)) << a;
+}
+
+/// Runs the scene to step `step`, where it writes `checkpoint`, and one step more.
+void checkpoint_at(const fs::path& scene, std::int64_t step, const fs::path& checkpoint) {
+    const auto r = test::run_tool(
+        "dem-run", {scene.string(), "-o", (scene.parent_path() / "stopped.h5").string(),
+                    "--threads", "1", "--checkpoint", checkpoint.string(), "--checkpoint-every",
+                    std::to_string(step), "--max-steps", std::to_string(step + 1)});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ASSERT_TRUE(fs::exists(checkpoint));
+    EXPECT_TRUE(test::leftover_temporaries(scene.parent_path()).empty());
+    const auto f = h5::File::open_read(checkpoint);
+    EXPECT_EQ(f.string_attribute("/", "format"), "tomodem-checkpoint");
+    EXPECT_EQ(f.read<std::int64_t>("/state/engine/counters/steps"),
+              std::vector<std::int64_t>{step});
+}
+
+struct StraightRun {
+    fs::path dir, scene, result;
+    std::vector<std::int64_t> step, stage, broken;
+};
+
+/// The scene run once without stopping, in the test's scratch directory (made once per test).
+const StraightRun& straight_run() {
+    static const StraightRun run = [] {
+        StraightRun s;
+        s.dir = test::scratch_dir();
+        s.scene = write_scene(s.dir);
+        s.result = s.dir / "straight.h5";
+        const auto r = test::run_tool(
+            "dem-run", {s.scene.string(), "-o", s.result.string(), "--threads", "1"});
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        const auto f = h5::File::open_read(s.result);
+        s.step = f.read<std::int64_t>("/history/step");
+        s.stage = f.read<std::int64_t>("/history/stage");
+        const auto tension = f.read<std::int64_t>("/history/links_broken_tension");
+        const auto shear = f.read<std::int64_t>("/history/links_broken_shear");
+        for (std::size_t i = 0; i < tension.size(); ++i)
+            s.broken.push_back(tension[i] + shear[i]);
+        return s;
+    }();
+    return run;
+}
+
+} // namespace
+
+TEST(DemRunCheckpoint, ResumedInTheMiddleOfAStageAfterARebuildItEndsAsAStraightRun) {
+    const auto& s = straight_run();
+    ASSERT_FALSE(s.step.empty());
+    // Links broke during the axial stage, so contacts are searched and their lists rebuilt.
+    ASSERT_GT(s.broken.back(), 10) << "the scene must break links";
+    // Halfway between the first broken link and the end of the run.
+    std::size_t first_broken = 0;
+    while (s.broken[first_broken] == 0)
+        ++first_broken;
+    const std::int64_t step = (s.step[first_broken] + s.step.back()) / 2 + 7; // between two rows
+    const auto checkpoint = s.dir / "middle.h5";
+    checkpoint_at(s.scene, step, checkpoint);
+    {
+        const auto f = h5::File::open_read(checkpoint);
+        EXPECT_EQ(f.read<std::uint8_t>("/state/engine/neighbours/detection_active")[0], 1);
+        // The lists were rebuilt since the start: their reference positions are not the
+        // packing's (compared as sets: the engine orders the spheres its own way).
+        const auto reference = f.read<double>("/state/engine/neighbours/reference_position");
+        std::vector<std::array<double, 3>> built;
+        for (std::size_t i = 0; i < reference.size(); i += 3)
+            built.push_back({reference[i], reference[i + 1], reference[i + 2]});
+        auto initial = packing::read_packing(s.dir / "packing.h5").position;
+        std::sort(built.begin(), built.end());
+        std::sort(initial.begin(), initial.end());
+        EXPECT_NE(built, initial);
+        EXPECT_EQ(f.read<std::int64_t>("/state/stage/index")[0], 1);
+        EXPECT_TRUE(f.exists("/state/stage/limit_state_watch/step"));
+        EXPECT_LT(f.shape("/history/step")[0], s.step.size());
+    }
+    expect_resumes_to(s.scene, checkpoint, s.result);
+}
+
+TEST(DemRunCheckpoint, ResumedAtAStageBoundaryItEndsAsAStraightRun) {
+    const auto& s = straight_run();
+    // The hydrostatic stage's last row is measured at the step it ends on.
+    std::size_t last = 0;
+    while (s.stage[last + 1] == 0)
+        ++last;
+    const std::int64_t step = s.step[last] + 1;
+    const auto checkpoint = s.dir / "boundary.h5";
+    checkpoint_at(s.scene, step, checkpoint);
+    {
+        const auto f = h5::File::open_read(checkpoint);
+        EXPECT_EQ(f.read<std::int64_t>("/state/stage/index")[0], 1);
+        EXPECT_EQ(f.read<std::int64_t>("/history/stage").back(), 0);
+    }
+    expect_resumes_to(s.scene, checkpoint, s.result);
+}
+
+TEST(DemRunCheckpoint, ASigtermWritesACheckpointThatResumesToTheSameEnd) {
+    const auto dir = test::scratch_dir();
+    // A slower loading, so the signal comes while the run goes on, cut short by --max-steps
+    // (which a resumed run may set as it likes).
+    const auto scene = write_scene(dir, "0.2");
+    const std::string max_steps = "40000";
+    const auto straight = dir / "straight.h5";
+    auto r = test::run_tool("dem-run", {scene.string(), "-o", straight.string(), "--threads", "1",
+                                        "--max-steps", max_steps, "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+
+    const auto checkpoint = dir / "signal.h5";
+    const std::string out = (dir / "interrupted.h5").string();
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        const std::string bin = std::string(TOMODEM_BIN_DIR) + "/dem-run";
+        const int null = ::open("/dev/null", O_WRONLY);
+        ::dup2(null, STDERR_FILENO);
+        ::execl(bin.c_str(), bin.c_str(), scene.c_str(), "-o", out.c_str(), "--threads", "1",
+                "--max-steps", max_steps.c_str(), "--checkpoint", checkpoint.c_str(),
+                static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    // The checkpoint's temporary is made before the run starts; the signal comes a little later.
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (test::leftover_temporaries(dir).empty() && std::chrono::steady_clock::now() < give_up)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    ::kill(pid, SIGTERM);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status))
+        << "the run ended before the signal: exit " << WEXITSTATUS(status);
+    EXPECT_EQ(WTERMSIG(status), SIGTERM);
+    EXPECT_TRUE(test::leftover_temporaries(dir).empty());
+    ASSERT_TRUE(fs::exists(checkpoint));
+    EXPECT_EQ(h5::File::open_read(out).string_attribute("/", "status"), "interrupted");
+    expect_resumes_to(scene, checkpoint, straight, {"--max-steps", max_steps});
+}
+
+TEST(DemRunCheckpoint, ACheckpointOfAnotherRunOrNoneIsRefused) {
+    const auto& s = straight_run();
+    const auto checkpoint = s.dir / "refusals.h5";
+    checkpoint_at(s.scene, 40, checkpoint);
+    const auto dir = s.dir / "refusals";
+    fs::create_directory(dir);
+
+    // Another scene: a comment added.
+    fs::copy_file(s.dir / "packing.h5", dir / "packing.h5");
+    std::ofstream(dir / "other.toml") << test::read_file(s.scene) << "# changed\n";
+    // Another packing of as many spheres.
+    packing::write_packing(dir / "other_packing.h5", dem::test::jittered_fcc(4, 1e-3, 0.2, 0.25, 8),
+                           "{}");
+    // A checkpoint cut short, and a file that is no checkpoint.
+    const std::string bytes = test::read_file(checkpoint);
+    std::ofstream(dir / "truncated.h5", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    struct Case {
+        std::vector<std::string> args;
+        std::string expected;
+    };
+    const std::vector<Case> cases = {
+        {{(dir / "other.toml").string(), "--resume", checkpoint.string()}, "another scene"},
+        {{s.scene.string(), "--packing", (dir / "other_packing.h5").string(), "--resume",
+          checkpoint.string()},
+         "another packing"},
+        {{s.scene.string(), "--resume", checkpoint.string(), "--threads", "2"}, "threads"},
+        {{s.scene.string(), "--resume", (dir / "truncated.h5").string()}, "truncated.h5"},
+        {{s.scene.string(), "--resume", s.result.string()}, "is not a dem-run checkpoint"},
+        {{s.scene.string(), "--checkpoint-every", "10"}, "need --checkpoint FILE"},
+        {{s.scene.string(), "--resume", checkpoint.string(), "--checkpoint", checkpoint.string()},
+         "is also an input"},
+    };
+    for (auto c : cases) {
+        c.args.insert(c.args.end(), {"-o", (dir / "result.h5").string()});
+        if (std::find(c.args.begin(), c.args.end(), "--threads") == c.args.end())
+            c.args.insert(c.args.end(), {"--threads", "1"});
+        const auto r = test::run_tool("dem-run", c.args);
+        EXPECT_EQ(r.exit_code, 2) << c.expected << "\n" << r.err;
+        const auto error = r.err.find("dem-run: error: ");
+        ASSERT_NE(error, std::string::npos) << r.err;
+        EXPECT_NE(r.err.find(c.expected, error), std::string::npos) << r.err;
+        EXPECT_EQ(r.err.find('\n', error), r.err.size() - 1) << r.err; // one line
+        EXPECT_FALSE(fs::exists(dir / "result.h5")) << c.expected;
+        EXPECT_TRUE(test::leftover_temporaries(dir).empty()) << c.expected;
+    }
+}
+
+TEST(DemRunCheckpoint, SnapshotsAndCheckpointsAreRefusedTogether) {
+    const auto& s = straight_run();
+    const auto dir = s.dir / "snapshots";
+    fs::create_directory(dir);
+    fs::copy_file(s.dir / "packing.h5", dir / "packing.h5");
+    std::ofstream(dir / "scene.toml") << test::read_file(s.scene) << "snapshot_at_end = true\n";
+    const auto r =
+        test::run_tool("dem-run", {(dir / "scene.toml").string(), "-o", (dir / "r.h5").string(),
+                                   "--checkpoint", (dir / "c.h5").string()});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("do not carry snapshots"), std::string::npos) << r.err;
+}
+
+TEST(DemRunCheckpoint, TheResultAndTheCheckpointHoldTheDocumentedFinalState) {
+    const auto& s = straight_run();
+    const auto checkpoint = s.dir / "documented.h5";
+    checkpoint_at(s.scene, 60, checkpoint);
+    const auto result = h5::File::open_read(s.result);
+    const auto saved = h5::File::open_read(checkpoint);
+    std::vector<std::string> names;
+    const std::regex tick("`([^`]+)`");
+    for (const auto& row : test::formats_doc_table("**Final state of the DEM result**"))
+        for (auto it = std::sregex_iterator(row.at(0).begin(), row.at(0).end(), tick);
+             it != std::sregex_iterator(); ++it) {
+            const std::string name = (*it)[1];
+            const auto w = name.find("<w>");
+            for (int wall = 0; wall < (w == std::string::npos ? 1 : 6); ++wall)
+                names.push_back(w == std::string::npos ? name
+                                                       : name.substr(0, w) + std::to_string(wall) +
+                                                             name.substr(w + 3));
+        }
+    ASSERT_GE(names.size(), 50u);
+    for (const auto& name : names) {
+        EXPECT_TRUE(result.exists(name)) << name << " is documented but not in the result";
+        const std::string in_checkpoint =
+            "/state/engine" + name.substr(std::strlen("/final_state"));
+        EXPECT_TRUE(saved.exists(in_checkpoint)) << in_checkpoint;
+    }
+    // And nothing undocumented.
+    EXPECT_EQ(datasets_under(result, "/final_state").size(), names.size());
+    EXPECT_EQ(result.read<std::int64_t>("/final_state/counters/steps").at(0), s.step.back() + 1);
+}
