@@ -419,16 +419,19 @@ HistoryRecord LoadingProtocol::record(const engine::StepMeasures& m) const {
 }
 
 RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb) {
+    RunSummary& summary = summary_;
+    Progress& run = *progress_;
     if (!resumed_) {
         engine_.prepare();
         cell_.update_modulus();
+        run = Progress{};
+        summary = RunSummary{};
     }
-    RunSummary& summary = summary_;
-    Progress& run = *progress_;
     run.snapshots = output.snapshot_strains;
     std::sort(run.snapshots.begin(), run.snapshots.end());
     if (!resumed_)
         begin_stage(0, run);
+    resumed_ = false; // a later run() starts afresh
 
     for (;;) {
         const double t = engine_.time() - stage_start_time_;

@@ -17,6 +17,7 @@
 #include <fcntl.h>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sys/wait.h>
 #include <thread>
@@ -58,9 +59,10 @@ stop_at_limit_state = true
 history_interval = 20
 )";
 
-/// The scene (with the axial strain rate `rate`, 1/s) and its packing of 256 spheres in `dir`.
-fs::path write_scene(const fs::path& dir, const std::string& rate = "5.0") {
-    packing::write_packing(dir / "packing.h5", dem::test::jittered_fcc(4, 1e-3, 0.2, 0.25, 7),
+/// The scene (with the axial strain rate `rate`, 1/s) and its packing of 4 cells³ spheres in
+/// `dir`.
+fs::path write_scene(const fs::path& dir, const std::string& rate = "5.0", int cells = 4) {
+    packing::write_packing(dir / "packing.h5", dem::test::jittered_fcc(cells, 1e-3, 0.2, 0.25, 7),
                            "{}");
     std::string text = scene_text;
     text.replace(text.find("{rate}"), 6, rate);
@@ -111,12 +113,15 @@ void expect_identical(const fs::path& a, const fs::path& b, const std::string& g
     }
 }
 
-/// The result resumed from `checkpoint` against the straight run's `reference`.
+const std::vector<std::string> one_thread = {"--threads", "1"};
+
+/// The result resumed from `checkpoint` against the straight run's `reference`, both run with
+/// the options `extra`.
 void expect_resumes_to(const fs::path& scene, const fs::path& checkpoint, const fs::path& reference,
-                       const std::vector<std::string>& extra = {}) {
+                       const std::vector<std::string>& extra = one_thread) {
     const auto resumed = checkpoint.parent_path() / (checkpoint.stem().string() + "_resumed.h5");
-    std::vector<std::string> args = {
-        scene.string(), "-o", resumed.string(), "--resume", checkpoint.string(), "--threads", "1"};
+    std::vector<std::string> args = {scene.string(), "-o", resumed.string(), "--resume",
+                                     checkpoint.string()};
     args.insert(args.end(), extra.begin(), extra.end());
     const auto r = test::run_tool("dem-run", args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -134,11 +139,19 @@ void expect_resumes_to(const fs::path& scene, const fs::path& checkpoint, const 
 }
 
 /// Runs the scene to step `step`, where it writes `checkpoint`, and one step more.
-void checkpoint_at(const fs::path& scene, std::int64_t step, const fs::path& checkpoint) {
-    const auto r = test::run_tool(
-        "dem-run", {scene.string(), "-o", (scene.parent_path() / "stopped.h5").string(),
-                    "--threads", "1", "--checkpoint", checkpoint.string(), "--checkpoint-every",
-                    std::to_string(step), "--max-steps", std::to_string(step + 1)});
+void checkpoint_at(const fs::path& scene, std::int64_t step, const fs::path& checkpoint,
+                   const std::vector<std::string>& extra = one_thread) {
+    std::vector<std::string> args = {scene.string(),
+                                     "-o",
+                                     (scene.parent_path() / "stopped.h5").string(),
+                                     "--checkpoint",
+                                     checkpoint.string(),
+                                     "--checkpoint-every",
+                                     std::to_string(step),
+                                     "--max-steps",
+                                     std::to_string(step + 1)};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = test::run_tool("dem-run", args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     ASSERT_TRUE(fs::exists(checkpoint));
     EXPECT_TRUE(test::leftover_temporaries(scene.parent_path()).empty());
@@ -264,7 +277,45 @@ TEST(DemRunCheckpoint, ASigtermWritesACheckpointThatResumesToTheSameEnd) {
     EXPECT_TRUE(test::leftover_temporaries(dir).empty());
     ASSERT_TRUE(fs::exists(checkpoint));
     EXPECT_EQ(h5::File::open_read(out).string_attribute("/", "status"), "interrupted");
-    expect_resumes_to(scene, checkpoint, straight, {"--max-steps", max_steps});
+    expect_resumes_to(scene, checkpoint, straight, {"--threads", "1", "--max-steps", max_steps});
+}
+
+TEST(DemRunCheckpoint, OnTwoThreadsAResumedRunEndsAsAStraightOne) {
+    // 2048 spheres, so the force pass and the sphere update run on both threads, and the
+    // measured sums are added in thread order.
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir, "5.0", 8);
+    const std::vector<std::string> options = {"--threads", "2", "--max-steps", "2400"};
+    std::vector<std::string> args = {scene.string(), "-o", (dir / "straight.h5").string()};
+    args.insert(args.end(), options.begin(), options.end());
+    const auto r = test::run_tool("dem-run", args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto f = h5::File::open_read(dir / "straight.h5");
+    ASSERT_GE(f.shape("/final_state/interactions/first")[0], 2048u * 6);
+    const auto checkpoint = dir / "two_threads.h5";
+    checkpoint_at(scene, 1607, checkpoint, {"--threads", "2"});
+    expect_resumes_to(scene, checkpoint, dir / "straight.h5", options);
+}
+
+TEST(DemRunCheckpoint, TimedCheckpointsLeaveTheRunAsItIsAndResumeAsWell) {
+    const auto& s = straight_run();
+    const auto checkpoint = s.dir / "timed.h5";
+    const auto run = s.dir / "timed_run.h5";
+    // A few milliseconds: several checkpoints in a run, the last one somewhere in it.
+    const auto r =
+        test::run_tool("dem-run", {s.scene.string(), "-o", run.string(), "--threads", "1",
+                                   "--checkpoint", checkpoint.string(), "--checkpoint-minutes",
+                                   "1e-4", "--report", (s.dir / "timed.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream report(s.dir / "timed.json");
+    const auto j = nlohmann::json::parse(report);
+    EXPECT_GE(j.at("checkpoints").get<int>(), 2);
+    EXPECT_GT(j.at("checkpoint_write_time_s").get<double>(), 0.0);
+    ASSERT_TRUE(fs::exists(checkpoint));
+    // Writing checkpoints does not change the run.
+    expect_identical(s.result, run, "/history");
+    expect_identical(s.result, run, "/final_state");
+    expect_resumes_to(s.scene, checkpoint, s.result);
 }
 
 TEST(DemRunCheckpoint, ACheckpointOfAnotherRunOrNoneIsRefused) {

@@ -73,6 +73,8 @@ const std::vector<Case> cases = {
     {"convert-scan", "--bin", Kind::positive},
     {"dem-run", "--threads", Kind::non_negative},
     {"dem-run", "--max-steps", Kind::positive},
+    {"dem-run", "--checkpoint-every", Kind::positive},
+    {"dem-run", "--checkpoint-minutes", Kind::positive},
     {"extract-curves", "--smoothing", Kind::non_negative},
     {"extract-curves", "--peak-drop", Kind::fraction},
     {"extract-curves", "--plateau-slope", Kind::non_negative},
