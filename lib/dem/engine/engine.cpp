@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "dem/engine/engine.hpp"
 
+#include "core/error.hpp"
 #include "dem/engine/integrator.hpp"
 #include "dem/engine/state_io.hpp"
 
@@ -666,6 +667,25 @@ void Engine::restore(const StateReader& in) {
     model_->restore(in.group("interactions"));
     // The gather follows the restored interactions at the next step.
     gathered_version_ = ~std::uint64_t(0);
+
+    // Indices that a damaged file could make point outside the arrays.
+    const auto bad = [&](const std::string& what) {
+        throw InputError(
+            fmt::format("{}: {} of a specimen of {} spheres", in.file().path(), what, n));
+    };
+    const auto count = static_cast<std::int32_t>(n);
+    for (auto c : p_.clamp)
+        if (c > clamped_high)
+            bad(spheres.path("clamp") + " holds an unknown code");
+    for (const auto& c : wall_contacts_)
+        if (!std::is_sorted(c.sphere.begin(), c.sphere.end()) ||
+            (!c.sphere.empty() && (c.sphere.front() < 0 || c.sphere.back() >= count)))
+            bad(verlet.path("wall_<w>_spheres") + " are not ascending sphere indices");
+    const auto& l = model_->list();
+    for (std::size_t k = 0; k < l.size(); ++k)
+        if (l.first[k] < 0 || l.first[k] >= l.second[k] || l.second[k] >= count ||
+            (k > 0 && Pair{l.first[k - 1], l.second[k - 1]} >= Pair{l.first[k], l.second[k]}))
+            bad("the interactions are not ascending pairs of spheres");
 }
 
 Eigen::Matrix3d Engine::stress_moment() const {

@@ -2,6 +2,7 @@
 #include "dem/model/concrete_model.hpp"
 
 #include "core/constants.hpp"
+#include "core/error.hpp"
 #include "dem/engine/pair_kinematics.hpp"
 #include "dem/engine/state_io.hpp"
 
@@ -385,6 +386,11 @@ void ConcreteModel::restore(const engine::StateReader& in) {
     std::vector<std::int32_t> first;
     in.get("first", first);
     for_each_column(*this, [&](const char* name, auto& v) { in.get(name, v, first.size()); });
+    // The codes index the laws: a damaged file must not reach past them.
+    for (std::size_t k = 0; k < first.size(); ++k)
+        if (type_[k] >= pair_type_count || state_[k] > contact)
+            throw InputError(in.file().path() + ": " + in.path("type") + " or " + in.path("state") +
+                             " holds an unknown code");
     in.get("retired_friction", retired_friction_);
     in.get("retired_compaction", retired_compaction_);
     ++version_;

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <fcntl.h>
 #include <fstream>
+#include <functional>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -362,6 +363,55 @@ TEST(DemRunCheckpoint, ACheckpointOfAnotherRunOrNoneIsRefused) {
         EXPECT_EQ(r.err.find('\n', error), r.err.size() - 1) << r.err; // one line
         EXPECT_FALSE(fs::exists(dir / "result.h5")) << c.expected;
         EXPECT_TRUE(test::leftover_temporaries(dir).empty()) << c.expected;
+    }
+}
+
+TEST(DemRunCheckpoint, ADamagedCheckpointIsRefusedNotFollowed) {
+    const auto& s = straight_run();
+    const auto checkpoint = s.dir / "sound.h5";
+    checkpoint_at(s.scene, 3000, checkpoint);
+    const auto dir = s.dir / "damaged";
+    fs::create_directory(dir);
+    // A copy of the checkpoint (every dataset, as f64 or i64) with `change` applied.
+    const auto copy = [&](const std::string& name, const std::function<void(h5::File&)>& change) {
+        const auto in = h5::File::open_read(checkpoint);
+        auto out = h5::File::create(dir / name);
+        for (const char* a : {"format", "provenance", "scene", "packing_sha256"})
+            out.set_attribute("/", a, in.string_attribute("/", a));
+        for (const char* a : {"format_version", "threads"})
+            out.set_attribute("/", a, static_cast<std::int64_t>(in.double_attribute("/", a)));
+        for (const char* group : {"/history", "/state"})
+            for (const auto& d : datasets_under(in, group)) {
+                if (in.element_type(d).kind == "float")
+                    out.write(d, in.read<double>(d), in.shape(d));
+                else
+                    out.write(d, in.read<std::int64_t>(d), in.shape(d));
+            }
+        change(out);
+        out.close();
+        return dir / name;
+    };
+    // The copy itself resumes (so the refusals below are the changes').
+    const auto faithful = copy("faithful.h5", [](h5::File&) {});
+    expect_resumes_to(s.scene, faithful, s.result);
+    const auto out_of_range = copy("out_of_range.h5", [&](h5::File& f) {
+        const auto path = std::string("/state/engine/interactions/second");
+        auto second = h5::File::open_read(checkpoint).read<std::int64_t>(path);
+        second.back() = 1000000;
+        H5Ldelete(f.id(), path.c_str(), H5P_DEFAULT);
+        f.write(path, second);
+    });
+    const auto missing = copy("missing.h5", [](h5::File& f) {
+        H5Ldelete(f.id(), "/state/cell/servo_integral", H5P_DEFAULT);
+    });
+    for (const auto& [file, expected] : std::vector<std::pair<fs::path, std::string>>{
+             {out_of_range, "not ascending pairs of spheres"},
+             {missing, "/state/cell/servo_integral"}}) {
+        const auto r = test::run_tool("dem-run", {s.scene.string(), "-o", (dir / "r.h5").string(),
+                                                  "--resume", file.string(), "--threads", "1"});
+        EXPECT_EQ(r.exit_code, 2) << r.err;
+        EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(dir / "r.h5"));
     }
 }
 
