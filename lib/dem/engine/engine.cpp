@@ -681,6 +681,13 @@ void Engine::restore(const StateReader& in) {
         if (!std::is_sorted(c.sphere.begin(), c.sphere.end()) ||
             (!c.sphere.empty() && (c.sphere.front() < 0 || c.sphere.back() >= count)))
             bad(verlet.path("wall_<w>_spheres") + " are not ascending sphere indices");
+    // A sphere marked near a wall must be among its contacts (the time step indexes them).
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t w = 0; w < 6; ++w)
+            if (((near_walls_[i] >> w) & 1u) &&
+                !std::binary_search(wall_contacts_[w].sphere.begin(),
+                                    wall_contacts_[w].sphere.end(), static_cast<std::int32_t>(i)))
+                bad(verlet.path("near_walls") + " marks a sphere its wall's contacts do not hold");
     const auto& l = model_->list();
     for (std::size_t k = 0; k < l.size(); ++k)
         if (l.first[k] < 0 || l.first[k] >= l.second[k] || l.second[k] >= count ||
