@@ -535,6 +535,7 @@ StepMeasures Engine::step(bool measure) {
 
 void Engine::save(const StateWriter& out) const {
     auto spheres = out.group("spheres");
+    spheres.put("id", p_.id);
     spheres.put("position", p_.position);
     spheres.put("velocity", p_.velocity);
     spheres.put("angular_velocity", p_.angular_velocity);
@@ -604,6 +605,11 @@ void Engine::restore(const StateReader& in) {
         throw std::logic_error("Engine::restore before prepare()");
     const std::size_t n = p_.size();
     const auto spheres = in.group("spheres");
+    std::vector<std::int64_t> id;
+    spheres.get("id", id, n);
+    if (id != p_.id)
+        throw InputError(in.file().path() + ": " + spheres.path("id") +
+                         " are not this specimen's spheres in its order");
     spheres.get("position", p_.position, n);
     spheres.get("velocity", p_.velocity, n);
     spheres.get("angular_velocity", p_.angular_velocity, p_.has_rotations() ? n : 0);
