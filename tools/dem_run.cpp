@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
         "history.");
     // From the start, so a signal during setup still ends the run after its first step.
     cli::defer_first_signal();
-    std::string scene_path, output, packing_override, snapshots, checkpoint_path, resume_path;
+    std::string scene_path, output, packing_override, snapshots, checkpoint_path, resume_path,
+        start_from;
     std::int64_t checkpoint_every = 0;
     double checkpoint_minutes = 0;
     int threads = -1;
@@ -75,6 +76,11 @@ int main(int argc, char** argv) {
     app.add_option("--resume", resume_path,
                    "Continue the run saved in this checkpoint (written by --checkpoint for the "
                    "same scene, packing and --threads; refused otherwise)");
+    app.add_option("--start-from", start_from,
+                   "Start from the final state of this result (a run on the same packing with "
+                   "the same walls or platens, e.g. a hydrostatic test before a triaxial one): "
+                   "its spheres, interactions, walls, time and energies; the first stage starts "
+                   "from the stresses the walls feel");
     tool.add_force_flag(force);
 
     const int status = tool.run(argc, argv, [&](cli::Run& run) {
@@ -109,8 +115,12 @@ int main(int argc, char** argv) {
             throw InputError("--checkpoint and --resume do not carry snapshots (the .vtp files "
                              "of the steps before the checkpoint): leave out the scene's "
                              "output.snapshot_* keys");
+        if (!resume_path.empty() && !start_from.empty())
+            throw InputError("--resume continues a run, --start-from starts one: give one");
         if (!resume_path.empty())
             run.add_input(resume_path);
+        if (!start_from.empty())
+            run.add_input(start_from);
 
         // Every output path is checked before the run starts.
         cli::AtomicOutput result_out(output);
@@ -171,6 +181,12 @@ int main(int argc, char** argv) {
         const dem::io::CheckpointIdentity identity{sf.text, provenance::sha256_file(packing_path),
                                                    omp_get_max_threads()};
         std::vector<dem::loading::HistoryRecord> history;
+        if (!start_from.empty()) {
+            dem::io::read_final_state(start_from, *sim.engine);
+            sim.protocol->start_from_current_state();
+            run.info(fmt::format("starting from the final state of {} (step {})", start_from,
+                                 sim.engine->steps()));
+        }
         if (!resume_path.empty()) {
             history = dem::io::read_checkpoint(resume_path, identity, *sim.protocol);
             run.info(fmt::format("resumed from {} at step {}", resume_path, sim.engine->steps()));

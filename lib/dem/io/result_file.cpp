@@ -331,6 +331,31 @@ void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
     f.close();
 }
 
+void read_final_state(const std::filesystem::path& path, engine::Engine& engine) {
+    const std::string name = "result '" + path.string() + "'";
+    try {
+        const auto f = h5::File::open_read(path);
+        if (!f.has_attribute("/", "format") || f.string_attribute("/", "format") != result_format ||
+            !f.exists("/final_state"))
+            throw InputError(name + " is not a DEM result with a final state (/final_state)");
+        // The loading's walls and clamped layers are set: the state must have been reached
+        // with the same ones.
+        const auto active = f.read<std::uint8_t>("/final_state/walls/active");
+        const auto clamp = f.read<std::uint8_t>("/final_state/spheres/clamp");
+        bool same = active.size() == 6 && clamp == engine.particles().clamp;
+        for (std::size_t w = 0; same && w < 6; ++w)
+            same = (active[w] != 0) == engine.walls()[w].active;
+        if (!same)
+            throw InputError(name + " ended with other walls or clamped platens than this "
+                                    "loading uses");
+        engine.restore(engine::StateReader(f, "/final_state"));
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw InputError(name + ": its final state is incomplete or damaged: " + e.what());
+    }
+}
+
 void require_xdmf_nameable(const std::filesystem::path& result) {
     if (result.filename().string().find(':') != std::string::npos)
         throw InputError("result file name '" + result.filename().string() +

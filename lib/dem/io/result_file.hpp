@@ -59,6 +59,13 @@ void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
                   const SphereSnapshots* snapshots = nullptr,
                   const engine::Engine* final_state = nullptr);
 
+/// Sets `engine` (built and prepared from the same packing, with the walls and platens of its
+/// loading) to the final state of the result at `path`, so that a run continues another's end
+/// under a loading of its own (LoadingProtocol::start_from_current_state). Throws InputError,
+/// one line, for a file that is not a result with a final state, or one reached on other
+/// spheres or with other walls or platens.
+void read_final_state(const std::filesystem::path& path, engine::Engine& engine);
+
 /// The history rows as the datasets of a result's /history group (docs/formats.md), written in
 /// `group` (without its attributes), and read back exactly; read_history throws InputError for a
 /// missing dataset or one whose length does not match /step.

@@ -185,24 +185,25 @@ double LoadingProtocol::loading_stress_now() const {
 }
 
 void LoadingProtocol::begin_stage(std::size_t i, const Progress& run) {
-    const bool first = i == 0;
+    const bool first = i == 0, from_rest = first && !from_current_state_;
     // A stress-controlled axis starts from its latest goal (the measure would carry the servo's
-    // ripple into the next goals), a strain-controlled one from what its walls feel.
+    // ripple into the next goals), a strain-controlled one, and every axis of a run that starts
+    // from another's end, from what its walls feel.
     const auto previous = controls(engine_.time() - stage_start_time_);
     const auto l = cell_.lengths(nullptr);
     for (int a = 0; a < 3; ++a) {
         const auto sa = static_cast<std::size_t>(a);
         const auto& c = previous[sa];
-        start_stress_[sa] = first ? 0.0
-                            : c.mode == AxisControl::Mode::stress
+        start_stress_[sa] = from_rest ? 0.0
+                            : !first && c.mode == AxisControl::Mode::stress
                                 ? c.goal_stress
                                 : -cell_.normal_stress(a, l, nullptr);
     }
-    start_axial_stress_ = first ? 0.0 : axial_stress_now();
-    start_deviator_ = first ? 0.0 : -loading_stress_now();
+    start_axial_stress_ = from_rest ? 0.0 : axial_stress_now();
+    start_deviator_ = from_rest ? 0.0 : -loading_stress_now();
     stage_ = i;
     stage_start_time_ = engine_.time();
-    axial_strain_at_stage_start_ = first ? 0.0 : run.axial_strain;
+    axial_strain_at_stage_start_ = from_rest ? 0.0 : first ? axial_strain_now() : run.axial_strain;
     limit_watch_.reset();
     if (stage().stop_at_limit_state && run.have_last)
         limit_watch_ =

@@ -205,6 +205,11 @@ public:
     void save(const engine::StateWriter& out) const;
     void restore(const engine::StateReader& in);
 
+    /// Makes run() start its first stage from the engine's current state, another run's end
+    /// (io::read_final_state), rather than from rest: from the stresses its walls or platens
+    /// feel and the current axial strain.
+    void start_from_current_state() { from_current_state_ = true; }
+
     /// Macroscopic state from the measures of a step.
     HistoryRecord record(const engine::StepMeasures& m) const;
 
@@ -265,7 +270,8 @@ private:
     std::unique_ptr<LimitStateWatch> limit_watch_;
     std::unique_ptr<Progress> progress_;
     RunSummary summary_;
-    bool resumed_ = false; // restore() set the state run() starts from
+    bool resumed_ = false;            // restore() set the state run() starts from
+    bool from_current_state_ = false; // start_from_current_state()
 };
 
 } // namespace tomodem::dem::loading

@@ -3,7 +3,8 @@
 // detection started and the neighbour lists were rebuilt; at a stage boundary; at a SIGTERM)
 // and resumed ends with the history and final state of a run never stopped, bit for bit; a
 // checkpoint of another scene, packing or thread count, a truncated or a foreign file is
-// refused with one line and exit 2.
+// refused with one line and exit 2. A result's final state is documented, and a run starts from
+// it with --start-from (a triaxial test from a hydrostatic one's end).
 #include "h5/file.hpp"
 #include "packing/packing.hpp"
 #include "test_packings.hpp"
@@ -456,4 +457,71 @@ TEST(DemRunCheckpoint, TheResultAndTheCheckpointHoldTheDocumentedFinalState) {
     // And nothing undocumented.
     EXPECT_EQ(datasets_under(result, "/final_state").size(), names.size());
     EXPECT_EQ(result.read<std::int64_t>("/final_state/counters/steps").at(0), s.step.back() + 1);
+}
+
+TEST(DemRunFinalState, ATriaxialTestStartsFromTheEndOfAHydrostaticOne) {
+    const auto dir = test::scratch_dir();
+    packing::write_packing(dir / "packing.h5", dem::test::jittered_fcc(4, 1e-3, 0.2, 0.25, 7),
+                           "{}");
+    const std::string text = scene_text;
+    const std::string materials = text.substr(0, text.find("[loading]"));
+    std::ofstream(dir / "hydrostatic.toml") << materials << R"([loading]
+type = "hydrostatic"
+confining_pressure = 2e6
+pressure_rate = 2e10
+[output]
+history_interval = 20
+)";
+    std::ofstream(dir / "triaxial.toml") << materials << R"([loading]
+type = "triaxial"
+confining_pressure = 2e6
+pressure_rate = 2e10
+axial_strain_rate = 5.0
+[stop]
+axial_strain = 1e-3
+[output]
+history_interval = 20
+)";
+    const auto hydrostatic = dir / "hydrostatic.h5", triaxial = dir / "triaxial.h5";
+    auto r = test::run_tool("dem-run", {(dir / "hydrostatic.toml").string(), "-o",
+                                        hydrostatic.string(), "--threads", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = test::run_tool("dem-run", {(dir / "triaxial.toml").string(), "-o", triaxial.string(),
+                                   "--threads", "1", "--start-from", hydrostatic.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("starting from the final state"), std::string::npos) << r.err;
+
+    const auto h = h5::File::open_read(hydrostatic), t = h5::File::open_read(triaxial);
+    // The triaxial test goes on from the hydrostatic test's end: its first row (the first
+    // measured step) comes a few steps after it, with the walls where they were and the
+    // confinement already there.
+    const std::int64_t end = h.read<std::int64_t>("/final_state/counters/steps").at(0);
+    const auto steps = t.read<std::int64_t>("/history/step");
+    EXPECT_GE(steps.front(), end);
+    EXPECT_LT(steps.front(), end + 20);
+    EXPECT_GE(t.read<double>("/history/time").front(),
+              h.read<double>("/final_state/counters/time").at(0));
+    const auto walls = h.read<double>("/final_state/walls/position");
+    const auto first_walls = t.read<double>("/history/wall_position");
+    for (std::size_t w = 0; w < 6; ++w)
+        EXPECT_NEAR(first_walls[w], walls[w], 1e-8) << w;
+    const auto stress = t.read<double>("/history/stress_walls");
+    for (std::size_t a = 0; a < 3; ++a)
+        EXPECT_NEAR(stress[a], -2e6, 0.02e6) << a;
+    // Its hydrostatic stage, from the pressure to the pressure, is a short hold before the axial
+    // loading.
+    const auto stage = t.read<std::int64_t>("/history/stage");
+    EXPECT_LT(std::count(stage.begin(), stage.end(), 0), std::count(stage.begin(), stage.end(), 1));
+    EXPECT_EQ(t.string_attribute("/", "stop_reason"), "axial_strain");
+
+    // Another specimen's end is refused (here the same spheres under other ids).
+    auto other = dem::test::jittered_fcc(4, 1e-3, 0.2, 0.25, 7);
+    for (auto& id : other.id)
+        id += 1000;
+    packing::write_packing(dir / "other.h5", other, "{}");
+    r = test::run_tool("dem-run",
+                       {(dir / "triaxial.toml").string(), "--packing", (dir / "other.h5").string(),
+                        "-o", (dir / "x.h5").string(), "--start-from", hydrostatic.string()});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("not this specimen's spheres"), std::string::npos) << r.err;
 }
