@@ -524,4 +524,16 @@ history_interval = 20
                         "-o", (dir / "x.h5").string(), "--start-from", hydrostatic.string()});
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("not this specimen's spheres"), std::string::npos) << r.err;
+    // So is an end reached in a cell of walls for a loading with free faces.
+    std::ofstream(dir / "uniaxial.toml") << materials << R"([loading]
+type = "uniaxial_compression"
+axial_strain_rate = 5.0
+[stop]
+axial_strain = 1e-3
+)";
+    r = test::run_tool("dem-run", {(dir / "uniaxial.toml").string(), "-o", (dir / "x.h5").string(),
+                                   "--start-from", hydrostatic.string()});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("other walls or clamped platens"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "x.h5"));
 }
