@@ -10,6 +10,10 @@
 #include <string>
 #include <vector>
 
+namespace tomodem::h5 {
+class File;
+}
+
 namespace tomodem::dem::io {
 
 inline constexpr const char* result_format = "tomodem-result";
@@ -48,10 +52,26 @@ struct SphereSnapshots {
     std::vector<SphereSnapshot> at;
 };
 
-/// Writes the result; with `snapshots` that hold any, also their /snapshots group.
+/// Writes the result; with `snapshots` that hold any, also their /snapshots group; with
+/// `final_state`, that engine's state (Engine::save) as /final_state.
 void write_result(const std::filesystem::path& path, const ResultMetadata& meta,
                   const std::vector<loading::HistoryRecord>& history,
-                  const SphereSnapshots* snapshots = nullptr);
+                  const SphereSnapshots* snapshots = nullptr,
+                  const engine::Engine* final_state = nullptr);
+
+/// Sets `engine` (built and prepared from the same packing, with the walls and platens of its
+/// loading) to the final state of the result at `path`, so that a run continues another's end
+/// under a loading of its own (LoadingProtocol::start_from_current_state). Throws InputError,
+/// one line, for a file that is not a result with a final state, or one reached on other
+/// spheres or with other walls or platens.
+void read_final_state(const std::filesystem::path& path, engine::Engine& engine);
+
+/// The history rows as the datasets of a result's /history group (docs/formats.md), written in
+/// `group` (without its attributes), and read back exactly; read_history throws InputError for a
+/// missing dataset or one whose length does not match /step.
+void write_history(h5::File& f, const std::string& group,
+                   const std::vector<loading::HistoryRecord>& history);
+std::vector<loading::HistoryRecord> read_history(const h5::File& f, const std::string& group);
 
 /// Throws InputError for a result file name the XDMF description cannot name: XDMF points at a
 /// dataset as `file:/path`, so a ':' in the name would cut it.

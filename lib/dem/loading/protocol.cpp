@@ -2,6 +2,8 @@
 #include "dem/loading/protocol.hpp"
 
 #include "core/error.hpp"
+#include "dem/engine/state_io.hpp"
+#include "dem/io/result_file.hpp"
 #include "dem/loading/limit_state_watch.hpp"
 
 #include <algorithm>
@@ -137,11 +139,11 @@ struct LoadingProtocol::Progress {
     HistoryRecord last;
     bool have_last = false;
     double largest_work = 0;       // max |boundary work| so far, J
+    std::string pending_end;       // why the stage ends after the next (measured) step; empty: none
     double stage_start_stress = 0; // the current axial stage's first sampled loading stress
     // The current axial stage's samples: the change of its loading stress since its first
     // sample (Pa) and the unbalanced force ratio, folded into the guards at its end.
-    std::vector<std::array<double, 2>> stage_samples;
-    const char* pending_end = nullptr; // why the stage ends after the next (measured) step
+    std::vector<double> stage_stress_changes, stage_unbalanced_ratios;
 };
 
 LoadingProtocol::LoadingProtocol(engine::Engine& engine, const LoadingSpec& spec,
@@ -149,7 +151,8 @@ LoadingProtocol::LoadingProtocol(engine::Engine& engine, const LoadingSpec& spec
     : engine_(engine), spec_(spec), stages_(stages_of(spec)),
       cell_(engine, faces_of(spec), spec.axis,
             spec.clamped_layer_thickness.value_or(2 * mean_radius),
-            spec.gauge_margin * 2 * mean_radius, spec.servo_transits) {
+            spec.gauge_margin * 2 * mean_radius, spec.servo_transits),
+      progress_(std::make_unique<Progress>()) {
     if (stages_.empty())
         throw InputError("the loading has no stage");
     for (const auto& s : stages_)
@@ -186,24 +189,25 @@ double LoadingProtocol::loading_stress_now() const {
 }
 
 void LoadingProtocol::begin_stage(std::size_t i, const Progress& run) {
-    const bool first = i == 0;
+    const bool first = i == 0, from_rest = first && !from_current_state_;
     // A stress-controlled axis starts from its latest goal (the measure would carry the servo's
-    // ripple into the next goals), a strain-controlled one from what its walls feel.
+    // ripple into the next goals), a strain-controlled one, and every axis of a run that starts
+    // from another's end, from what its walls feel.
     const auto previous = controls(engine_.time() - stage_start_time_);
     const auto l = cell_.lengths(nullptr);
     for (int a = 0; a < 3; ++a) {
         const auto sa = static_cast<std::size_t>(a);
         const auto& c = previous[sa];
-        start_stress_[sa] = first ? 0.0
-                            : c.mode == AxisControl::Mode::stress
+        start_stress_[sa] = from_rest ? 0.0
+                            : !first && c.mode == AxisControl::Mode::stress
                                 ? c.goal_stress
                                 : -cell_.normal_stress(a, l, nullptr);
     }
-    start_axial_stress_ = first ? 0.0 : axial_stress_now();
-    start_deviator_ = first ? 0.0 : -loading_stress_now();
+    start_axial_stress_ = from_rest ? 0.0 : axial_stress_now();
+    start_deviator_ = from_rest ? 0.0 : -loading_stress_now();
     stage_ = i;
     stage_start_time_ = engine_.time();
-    axial_strain_at_stage_start_ = first ? 0.0 : run.axial_strain;
+    axial_strain_at_stage_start_ = from_rest ? 0.0 : first ? axial_strain_now() : run.axial_strain;
     limit_watch_.reset();
     if (stage().stop_at_limit_state && run.have_last)
         limit_watch_ =
@@ -278,7 +282,7 @@ std::array<AxisControl, 3> LoadingProtocol::controls(double t) const {
     return c;
 }
 
-void LoadingProtocol::request_end(Progress& run, const char* reason, bool measured,
+void LoadingProtocol::request_end(Progress& run, const std::string& reason, bool measured,
                                   RunSummary& summary) {
     // A stage's last history row is the state it ended at: ended on a step that was not
     // measured, it runs one step more, measured.
@@ -378,29 +382,30 @@ void LoadingProtocol::watch_guards(Progress& run, RunGuards& guards) const {
     if (!stage().axial())
         return;
     const double stress = loading_stress_now();
-    if (run.stage_samples.empty())
+    if (run.stage_stress_changes.empty())
         run.stage_start_stress = stress;
-    run.stage_samples.push_back(
-        {std::abs(stress - run.stage_start_stress), r.unbalanced_force_ratio});
+    run.stage_stress_changes.push_back(std::abs(stress - run.stage_start_stress));
+    run.stage_unbalanced_ratios.push_back(r.unbalanced_force_ratio);
 }
 
 void LoadingProtocol::close_stage_guards(Progress& run, RunGuards& guards) {
-    auto& samples = run.stage_samples;
-    if (samples.empty())
+    auto& changes = run.stage_stress_changes;
+    auto& ratios = run.stage_unbalanced_ratios;
+    if (changes.empty())
         return;
-    const auto peak = std::max_element(samples.begin(), samples.end(),
-                                       [](const auto& a, const auto& b) { return a[0] < b[0]; });
-    const double largest_change = (*peak)[0];
-    const bool softened = samples.back()[0] < softening_fraction * largest_change;
-    for (auto it = samples.begin(); it != samples.end(); ++it) {
-        const auto [change, ratio] = *it;
-        if (softened && it > peak)
+    const auto peak = static_cast<std::size_t>(std::max_element(changes.begin(), changes.end()) -
+                                               changes.begin());
+    const double largest_change = changes[peak];
+    const bool softened = changes.back() < softening_fraction * largest_change;
+    for (std::size_t i = 0; i < changes.size(); ++i) {
+        if (softened && i > peak)
             guards.unbalanced_force_ratio_softening =
-                std::max(guards.unbalanced_force_ratio_softening, ratio);
-        else if (change >= guarded_stress_fraction * largest_change)
-            guards.unbalanced_force_ratio = std::max(guards.unbalanced_force_ratio, ratio);
+                std::max(guards.unbalanced_force_ratio_softening, ratios[i]);
+        else if (changes[i] >= guarded_stress_fraction * largest_change)
+            guards.unbalanced_force_ratio = std::max(guards.unbalanced_force_ratio, ratios[i]);
     }
-    samples.clear();
+    changes.clear();
+    ratios.clear();
 }
 
 HistoryRecord LoadingProtocol::record(const engine::StepMeasures& m) const {
@@ -444,19 +449,25 @@ HistoryRecord LoadingProtocol::record(const engine::StepMeasures& m) const {
 }
 
 RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb) {
-    engine_.prepare();
-    cell_.update_modulus();
-    RunSummary summary;
-    Progress run;
+    RunSummary& summary = summary_;
+    Progress& run = *progress_;
+    if (!resumed_) {
+        engine_.prepare();
+        cell_.update_modulus();
+        run = Progress{};
+        summary = RunSummary{};
+    }
     run.snapshots = output.snapshot_strains;
     std::sort(run.snapshots.begin(), run.snapshots.end());
-    begin_stage(0, run);
+    if (!resumed_)
+        begin_stage(0, run);
+    resumed_ = false; // a later run() starts afresh
 
     for (;;) {
         const double t = engine_.time() - stage_start_time_;
         cell_.drive(controls(t), engine_.time_step());
 
-        const bool measure = run.stopping || run.take_snapshot || run.pending_end ||
+        const bool measure = run.stopping || run.take_snapshot || !run.pending_end.empty() ||
                              engine_.steps() % output.history_interval == 0;
         const auto m = engine_.step(measure);
         if (stage().axial() && cell_.face((spec_.axis + 1) % 3) == Face::wall)
@@ -484,9 +495,9 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
         if (run.stopping)
             break;
         const std::size_t stage_before = stage_;
-        if (run.pending_end) {
+        if (!run.pending_end.empty()) {
             end_stage(run, run.pending_end, summary);
-            run.pending_end = nullptr;
+            run.pending_end.clear();
         }
 
         run.axial_strain = axial_strain_now();
@@ -518,7 +529,11 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
             summary.stop_reason = "max_steps";
             run.stopping = true;
         }
-        if (!run.stopping && cb.interrupted && cb.interrupted()) {
+        const bool interrupted = !run.stopping && cb.interrupted && cb.interrupted();
+        // Between two steps, before a signal stops the run: resumed, it runs on as if none came.
+        if (!run.stopping && cb.checkpoint)
+            cb.checkpoint(interrupted);
+        if (interrupted) {
             summary.status = RunStatus::interrupted;
             summary.stop_reason = "interrupted by a signal";
             run.stopping = true;
@@ -543,6 +558,117 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
     summary.time = engine_.time();
     summary.last = run.last;
     return summary;
+}
+
+void LoadingProtocol::save(const engine::StateWriter& out) const {
+    engine_.save(out.group("engine"));
+    cell_.save(out.group("cell"));
+
+    auto stage = out.group("stage");
+    stage.put("index", stage_);
+    stage.put("start_time", stage_start_time_);
+    stage.put("axial_strain_at_start", axial_strain_at_stage_start_);
+    stage.put("start_stress", start_stress_);
+    stage.put("start_axial_stress", start_axial_stress_);
+    stage.put("start_deviator", start_deviator_);
+    stage.put("ramp_time", ramp_time_);
+    stage.put("ramp_end_time", ramp_end_time_);
+    if (limit_watch_)
+        limit_watch_->save(stage.group("limit_state_watch"));
+
+    const Progress& run = *progress_;
+    auto progress = out.group("progress");
+    progress.put("next_snapshot", run.next_snapshot);
+    progress.put("peak", run.peak);
+    progress.put("peak_step", run.peak_step);
+    progress.put("take_snapshot", run.take_snapshot);
+    progress.put("axial_strain", run.axial_strain);
+    progress.put("stress", run.stress);
+    progress.put("have_last", run.have_last);
+    if (run.have_last)
+        io::write_history(out.file(), progress.path("last"), {run.last});
+    progress.put("largest_work", run.largest_work);
+    progress.put("pending_end", run.pending_end);
+    progress.put("stage_start_stress", run.stage_start_stress);
+    progress.put("stage_stress_changes", run.stage_stress_changes);
+    progress.put("stage_unbalanced_ratios", run.stage_unbalanced_ratios);
+
+    auto summary = out.group("summary");
+    summary.put("stop_reason", summary_.stop_reason);
+    summary.put("peak_stress", summary_.peak_stress);
+    summary.put("strain_at_peak", summary_.strain_at_peak);
+    std::string ends;
+    for (const auto& e : summary_.stage_ends)
+        ends += e + '\n';
+    summary.put("stage_ends", ends);
+    summary.put("confinement_error", summary_.guards.confinement_error);
+    summary.put("energy_balance_error", summary_.guards.energy_balance_error);
+    summary.put("unbalanced_force_ratio", summary_.guards.unbalanced_force_ratio);
+    summary.put("unbalanced_force_ratio_softening",
+                summary_.guards.unbalanced_force_ratio_softening);
+}
+
+void LoadingProtocol::restore(const engine::StateReader& in) {
+    engine_.restore(in.group("engine"));
+    cell_.restore(in.group("cell"));
+
+    const auto stage = in.group("stage");
+    stage.get("index", stage_);
+    if (stage_ >= stages_.size())
+        throw InputError(
+            fmt::format("checkpoint: stage {} of a loading of {} stages", stage_, stages_.size()));
+    stage.get("start_time", stage_start_time_);
+    stage.get("axial_strain_at_start", axial_strain_at_stage_start_);
+    stage.get("start_stress", start_stress_);
+    stage.get("start_axial_stress", start_axial_stress_);
+    stage.get("start_deviator", start_deviator_);
+    stage.get("ramp_time", ramp_time_);
+    stage.get("ramp_end_time", ramp_end_time_);
+    limit_watch_.reset();
+    if (stage.has("limit_state_watch")) {
+        limit_watch_ = std::make_unique<LimitStateWatch>(this->stage().kind, this->stage().unload,
+                                                         spec_.axis, HistoryRecord{});
+        limit_watch_->restore(stage.group("limit_state_watch"));
+    }
+
+    Progress& run = *progress_;
+    const auto progress = in.group("progress");
+    progress.get("next_snapshot", run.next_snapshot);
+    progress.get("peak", run.peak);
+    progress.get("peak_step", run.peak_step);
+    progress.get("take_snapshot", run.take_snapshot);
+    progress.get("axial_strain", run.axial_strain);
+    progress.get("stress", run.stress);
+    progress.get("have_last", run.have_last);
+    if (run.have_last) {
+        const auto last = io::read_history(in.file(), progress.path("last"));
+        if (last.size() != 1)
+            throw InputError(in.file().path() + ": " + progress.path("last") +
+                             " does not hold one row");
+        run.last = last[0];
+    }
+    progress.get("largest_work", run.largest_work);
+    progress.get("pending_end", run.pending_end);
+    progress.get("stage_start_stress", run.stage_start_stress);
+    progress.get("stage_stress_changes", run.stage_stress_changes);
+    progress.get("stage_unbalanced_ratios", run.stage_unbalanced_ratios,
+                 run.stage_stress_changes.size());
+
+    const auto summary = in.group("summary");
+    summary.get("stop_reason", summary_.stop_reason);
+    summary.get("peak_stress", summary_.peak_stress);
+    summary.get("strain_at_peak", summary_.strain_at_peak);
+    std::string ends;
+    summary.get("stage_ends", ends);
+    summary_.stage_ends.clear();
+    for (std::size_t at = 0, next; (next = ends.find('\n', at)) != std::string::npos; at = next + 1)
+        summary_.stage_ends.push_back(ends.substr(at, next - at));
+    summary.get("confinement_error", summary_.guards.confinement_error);
+    summary.get("energy_balance_error", summary_.guards.energy_balance_error);
+    summary.get("unbalanced_force_ratio", summary_.guards.unbalanced_force_ratio);
+    summary.get("unbalanced_force_ratio_softening",
+                summary_.guards.unbalanced_force_ratio_softening);
+    resumed_ = true;
 }
 
 } // namespace tomodem::dem::loading
