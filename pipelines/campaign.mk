@@ -26,6 +26,10 @@ TARGETS_ROCK ?= $(PIPELINES)/targets/r30a7-rock.toml
 ##   CONCRETE_STRENGTH=<Pa> the concrete's uniaxial compressive strength, the interface's target
 ##                      (R30A7: 29 MPa, Malecot, Vu and Daudeville, DYMAT 2009)     [29e6]
 CONCRETE_STRENGTH ?= 29e6
+##   CONFINEMENTS="..." triaxial confining pressures, MPa    [50 100 200 400 500 650]
+CONFINEMENTS ?= 50 100 200 400 500 650
+##   TESTS="..."        the tests to run: R30A7's campaign  [uc ut hydrocycle oedo tx<each>]
+TESTS ?= uc ut hydrocycle oedo $(addprefix tx,$(CONFINEMENTS))
 ##   CALIBRATE_FLAGS='...'  more calibrate options for every calibration (tolerances, run
 ##                      counts, steps: calibrate --help)                            [none]
 CALIBRATE_FLAGS ?=

@@ -96,21 +96,25 @@ $(foreach v,$(pattern_variables),$(if $(filter command line environment%,$(origi
   $(if $(or $(findstring $$$(open),$(value $(v))),$(findstring $${,$(value $(v)))),\
   $(call refuse,$(v),$(value $(v)),Make would expand and run its $$$(open) or $${))))
 
-# A test's name gives its loading: uc, ut, hydro, tx<N> (triaxial at N MPa). Names come from
+# A test's name gives its loading: uc, ut, hydro, hydrocycle, oedo, tx<N> (triaxial at N MPa). Names come from
 # the command line and from folder names (curves.mk), so a name is checked before it reaches
 # $(shell) or a rule.
 is_mpa = $(and $(1),$(filter-out .%,$(1)),$(if $(filter-out .,$(call without_digits,$(1))),,yes))
 without_digits = $(subst 0,,$(subst 1,,$(subst 2,,$(subst 3,,$(subst 4,,$(subst 5,,$(subst 6,,\
   $(subst 7,,$(subst 8,,$(subst 9,,$(1)))))))))))
+# hydrocycle (hydrostatic with an unloading cycle) and oedo (oedometric) are loading paths.
+path_test_names := hydrocycle oedo
 test_type = $(strip $(if $(filter uc,$(1)),uniaxial_compression,\
               $(if $(filter ut,$(1)),uniaxial_tension,\
               $(if $(filter hydro,$(1)),hydrostatic,\
+              $(if $(filter $(path_test_names),$(1)),path,\
               $(if $(and $(filter tx%,$(1)),$(call is_mpa,$(patsubst tx%,%,$(1)))),triaxial,\
-              $(error test '$(call printable,$(1))': its name must be uc, ut, hydro or \
-                tx<MPa>))))))
-# uc, ut and hydro first, then the triaxial tests by increasing confinement.
+              $(error test '$(call printable,$(1))': its name must be uc, ut, hydro, hydrocycle, \
+                oedo or tx<MPa>)))))))
+# uc, ut, hydro, hydrocycle and oedo first, then the triaxial tests by increasing confinement.
 order_tests = $(foreach t,$(1),$(if $(call test_type,$(t)),))$(filter uc,$(1)) $(filter ut,$(1)) \
-  $(filter hydro,$(1)) $(if $(filter tx%,$(1)),$(addprefix tx,$(shell printf '%s\n' \
+  $(filter hydro,$(1)) $(filter $(path_test_names),$(1)) \
+  $(if $(filter tx%,$(1)),$(addprefix tx,$(shell printf '%s\n' \
   $(patsubst tx%,%,$(filter tx%,$(1))) | sort -g)))
 
 # Recipe of a stage's parameter file: $(call write_params,WORDS) keeps the target equal to

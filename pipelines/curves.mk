@@ -6,11 +6,13 @@
 # Reads <RESULTS_DIR>/<test>/result.h5 for every test in TESTS; a test's name gives its type:
 #   uc  uniaxial compression     ut     uniaxial tension
 #   hydro  hydrostatic           tx<N>  triaxial at N MPa (tx50, tx650, ...)
+#   hydrocycle, oedo  loading paths (hydrostatic with an unloading cycle, oedometric)
 # and writes
 #   $(CURVES_DIR)/<test>/   curves.csv, limits.json, curves.{png,svg,gnu}   (one test)
 #   $(FIGURES_DIR)/         <type>.{png,svg,gnu} (every test of a type on one figure),
 #                           limit-states.csv/.json (against confinement),
-#                           limit-states.{png,svg}, stress-paths.{png,svg,gnu} (q-p, every test)
+#                           limit-states.{png,svg}, stress-paths.{png,svg,gnu} (q-p, every test
+#                           but the paths), stages.csv (the paths' stages)
 # concrete.mk includes it with RESULTS_DIR = its 06-tests folder; alone it draws results
 # made by hand or elsewhere.
 
@@ -91,11 +93,14 @@ $(foreach type,$(FIGURE_TYPES),$(eval $(call figure_rule,$(type))))
 # The limit states of every test against confinement: table, JSON, the stress paths of every
 # test in the q-p plane, and a plot of q at the limit state and at the contractancy-dilatancy
 # transition.
+# Loading paths have stages, not one limit state: they are tabulated stage by stage instead.
 STRESS_PATHS := $(addprefix $(FIGURES_DIR)/stress-paths.,png svg gnu)
+SUMMARY_TESTS = $(foreach t,$(TESTS),$(if $(filter path,$(call test_type,$(t))),,$(t)))
+PATH_TESTS = $(filter-out $(SUMMARY_TESTS),$(TESTS))
 $(FIGURES_DIR)/limit-states.csv $(FIGURES_DIR)/limit-states.json $(STRESS_PATHS) &: \
-    $(foreach t,$(TESTS),$(call result_of,$(t))) $(FIGURES_DIR)/limit-states.params \
+    $(foreach t,$(SUMMARY_TESTS),$(call result_of,$(t))) $(FIGURES_DIR)/limit-states.params \
     $(EXTRACT_CURVES)
-	$(EXTRACT_CURVES) $(foreach t,$(TESTS),$(call result_of,$(t))) \
+	$(EXTRACT_CURVES) $(foreach t,$(SUMMARY_TESTS),$(call result_of,$(t))) \
 	  --summary $(FIGURES_DIR)/limit-states.csv --limits $(FIGURES_DIR)/limit-states.json \
 	  --stress-paths $(FIGURES_DIR)/stress-paths $(call figure_args_of,limit-states) -q \
 	  $(keep_warnings)
@@ -107,10 +112,16 @@ $(FIGURES_DIR)/limit-states.png $(FIGURES_DIR)/limit-states.svg &: \
 	mv $(FIGURES_DIR)/limit-states.tmp.png $(FIGURES_DIR)/limit-states.png
 	mv $(FIGURES_DIR)/limit-states.tmp.svg $(FIGURES_DIR)/limit-states.svg
 
+$(FIGURES_DIR)/stages.csv: $(foreach t,$(PATH_TESTS),$(call result_of,$(t))) \
+    $(FIGURES_DIR)/limit-states.params $(EXTRACT_CURVES)
+	$(EXTRACT_CURVES) $(foreach t,$(PATH_TESTS),$(call result_of,$(t))) --stages $@ \
+	  $(call figure_args_of,limit-states) -q $(keep_warnings)
+
 CURVES_OUTPUTS  := $(foreach t,$(TESTS),$(CURVES_DIR)/$(t)/curves.csv)
 FIGURES_OUTPUTS := $(foreach type,$(FIGURE_TYPES),$(FIGURES_DIR)/$(type).png) \
-                   $(if $(TESTS),$(FIGURES_DIR)/limit-states.csv $(FIGURES_DIR)/limit-states.png \
-                     $(FIGURES_DIR)/stress-paths.png)
+                   $(if $(SUMMARY_TESTS),$(FIGURES_DIR)/limit-states.csv \
+                     $(FIGURES_DIR)/limit-states.png $(FIGURES_DIR)/stress-paths.png) \
+                   $(if $(PATH_TESTS),$(FIGURES_DIR)/stages.csv)
 
 ##   curves      the curves of every test (07-curves/<test>/)
 curves: $(CURVES_OUTPUTS)

@@ -4,6 +4,7 @@
 # Included by concrete.mk, mortar.mk and rock.mk after they set SPECIMEN (the packing to load),
 # the material fragments (MATERIALS_*) and TESTS. Test names give the loading:
 #   uc  uniaxial compression   ut  uniaxial tension   hydro  hydrostatic   tx<N>  triaxial, N MPa
+#   hydrocycle  hydrostatic with an unloading cycle   oedo  oedometric (both loading paths)
 # Each test's scene, $(TESTS_DIR)/<test>/scene.toml, is written from the material fragments and
 # the parameters below; it is rewritten only when its text changes, and it is the parameter file
 # of the test: editing a fragment or a parameter reruns exactly the tests it changes.
@@ -22,6 +23,10 @@ STRAIN_RATE ?= 0.2
 PRESSURE_RATE ?= 20e9
 ##   HYDRO_PRESSURE=<Pa>        target of the hydrostatic test               [650e6]
 HYDRO_PRESSURE ?= 650e6
+##   HYDRO_UNLOAD_PRESSURE=<Pa> hydrocycle: the pressure its unloading goes down to   [65e6]
+HYDRO_UNLOAD_PRESSURE ?= 65e6
+##   OEDO_STRESS=<Pa>           oedo: the compressive axial stress that ends it       [650e6]
+OEDO_STRESS ?= 650e6
 ##   STOP_STRAIN_<test>         axial strain that ends a test  [uc 0.006, ut 0.0015, tx<N> 0.01+N/1e4]
 STOP_STRAIN_uc ?= 0.006
 STOP_STRAIN_ut ?= 0.0015
@@ -57,12 +62,23 @@ dem_threads = $$(case '$(DEM_THREADS)' in auto) case "$$MAKEFLAGS" in *-j*) echo
 # A parameter of test t: VAR_t if set, else VAR.
 param = $(if $(filter-out undefined,$(origin $(1)_$(2))),$($(1)_$(2)),$($(1)))
 loading_of = $(call test_type,$(1))
-is_axial = $(filter-out hydrostatic,$(call loading_of,$(1)))
+is_axial = $(filter-out hydrostatic path,$(call loading_of,$(1)))
 is_pressure = $(filter hydrostatic triaxial,$(call loading_of,$(1)))
 confinement_pa = $(if $(filter hydro,$(1)),$(call param,HYDRO_PRESSURE,$(1)),$(patsubst tx%,%,$(1))e6)
 stop_strain = $(if $(filter tx%,$(1)),$(if $(filter-out undefined,$(origin STOP_STRAIN_$(1))),\
   $(STOP_STRAIN_$(1)),$(shell awk 'BEGIN { print 0.01 + $(patsubst tx%,%,$(1)) / 1e4 }')),\
   $(STOP_STRAIN_$(1)))
+# The stages of the path tests: hydrocycle ramps to HYDRO_PRESSURE, unloads to
+# HYDRO_UNLOAD_PRESSURE and reloads (the unloading shows the compaction left); oedo shortens
+# the specimen between fixed lateral walls to OEDO_STRESS.
+hydrostatic_stage = '[[loading.stage]]' 'kind = "hydrostatic"' 'mean_stress = $(2)' \
+  'stress_rate = $(call param,PRESSURE_RATE,$(1))'
+path_stages = $(if $(filter hydrocycle,$(1)),\
+    $(call hydrostatic_stage,$(1),$(call param,HYDRO_PRESSURE,$(1))) \
+    $(call hydrostatic_stage,$(1),$(call param,HYDRO_UNLOAD_PRESSURE,$(1))) \
+    $(call hydrostatic_stage,$(1),$(call param,HYDRO_PRESSURE,$(1))),\
+  '[[loading.stage]]' 'kind = "oedometric"' 'axial_strain_rate = $(call param,STRAIN_RATE,$(1))' \
+    'stop_axial_stress = $(call param,OEDO_STRESS,$(1))')
 # The scene lines after the material fragments, one shell word each.
 scene_lines = \
   '[numerics]' $(if $(call param,DAMPING,$(1)),'damping = $(call param,DAMPING,$(1))') \
@@ -73,6 +89,7 @@ scene_lines = \
   $(if $(call is_axial,$(1)),'axial_strain_rate = $(call param,STRAIN_RATE,$(1))') \
   $(if $(call is_pressure,$(1)),'confining_pressure = $(call confinement_pa,$(1))' \
     'pressure_rate = $(call param,PRESSURE_RATE,$(1))') \
+  $(if $(filter path,$(call loading_of,$(1))),$(call path_stages,$(1))) \
   '[stop]' \
   $(if $(call is_axial,$(1)),'axial_strain = $(call stop_strain,$(1))' \
     $(if $(filter-out none,$(call param,POST_PEAK_FRACTION,$(1))),\

@@ -530,6 +530,49 @@ TEST(CampaignPipeline, CalibratesTheConstituentsThenLoadsTheConcreteWithThem) {
     EXPECT_EQ(calls_of(calls, "dem-run"), 0u) << calls;
 }
 
+TEST(ConcretePipeline, TheHydrostaticCycleAndTheOedometricTestAreLoadingPaths) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    const auto out = dir / "out";
+    const auto tests = out / "06-tests";
+    const std::string scenes = (tests / "hydrocycle" / "scene.toml").string() + " " +
+                               (tests / "oedo" / "scene.toml").string();
+    auto r =
+        sh(bin.make(out, "TESTS='hydrocycle oedo' HYDRO_PRESSURE=100e6 HYDRO_UNLOAD_PRESSURE=10e6 "
+                         "OEDO_STRESS=50e6 PRESSURE_RATE=1e11 STRAIN_RATE=10 specimen " +
+                             scenes));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const std::string cycle = test::read_file(tests / "hydrocycle" / "scene.toml");
+    const std::string oedo = test::read_file(tests / "oedo" / "scene.toml");
+    EXPECT_NE(cycle.find("type = \"path\""), std::string::npos) << cycle;
+    EXPECT_EQ(count(cycle, "kind = \"hydrostatic\""), 3u) << cycle;
+    EXPECT_NE(cycle.find("mean_stress = 100e6\nstress_rate = 1e11\n[[loading.stage]]\nkind = "
+                         "\"hydrostatic\"\nmean_stress = 10e6"),
+              std::string::npos)
+        << cycle;
+    EXPECT_NE(oedo.find("kind = \"oedometric\"\naxial_strain_rate = 10\nstop_axial_stress = 50e6"),
+              std::string::npos)
+        << oedo;
+    // dem-run itself runs them, each stage ending as its scene says.
+    for (const char* t : {"hydrocycle", "oedo"}) {
+        const auto result = dir / (std::string(t) + ".h5");
+        const auto stages = dir / (std::string(t) + "-stages.csv");
+        r = sh(std::string(TOMODEM_BIN_DIR) + "/dem-run " + (tests / t / "scene.toml").string() +
+               " -o " + result.string() + " --packing " +
+               (out / "05-specimen" / "specimen.h5").string() + " --threads 1 -q && " +
+               TOMODEM_BIN_DIR + "/extract-curves " + result.string() + " --stages " +
+               stages.string() + " -q");
+        ASSERT_EQ(r.exit_code, 0) << t << ": " << r.out;
+        const std::string table = test::read_file(stages);
+        EXPECT_EQ(count(table, std::string("\n") + t + ","), t == std::string("oedo") ? 1u : 3u)
+            << table;
+        EXPECT_EQ(count(table, t == std::string("oedo") ? ",oedometric,no,loading,axial_stress"
+                                                        : ",pressure_reached"),
+                  t == std::string("oedo") ? 1u : 3u)
+            << table;
+    }
+}
+
 TEST(ConcretePipeline, DryRunShowsTheWiringWithoutRunningAnything) {
     const auto dir = test::scratch_dir();
     const ConcreteBin bin(dir);
