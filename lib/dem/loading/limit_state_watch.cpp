@@ -51,17 +51,18 @@ bool LimitStateWatch::reached() {
     if (reached_ || n < analysed_rows_ + std::max<std::size_t>(16, analysed_rows_ / 64))
         return reached_;
     analysed_rows_ = n;
+    curves::LimitStates states;
     try {
-        states_ = curves::find_limit_states(history_, curves::to_compression_positive(history_),
-                                            curves::LimitStateOptions{});
+        states = curves::find_limit_states(history_, curves::to_compression_positive(history_),
+                                           curves::LimitStateOptions{});
     } catch (const InputError&) {
         return false; // too few rows in the loading yet
     } catch (const std::invalid_argument&) {
         return false; // rows without a strain change yet: no fit
     }
-    const bool limit = states_->limit_kind == curves::LimitKind::peak ||
-                       states_->limit_kind == curves::LimitKind::plateau;
-    reached_ = limit && (!needs_transition_ || states_->transition.has_value());
+    const bool limit = states.limit_kind == curves::LimitKind::peak ||
+                       states.limit_kind == curves::LimitKind::plateau;
+    reached_ = limit && (!needs_transition_ || states.transition.has_value());
     return reached_;
 }
 
@@ -99,7 +100,6 @@ void LimitStateWatch::restore(const engine::StateReader& in) {
         }
     in.get("analysed_rows", analysed_rows_);
     in.get("reached", reached_);
-    states_.reset();
 }
 
 } // namespace tomodem::dem::loading

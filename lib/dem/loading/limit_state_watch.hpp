@@ -10,7 +10,6 @@
 #include "dem/loading/protocol.hpp"
 
 #include <cstddef>
-#include <optional>
 
 namespace tomodem::dem::loading {
 
@@ -32,10 +31,6 @@ public:
     /// by 16 or by a 64th, so the rule costs a small fraction of a run.
     bool reached();
 
-    /// The limit states of the latest analysis (empty before the first, and after a restore
-    /// until the next).
-    const std::optional<curves::LimitStates>& states() const { return states_; }
-
     /// The rows so far and where the analysis stands, for a checkpoint; restore() takes what a
     /// watch of the same stage saved.
     void save(const engine::StateWriter& out) const;
@@ -46,7 +41,6 @@ private:
     std::size_t analysed_rows_ = 0;
     bool needs_transition_ = true;
     bool reached_ = false;
-    std::optional<curves::LimitStates> states_;
 };
 
 } // namespace tomodem::dem::loading
