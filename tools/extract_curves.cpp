@@ -203,13 +203,17 @@ int main(int argc, char** argv) {
             });
         }
         std::vector<SummaryRow> summary_rows;
+        std::vector<const LimitStates*> states;
         for (const auto& t : tests)
-            if (!t.path)
+            if (!t.path) {
                 summary_rows.push_back({test_name(t.history.source), &t.history, &t.states});
-        nlohmann::json findings = nlohmann::json::array();
-        for (const auto& f : confinement_findings(summary_rows)) {
+                states.push_back(&t.states);
+            }
+        const auto findings = confinement_findings(states);
+        nlohmann::json findings_json = nlohmann::json::array();
+        for (const auto& f : findings) {
             run.info("finding: " + f.statement);
-            findings.push_back(
+            findings_json.push_back(
                 {{"id", f.id}, {"verdict", verdict_name(f.verdict)}, {"statement", f.statement}});
         }
         nlohmann::json all = nlohmann::json::array();
@@ -233,12 +237,13 @@ int main(int argc, char** argv) {
                                       {"sign_convention", "compression positive"},
                                       {"units", "stresses MPa, moduli GPa, strains dimensionless"},
                                       {"tests", all},
-                                      {"findings", findings}};
+                                      {"findings", findings_json}};
                 f << doc.dump(2) << '\n';
             });
         if (summary_out) {
-            write_text(*summary_out, "summary",
-                       [&](std::ostream& f) { write_summary_csv(f, summary_rows, prov); });
+            write_text(*summary_out, "summary", [&](std::ostream& f) {
+                write_summary_csv(f, summary_rows, findings, prov);
+            });
         }
         if (stages_out) {
             std::vector<StageRows> rows;
@@ -278,7 +283,7 @@ int main(int argc, char** argv) {
                 (*out)->commit();
 
         run.report()["tests"] = all;
-        run.report()["findings"] = findings;
+        run.report()["findings"] = findings_json;
         run.info(fmt::format("{} test(s): {}", tests.size(), [&] {
             std::string s;
             for (const auto& t : tests)

@@ -73,9 +73,7 @@ FrictionCalibration calibrate_friction(const dem::Scene& scene, const packing::P
                 e.limit_deviator / 1e6, e.limit_kind,
                 100 * (e.limit_deviator / t.limit_deviator - 1), e.limit_axial_strain,
                 e.wall_time_s));
-        const bool lower_bound = m.states.limit_kind != curves::LimitKind::peak &&
-                                 m.states.limit_kind != curves::LimitKind::plateau;
-        if (lower_bound && e.limit_deviator < t.limit_deviator)
+        if (!curves::limit_reached(m.states.limit_kind) && e.limit_deviator < t.limit_deviator)
             throw std::runtime_error(fmt::format(
                 "the triaxial run at {:.4g} MPa reached its strain cap {:.3g} at q {:.5g} MPa, "
                 "below the target {:.5g} MPa, without a limit state (raise the cap)",

@@ -4,7 +4,6 @@
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "curves/curve_table.hpp"
-#include "curves/findings.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -140,14 +139,14 @@ ReferenceCurve read_reference_csv(const std::filesystem::path& path) {
 }
 
 void write_summary_csv(std::ostream& out, const std::vector<SummaryRow>& rows,
-                       const std::string& provenance) {
+                       const std::vector<Finding>& findings, const std::string& provenance) {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     out << "# tomodem limit states against confinement (extract-curves)\n"
         << "# provenance: " << provenance << '\n'
         << "# sign_convention: compression positive; strains from the start of the axial "
            "loading\n"
         << "# units: stresses MPa, moduli GPa, strains dimensionless; nan = does not apply\n";
-    for (const auto& f : confinement_findings(rows))
+    for (const auto& f : findings)
         out << "# finding: " << f.statement << '\n';
     out << "test,loading,confining_pressure_MPa,status,young_modulus_GPa,poisson_ratio,"
            "bulk_modulus_GPa,limit_kind,q_limit_MPa,p_limit_MPa,eps_a_limit,eps_t_limit,"

@@ -3,6 +3,7 @@
 // Curve tables: the CSV extract-curves writes (compression positive, MPa, '#' metadata lines,
 // one header row), the experimental CSVs it overlays, and the summary of limit states.
 #include "curves/curve.hpp"
+#include "curves/findings.hpp"
 #include "curves/history.hpp"
 #include "curves/limit_states.hpp"
 #include "curves/path_stages.hpp"
@@ -48,9 +49,10 @@ struct SummaryRow {
     const LimitStates* states = nullptr;
 };
 
-/// Limit states against confinement, one row per test, NaN where a state does not apply.
+/// Limit states against confinement, one row per test, NaN where a state does not apply, with
+/// the findings on them (findings.hpp) as comment lines.
 void write_summary_csv(std::ostream& out, const std::vector<SummaryRow>& rows,
-                       const std::string& provenance);
+                       const std::vector<Finding>& findings, const std::string& provenance);
 
 /// The stages of one path.
 struct StageRows {

@@ -20,10 +20,6 @@ const char* verdict_name(Verdict v) {
 
 namespace {
 
-bool reached(const LimitStates& s) {
-    return s.limit_kind == LimitKind::peak || s.limit_kind == LimitKind::plateau;
-}
-
 std::string confinement(const LimitStates& s) {
     return fmt::format("{:.4g} MPa", s.confining_pressure_pa / 1e6);
 }
@@ -36,9 +32,9 @@ Verdict rises(const std::vector<const LimitStates*>& tests, double StatePoint::*
     for (std::size_t i = 0; i + 1 < tests.size(); ++i) {
         const auto &a = *tests[i], &b = *tests[i + 1];
         if (b.limit.*field > a.limit.*field) {
-            if (!reached(a))
+            if (!limit_reached(a.limit_kind))
                 v = Verdict::undecided;
-        } else if (reached(b)) {
+        } else if (limit_reached(b.limit_kind)) {
             return Verdict::fails;
         } else {
             v = Verdict::undecided;
@@ -52,18 +48,17 @@ std::string listing(const std::vector<const LimitStates*>& tests, double StatePo
     std::string s;
     for (const auto* t : tests)
         s += fmt::format("{}{:.4g}{} at {}{}", s.empty() ? "" : ", ", t->limit.*field / scale, unit,
-                         confinement(*t), reached(*t) ? "" : " (lower bound)");
+                         confinement(*t), limit_reached(t->limit_kind) ? "" : " (lower bound)");
     return s;
 }
 
 } // namespace
 
-std::vector<Finding> confinement_findings(const std::vector<SummaryRow>& rows) {
+std::vector<Finding> confinement_findings(const std::vector<const LimitStates*>& all) {
     std::vector<const LimitStates*> tests;
-    for (const auto& r : rows)
-        if (r.states->loading == Loading::uniaxial_compression ||
-            r.states->loading == Loading::triaxial)
-            tests.push_back(r.states);
+    for (const auto* s : all)
+        if (s->loading == Loading::uniaxial_compression || s->loading == Loading::triaxial)
+            tests.push_back(s);
     std::stable_sort(tests.begin(), tests.end(), [](const auto* a, const auto* b) {
         return a->confining_pressure_pa < b->confining_pressure_pa;
     });
@@ -85,7 +80,7 @@ std::vector<Finding> confinement_findings(const std::vector<SummaryRow>& rows) {
     for (const auto* t : tests) {
         kinds += fmt::format("{}{} at {}", kinds.empty() ? "" : ", ",
                              limit_kind_name(t->limit_kind), confinement(*t));
-        any_bound = any_bound || !reached(*t);
+        any_bound = any_bound || !limit_reached(t->limit_kind);
         if (t->limit_kind == LimitKind::plateau)
             seen_plateau = true;
         else if (t->limit_kind == LimitKind::peak) {
@@ -108,9 +103,9 @@ std::vector<Finding> confinement_findings(const std::vector<SummaryRow>& rows) {
     }
     const auto* highest = tests.back();
     add("transition_persists",
-        highest->transition ? Verdict::holds
-        : reached(*highest) ? Verdict::fails
-                            : Verdict::undecided,
+        highest->transition                  ? Verdict::holds
+        : limit_reached(highest->limit_kind) ? Verdict::fails
+                                             : Verdict::undecided,
         fmt::format("the contractancy-dilatancy transition persists up to the highest confinement "
                     "(found at {}{})",
                     with.empty() ? "none" : with, without.empty() ? "" : "; not at " + without));

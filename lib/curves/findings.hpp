@@ -5,7 +5,7 @@
 // compression and triaxial tests): each finding is a statement with the measured numbers and a
 // verdict. A lower-bound limit (a test stopped before its limit state) can leave a finding
 // undecided, and the verdict says so rather than guess.
-#include "curves/curve_csv.hpp"
+#include "curves/limit_states.hpp"
 
 #include <string>
 #include <vector>
@@ -21,7 +21,7 @@ struct Finding {
     std::string statement; // one line, with the numbers (MPa, strains)
 };
 
-/// The findings on the compression tests among `rows` (at least two confinements; none else).
-std::vector<Finding> confinement_findings(const std::vector<SummaryRow>& rows);
+/// The findings on the compression tests among `tests` (at least two confinements; none else).
+std::vector<Finding> confinement_findings(const std::vector<const LimitStates*>& tests);
 
 } // namespace tomodem::curves

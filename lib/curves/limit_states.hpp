@@ -58,6 +58,11 @@ struct StatePoint {
 
 enum class LimitKind { peak, plateau, end_of_history, maximum_pressure };
 const char* limit_kind_name(LimitKind kind);
+/// A deviatoric test's limit state itself (a peak or a plateau), not a lower bound at the end of
+/// its history.
+inline bool limit_reached(LimitKind kind) {
+    return kind == LimitKind::peak || kind == LimitKind::plateau;
+}
 
 struct ElasticFit {
     double young_modulus_pa = 0, poisson_ratio = 0; // deviatoric tests

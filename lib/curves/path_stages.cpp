@@ -118,7 +118,7 @@ std::optional<LimitStates> stage_limit_states(const TestHistory& h, const Curve&
     stage.phase.assign(n, 1); // the axial loading starts on the stage's first row
     try {
         LimitStates r = find_limit_states(stage, slice_from(c, start, s.last_row + 1), o);
-        if (r.limit_kind != LimitKind::peak && r.limit_kind != LimitKind::plateau && !post_peak)
+        if (!limit_reached(r.limit_kind) && !post_peak)
             return std::nullopt;
         r.loading_start_row = start;
         r.limit = in_test(r.limit, c, start);

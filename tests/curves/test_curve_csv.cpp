@@ -154,7 +154,7 @@ TEST(SummaryCsv, OneRowPerTestWithNanWhereAStateDoesNotApply) {
     spec.loading_samples = 200;
     const auto w = write_one(spec);
     std::ostringstream out;
-    write_summary_csv(out, {{"hydro", &w.history, &w.states}}, "{}");
+    write_summary_csv(out, {{"hydro", &w.history, &w.states}}, {}, "{}");
     std::istringstream in(out.str());
     std::string line, header, row;
     while (std::getline(in, line))

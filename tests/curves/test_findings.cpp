@@ -8,10 +8,10 @@ namespace {
 
 struct Campaign {
     std::vector<LimitStates> states;
-    std::vector<SummaryRow> rows() const {
-        std::vector<SummaryRow> r;
+    std::vector<const LimitStates*> rows() const {
+        std::vector<const LimitStates*> r;
         for (const auto& s : states)
-            r.push_back({"test", nullptr, &s});
+            r.push_back(&s);
         return r;
     }
     void add(double confinement_mpa, LimitKind kind, double q_mpa, double eps_a, bool transition) {

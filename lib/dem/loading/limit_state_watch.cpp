@@ -60,9 +60,8 @@ bool LimitStateWatch::reached() {
     } catch (const std::invalid_argument&) {
         return false; // rows without a strain change yet: no fit
     }
-    const bool limit = states.limit_kind == curves::LimitKind::peak ||
-                       states.limit_kind == curves::LimitKind::plateau;
-    reached_ = limit && (!needs_transition_ || states.transition.has_value());
+    reached_ = curves::limit_reached(states.limit_kind) &&
+               (!needs_transition_ || states.transition.has_value());
     return reached_;
 }
 
