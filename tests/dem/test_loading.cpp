@@ -8,6 +8,7 @@
 #include "test_materials.hpp"
 #include "test_packings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -98,6 +99,24 @@ TEST(EnergyBalance, HoldsWhenLinksBreakInCompression) {
     const auto& last = r.history.back();
     EXPECT_GT(last.links_broken_tension + last.links_broken_shear, 100);
     EXPECT_GT(last.fracture, 0.05 * last.boundary_work);
+}
+
+TEST(RunSummary, TheStrainAtThePeakIsTheGaugesNotThePlatens) {
+    omp_set_num_threads(1);
+    auto s = make_scene(LoadingType::uniaxial_compression, mortar(true), specimen(), 0.004, 20000);
+    s.specimen.wall_stiffness_factor =
+        0.2; // compliant walls: the platens' strain is not the gauges'
+    s.loading.stop_post_peak_fraction = 0.8;
+    s.loading.post_peak_min_strain = 2e-4;
+    const auto r = run(s, specimen());
+    ASSERT_EQ(r.summary.stop_reason, "post_peak_stress_fraction");
+    const auto peak =
+        std::max_element(r.history.begin(), r.history.end(), [](const auto& a, const auto& b) {
+            return std::abs(a.stress_walls[2]) < std::abs(b.stress_walls[2]);
+        });
+    EXPECT_GT(r.summary.strain_at_peak, 0.0); // compression positive
+    EXPECT_DOUBLE_EQ(r.summary.strain_at_peak, -peak->strain_gauges[2]);
+    EXPECT_GT(-peak->strain_platens[2], 1.05 * r.summary.strain_at_peak);
 }
 
 TEST(EnergyBalance, HoldsInTensionWithClampedPlatens) {

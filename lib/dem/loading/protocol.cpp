@@ -505,10 +505,11 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
         if (stage().axial() && std::abs(run.stress) > run.peak) {
             run.peak = std::abs(run.stress);
             run.peak_step = engine_.steps();
-            if (run.peak > summary.peak_stress) {
-                summary.peak_stress = run.peak;
-                summary.strain_at_peak = run.axial_strain;
-            }
+            summary.peak_stress = std::max(summary.peak_stress, run.peak);
+        }
+        if (stage().axial() && measure && std::abs(run.stress) > summary.peak_row_stress) {
+            summary.peak_row_stress = std::abs(run.stress);
+            summary.strain_at_peak = -run.last.strain_gauges[static_cast<std::size_t>(spec_.axis)];
         }
         if (run.next_snapshot < run.snapshots.size() &&
             std::abs(run.axial_strain) >= run.snapshots[run.next_snapshot]) {
@@ -597,6 +598,7 @@ void LoadingProtocol::save(const engine::StateWriter& out) const {
     summary.put("stop_reason", summary_.stop_reason);
     summary.put("peak_stress", summary_.peak_stress);
     summary.put("strain_at_peak", summary_.strain_at_peak);
+    summary.put("peak_row_stress", summary_.peak_row_stress);
     std::string ends;
     for (const auto& e : summary_.stage_ends)
         ends += e + '\n';
@@ -658,6 +660,7 @@ void LoadingProtocol::restore(const engine::StateReader& in) {
     summary.get("stop_reason", summary_.stop_reason);
     summary.get("peak_stress", summary_.peak_stress);
     summary.get("strain_at_peak", summary_.strain_at_peak);
+    summary.get("peak_row_stress", summary_.peak_row_stress);
     std::string ends;
     summary.get("stage_ends", ends);
     summary_.stage_ends.clear();

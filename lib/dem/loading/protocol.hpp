@@ -193,8 +193,12 @@ struct RunSummary {
     std::string stop_reason;
     std::int64_t steps = 0;
     double time = 0;
-    double peak_stress = 0;    // the largest |axial stress| (|q| in a cell of walls), Pa
-    double strain_at_peak = 0; // axial strain there
+    double peak_stress = 0; // the largest |axial stress| (|q| in a cell of walls), Pa
+    // The gauges' axial strain (compression positive, from the start of the run) at the history
+    // row of the largest loading stress, and that stress: the platens' strain would carry the
+    // walls' compliance.
+    double strain_at_peak = 0;
+    double peak_row_stress = 0; // Pa
     /// Why each stage ended, in order (the stages run so far).
     std::vector<std::string> stage_ends;
     HistoryRecord last;
