@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
     std::string scene_path, output, packing_override;
     double young = 0, poisson = 0, young_tolerance = 0.01, poisson_tolerance = 0.01;
     double compressive = 0, tensile = 0, strength_tolerance = 0.02, steps_per_strain = 1e7;
+    std::string strength_priority = "both";
     std::int64_t run_steps = 5000, hydrostatic_steps = 20000;
     double compaction_tolerance = 0.03;
     int compaction_runs = 8;
@@ -135,6 +136,13 @@ int main(int argc, char** argv) {
                    "Relative tolerance on each strength")
         ->capture_default_str()
         ->check(cli::in_range(1e-3, 0.5));
+    auto* priority_opt =
+        app.add_option("--strength-priority", strength_priority,
+                       "both: match sigma_c and sigma_t, or refuse a ratio sigma_c/sigma_t that no "
+                       "C0/T gives; compressive: then match sigma_c alone, at the scene's C0/T, "
+                       "and report sigma_t as left over (the paper's rock, §4.2)")
+            ->capture_default_str()
+            ->check(CLI::IsMember({"both", "compressive"}));
     app.add_option("--strength-steps-per-strain", steps_per_strain,
                    "Time steps per unit axial strain of the strength runs")
         ->capture_default_str()
@@ -259,6 +267,10 @@ int main(int argc, char** argv) {
                 use("compressive_strength_pa", compressive, f.compressive_strength->source);
                 use("tensile_strength_pa", tensile, f.tensile_strength->source);
             }
+            if (f.strength_priority && priority_opt->count() == 0) {
+                strength_priority = *f.strength_priority;
+                use("strength_priority", strength_priority, f.strength_priority_source);
+            }
             if (!have_hydrostatic && f.hydrostatic_curve) {
                 hydrostatic_curve = f.hydrostatic_curve->string();
                 have_hydrostatic = true;
@@ -358,6 +370,8 @@ int main(int argc, char** argv) {
                 c.result.consolidation_strain, c.result.consolidation_stiffness_ratio,
                 c.evaluations.size(), c.wall_time_s, 100 * c.curve_strain_error,
                 c.achieved.bulk_modulus / 1e9, c.target.bulk_modulus / 1e9));
+            if (const auto note = calibrate::consolidation_below_elastic(c); !note.empty())
+                run.warn(note);
         }
         if (have_strength) {
             calibrate::StrengthTargets targets;
@@ -365,6 +379,7 @@ int main(int argc, char** argv) {
             targets.tensile_strength = tensile;
             targets.tolerance = strength_tolerance;
             targets.steps_per_strain = steps_per_strain;
+            targets.priority = calibrate::strength_priority_from_name(strength_priority);
             const double specimen_young =
                 elastic ? elastic->young_modulus
                         : calibrate::static_elastic_constants(scene, packing).young_modulus;
@@ -383,6 +398,13 @@ int main(int argc, char** argv) {
                                  c.tensile_link_strength / 1e6, c.cohesion / 1e6,
                                  c.evaluations.size(), c.wall_time_s, c.compressive_strength / 1e6,
                                  c.tensile_strength / 1e6));
+            if (c.tensile_left_over)
+                run.warn(fmt::format(
+                    "sigma_c/sigma_t = {:.3g} is beyond the {:.3g} to {:.3g} this packing gives: "
+                    "sigma_c is matched and sigma_t is left over at {:.4g} MPa ({:+.1f} %), C0/T "
+                    "kept at the scene's (strength priority compressive, as the paper's rock)",
+                    compressive / tensile, c.reachable_ratio_low, c.reachable_ratio_high,
+                    c.tensile_strength / 1e6, 100 * (c.tensile_strength / tensile - 1)));
         }
 
         if (!triaxial_targets.empty()) {

@@ -275,4 +275,14 @@ CompactionCalibration calibrate_compaction(const dem::Scene& scene, const packin
     }
 }
 
+std::string consolidation_below_elastic(const CompactionCalibration& c) {
+    if (!(c.result.consolidation_stiffness_ratio < 1))
+        return {};
+    return fmt::format("K_N3/K_N {:.3g} is below 1, where the paper's law has K_N3 > K_N (eq. 4): "
+                       "the target curve's consolidated slope, {:.4g} GPa, is below its elastic "
+                       "slope, {:.4g} GPa",
+                       c.result.consolidation_stiffness_ratio, c.target.consolidated_modulus / 1e9,
+                       c.target.bulk_modulus / 1e9);
+}
+
 } // namespace tomodem::calibrate

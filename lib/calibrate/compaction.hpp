@@ -78,6 +78,12 @@ struct CompactionCalibration {
 std::vector<double> compaction_feature_errors(const ThreeBranchFit& target,
                                               const ThreeBranchFit& achieved);
 
+/// A line saying that the calibrated K_N3/K_N is below 1, against the paper's K_N3 > K_N (eq. 4),
+/// because the target's consolidated slope is below its elastic one; empty otherwise. It matters
+/// beyond the hydrostatic test: the consolidated stiffness sets the limit deviator at high
+/// confinement (docs/calibration.md, "What sets the limit at high confinement").
+std::string consolidation_below_elastic(const CompactionCalibration& c);
+
 /// `scene`'s mortar material, made homogeneous, with its stiffnesses and strengths as they are.
 /// Throws InputError for a target curve that is not three branches the law can follow (a knee
 /// that softens, K2 < 0, or no stiffening, K3 ≤ K2), and std::runtime_error if the runs do not

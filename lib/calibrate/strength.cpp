@@ -49,6 +49,14 @@ constexpr double smallest_cohesion_ratio = 0.25, largest_cohesion_ratio = 64;
 
 } // namespace
 
+StrengthPriority strength_priority_from_name(const std::string& name) {
+    if (name == "both")
+        return StrengthPriority::both;
+    if (name == "compressive")
+        return StrengthPriority::compressive;
+    throw InputError("strength priority '" + name + "' is not 'both' or 'compressive'");
+}
+
 StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::Packing& packing,
                                        double young_modulus, const StrengthTargets& targets,
                                        const std::function<void(const std::string&)>& log) {
@@ -65,6 +73,8 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
     StrengthCalibration out;
     // The runs end at this multiple of the strain of the target strength at the specimen's E.
     constexpr double strain_cap = 3;
+    // The tensile strength the tension runs expect: the target's, or what σ_c leaves over.
+    double expected_tension = st;
     auto evaluate = [&](double t, double c0) {
         base.tensile_strength = t;
         base.cohesion = c0;
@@ -86,13 +96,13 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
         } restore{threads};
         UniaxialPeak compression, tension;
         if (threads >= 2) {
-            auto pulled =
-                std::async(std::launch::async, run, LoadingType::uniaxial_tension, st, threads / 2);
+            auto pulled = std::async(std::launch::async, run, LoadingType::uniaxial_tension,
+                                     expected_tension, threads / 2);
             compression = run(LoadingType::uniaxial_compression, sc, threads - threads / 2);
             tension = pulled.get();
         } else {
             compression = run(LoadingType::uniaxial_compression, sc, threads);
-            tension = run(LoadingType::uniaxial_tension, st, threads);
+            tension = run(LoadingType::uniaxial_tension, expected_tension, threads);
         }
         e.wall_time_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - pair_start).count();
@@ -100,7 +110,7 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
             throw std::runtime_error(fmt::format("the tension run of T {:.4g} MPa, C0 {:.4g} MPa "
                                                  "reached no peak within {:.3g} axial strain",
                                                  t / 1e6, c0 / 1e6,
-                                                 strain_cap * st / young_modulus));
+                                                 strain_cap * expected_tension / young_modulus));
         e.compressive_strength = compression.stress;
         e.tensile_strength = tension.stress;
         // Without a peak the compressive strength is a lower bound: it still tells the search
@@ -171,11 +181,29 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
             r_min = std::min(r_min, e.compressive_strength / e.tensile_strength);
             r_max = std::max(r_max, e.compressive_strength / e.tensile_strength);
         }
-        throw InputError(fmt::format(
-            "the target ratio sigma_c/sigma_t = {:.3g} is beyond what this packing and its "
-            "other micro-parameters give for C0/T from {} to {}: the runs gave {:.3g} to {:.3g} "
-            "(the softening zeta and the friction angle phi_i move the reachable range)",
-            sc / st, smallest_cohesion_ratio, largest_cohesion_ratio, r_min, r_max));
+        if (targets.priority == StrengthPriority::both)
+            throw InputError(fmt::format(
+                "the target ratio sigma_c/sigma_t = {:.3g} is beyond what this packing and its "
+                "other micro-parameters give for C0/T from {} to {}: the runs gave {:.3g} to "
+                "{:.3g} (the softening zeta and the friction angle phi_i move the reachable "
+                "range; or give the compressive strength priority, as the paper did for its rock)",
+                sc / st, smallest_cohesion_ratio, largest_cohesion_ratio, r_min, r_max));
+        out.tensile_left_over = true;
+        out.reachable_ratio_low = r_min;
+        out.reachable_ratio_high = r_max;
+        expected_tension = sc / r_min;
+        // C0/T hardly moves the ratio here, so it stays the scene's rather than an end of the
+        // range, which would make the links' shear strength extreme under confinement.
+        auto matched = [&](const StrengthEvaluation& e) {
+            return e.compressive_peak_found &&
+                   std::abs(e.compressive_strength / sc - 1) <= targets.tolerance;
+        };
+        StrengthEvaluation last = out.evaluations.front();
+        while (!matched(last)) {
+            const double scaled = last.tensile_link_strength * sc / last.compressive_strength;
+            last = evaluate(scaled, scaled * start_ratio);
+        }
+        return finish(last);
     }
     const double c_over_t = 0.5 * (bracket.first + bracket.second);
     // The last evaluation may be the root itself; else confirm the ratio found with T rescaled.

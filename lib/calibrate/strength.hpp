@@ -11,6 +11,9 @@
 // uniaxial tension run to their peaks with T rescaled to the latest σ_t, and a last rescaling of
 // both strengths matches σ_t itself; runs confirm both within the tolerance. The strengths are
 // the peaks extract-curves finds (smoothed, the walls' stress).
+// A ratio no C0/T gives is refused, unless the compressive strength has priority: then, as the
+// paper did for its rock (§4.2, a tensile strength of 40 MPa against the Brazilian test's 23),
+// C0/T stays the scene's and T and C0 are scaled together to σ_c alone, σ_t being what follows.
 #include "dem/scene.hpp"
 #include "packing/packing.hpp"
 
@@ -21,11 +24,14 @@
 
 namespace tomodem::calibrate {
 
+enum class StrengthPriority { both, compressive };
+
 struct StrengthTargets {
     double compressive_strength = 0; // σ_c, Pa
     double tensile_strength = 0;     // σ_t, Pa
     double tolerance = 0.02;         // relative, on each strength
-    int max_evaluations = 10;        // pairs of runs before giving up
+    StrengthPriority priority = StrengthPriority::both;
+    int max_evaluations = 10; // pairs of runs before giving up
     // Time steps per unit axial strain of the runs: 2000 per 2e-4 (the elastic runs take 5000;
     // the peaks move by less than the tolerance at half this rate, test_strength.cpp).
     double steps_per_strain = 1e7;
@@ -43,12 +49,20 @@ struct StrengthCalibration {
     double compressive_strength = 0, tensile_strength = 0; // of the last pair of runs
     std::vector<StrengthEvaluation> evaluations;
     double wall_time_s = 0;
+    // With the compressive strength's priority and σ_c/σ_t out of reach: σ_t is left over, and
+    // these are the least and largest ratios the runs gave.
+    bool tensile_left_over = false;
+    double reachable_ratio_low = 0, reachable_ratio_high = 0;
 };
+
+/// The values of --strength-priority and of a targets file's strength_priority.
+StrengthPriority strength_priority_from_name(const std::string& name);
 
 /// `scene`'s mortar material, made homogeneous, with its stiffnesses as they are: T and C0 are
 /// searched, starting from the scene's. `young_modulus` (Pa), the specimen's, sets how far the
 /// runs go (three times the strain of the target strength). Throws InputError for inconsistent
-/// targets (σ_c ≤ σ_t) or a ratio σ_c/σ_t the packing does not give for any C0/T, and
+/// targets (σ_c ≤ σ_t) or, without the compressive strength's priority, a ratio σ_c/σ_t the
+/// packing does not give for any C0/T, and
 /// std::runtime_error if a run shows no peak or the search does not converge.
 StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::Packing& packing,
                                        double young_modulus, const StrengthTargets& targets,

@@ -109,6 +109,17 @@ TargetsFile read_targets_file(const std::filesystem::path& path) {
             e.finish();
             continue;
         }
+        if (key == "strength_priority") {
+            Entry e(v, key, file);
+            out.strength_priority = e.text("value");
+            if (*out.strength_priority != "both" && *out.strength_priority != "compressive")
+                throw InputError(fmt::format("{}:{}: 'strength_priority.value' must be \"both\" or "
+                                             "\"compressive\"",
+                                             file, v.location().line()));
+            out.strength_priority_source = e.text("source");
+            e.finish();
+            continue;
+        }
         if (key == "triaxial_limit") {
             if (!v.is_array())
                 throw InputError(fmt::format("{}:{}: 'triaxial_limit' must be an array of tables "

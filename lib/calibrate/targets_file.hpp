@@ -29,6 +29,9 @@ struct TargetsFile {
     std::optional<std::filesystem::path> hydrostatic_curve; // relative paths: to the file's folder
     std::string hydrostatic_curve_source;
     std::vector<SourcedTriaxialLimit> triaxial_limits;
+    // "both" or "compressive" (calibrate/strength.hpp), with the reason for it.
+    std::optional<std::string> strength_priority;
+    std::string strength_priority_source;
 };
 
 /// Whether `source` marks an assumption.

@@ -79,6 +79,18 @@ TEST(CalibrateCompaction, CurvesTheLawCannotFollowAreRefused) {
     EXPECT_THROW(calibrate::calibrate_compaction(compaction_scene(), specimen(), t), InputError);
 }
 
+TEST(CalibrateCompaction, SaysWhenTheConsolidatedStiffnessIsBelowTheElasticOne) {
+    calibrate::CompactionCalibration c;
+    c.target.bulk_modulus = 14e9;
+    c.target.consolidated_modulus = 11.7e9;
+    c.result.consolidation_stiffness_ratio = 0.8;
+    const auto note = calibrate::consolidation_below_elastic(c);
+    EXPECT_NE(note.find("K_N3/K_N 0.8 is below 1"), std::string::npos) << note;
+    EXPECT_NE(note.find("11.7 GPa"), std::string::npos) << note;
+    c.result.consolidation_stiffness_ratio = 1.0;
+    EXPECT_EQ(calibrate::consolidation_below_elastic(c), "");
+}
+
 // The target is the ramp of a run with known compaction parameters: the calibration, started
 // from the affine relations, must find its features, the parameters themselves, and a curve that
 // its run at the default rate follows to within 2 % of the largest strain.

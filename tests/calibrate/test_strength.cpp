@@ -109,3 +109,29 @@ TEST(CalibrateStrength, InconsistentTargetsAreRefused) {
     t.tensile_strength = 4e6;
     EXPECT_THROW(calibrate::calibrate_strength(strength_scene(), specimen(), 25e9, t), InputError);
 }
+
+// A ratio σ_c/σ_t of 30 that no C0/T gives: refused by default, and with the compressive strength's
+// priority σ_c is matched at the scene's C0/T while σ_t is left over, as the paper's rock (§4.2).
+TEST(CalibrateStrength, WithTheCompressivePriorityAnUnreachableRatioLeavesTheTensileStrengthOver) {
+    omp_set_num_threads(1);
+    static const auto pk = test::random_packing(500, 0.008, 3);
+    const Scene scene = strength_scene();
+    calibrate::StrengthTargets t;
+    t.compressive_strength = 90e6;
+    t.tensile_strength = 3e6;
+    EXPECT_THROW(calibrate::calibrate_strength(scene, pk, 25e9, t), InputError);
+    t.priority = calibrate::StrengthPriority::compressive;
+    const auto c = calibrate::calibrate_strength(scene, pk, 25e9, t);
+    std::printf("sigma_c %.4g MPa, sigma_t %.4g MPa left over, reachable ratio %.3g to %.3g, %zu "
+                "pairs of runs\n",
+                c.compressive_strength / 1e6, c.tensile_strength / 1e6, c.reachable_ratio_low,
+                c.reachable_ratio_high, c.evaluations.size());
+    EXPECT_TRUE(c.tensile_left_over);
+    EXPECT_NEAR(c.compressive_strength, t.compressive_strength,
+                t.tolerance * t.compressive_strength);
+    EXPECT_LT(c.reachable_ratio_high, 30.0);
+    EXPECT_GT(c.tensile_strength, 90e6 / c.reachable_ratio_high * (1 - t.tolerance));
+    const auto& start = scene.parameters.pair[model::mortar_mortar];
+    EXPECT_NEAR(c.cohesion / c.tensile_link_strength, start.cohesion / start.tensile_strength,
+                1e-12);
+}

@@ -40,6 +40,8 @@ TEST(TargetsFile, TheShippedMortarTargetsAreSourcedAndTheirCurveIsFollowable) {
     }
     EXPECT_TRUE(calibrate::is_assumption(f.young_modulus->source));
     ASSERT_EQ(f.triaxial_limits.size(), 2u);
+    EXPECT_EQ(f.strength_priority, "compressive");
+    EXPECT_FALSE(f.strength_priority_source.empty());
     ASSERT_TRUE(f.hydrostatic_curve.has_value());
     EXPECT_EQ(f.hydrostatic_curve->parent_path(), path.parent_path()); // relative to the file
     const auto curve = curves::read_reference_csv(*f.hydrostatic_curve);
@@ -67,4 +69,7 @@ TEST(TargetsFile, ABadFileIsRefusedNamingItsLine) {
                   .find("'triaxial_limit[1].source' must be a non-empty string"),
               std::string::npos);
     EXPECT_NE(refusal("[young_modulus\n").find("t.toml:1:"), std::string::npos);
+    EXPECT_NE(refusal("[strength_priority]\nvalue = \"tensile\"\nsource = \"x\"\n")
+                  .find(":1: 'strength_priority.value' must be \"both\" or \"compressive\""),
+              std::string::npos);
 }
