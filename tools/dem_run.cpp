@@ -306,6 +306,19 @@ int main(int argc, char** argv) {
         r["initial_time_step_s"] = dt0;
         r["density_scaling_mass_increase"] = sim.engine->mass_increase();
         r["density_scaled_spheres"] = sim.engine->inertia_scaled_spheres();
+        r["ejected_spheres"] = sim.engine->ejected_spheres();
+        if (sim.engine->ejected_spheres() > 0) {
+            r["ejected_kinetic_energy_J"] = sim.engine->ejected_kinetic_energy();
+            r["ejected_max_speed_m_s"] = sim.engine->ejected_max_speed();
+            run.warn(fmt::format(
+                "{} sphere(s) were thrown out of the specimen, at up to {:.3g} m/s (fragments of "
+                "a brittle failure): parked where they left, their kinetic energy ({:.3g} J, "
+                "{:.2g} % of the boundary work) counted with the damping",
+                sim.engine->ejected_spheres(), sim.engine->ejected_max_speed(),
+                sim.engine->ejected_kinetic_energy(),
+                100 * sim.engine->ejected_kinetic_energy() /
+                    std::max(summary.last.boundary_work, 1e-300)));
+        }
         r["wall_time_s"] = seconds;
         r["interaction_updates_per_s"] = seconds > 0 ? updates / seconds : 0.0;
         r["peak_stress_Pa"] = summary.peak_stress;

@@ -83,8 +83,17 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
         const auto pair_start = std::chrono::steady_clock::now();
         const auto run = [&](LoadingType type, double strength, int threads) {
             omp_set_num_threads(threads);
-            return uniaxial_peak(s, packing, type, strain_cap * strength / young_modulus,
-                                 targets.steps_per_strain);
+            try {
+                return uniaxial_peak(s, packing, type, strain_cap * strength / young_modulus,
+                                     targets.steps_per_strain);
+            } catch (const InputError&) {
+                throw;
+            } catch (const std::exception& x) {
+                throw std::runtime_error(
+                    fmt::format("the {} run of T {:.4g} MPa, C0 {:.4g} MPa: {}",
+                                type == LoadingType::uniaxial_tension ? "tension" : "compression",
+                                t / 1e6, c0 / 1e6, x.what()));
+            }
         };
         // The two runs are independent: with two threads or more each takes half of them, so
         // on two cores the pair costs one run and gives what the runs give one after the other

@@ -1,16 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Stiff and extreme cases: consolidation stiffness K_N3/K_N of 10 and 100 under hydrostatic ramps
 // to 650 MPa and 1 GPa, a radius ratio of 10, a specimen where most links break, and time steps
-// above the critical one. Each run must stay finite, keep every sphere in the box (the engine
-// throws otherwise) and balance its energy within 1 %.
+// above the critical one, a sphere thrown out of the specimen (parked as a fragment at 20 m/s, an
+// instability at 5000 m/s). Each run must stay finite, keep every sphere in the box but parked
+// fragments (the engine throws otherwise) and balance its energy within 1 %.
+#include "dem/io/checkpoint.hpp"
 #include "dem/simulation.hpp"
 #include "test_materials.hpp"
 #include "test_packings.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <gtest/gtest.h>
 #include <omp.h>
+#include <unistd.h>
 
 using namespace tomodem;
 using namespace tomodem::dem;
@@ -221,4 +225,133 @@ TEST(StiffAndExtreme, ATimeStepThatConsolidationMakesTooLargeIsCaughtDuringTheRu
             << e.what();
         EXPECT_GT(steps, 100); // caught while running, not at the start
     }
+}
+
+namespace {
+
+/// A uniaxial compression of the jittered fcc whose corner sphere farthest from the centre is
+/// given `speed` (m/s) outwards at the start; its history and summary, or the run's error.
+struct Kicked {
+    Outcome outcome;
+    std::size_t ejected = 0;
+    double ejected_energy = 0, kick_energy = 0;
+    engine::Vec3 final_velocity = engine::Vec3::Zero(), final_position = engine::Vec3::Zero();
+    engine::Vec3 escape_low, escape_high;
+};
+
+Kicked kick_a_corner_sphere(double speed) {
+    auto s = test::uniform_scene(test::illustrative_mortar());
+    s.loading.type = LoadingType::uniaxial_compression;
+    s.loading.stop_axial_strain = 5e-4;
+    s.loading.axial_strain_rate = 5e-4 / (20000 * test::first_time_step(s, specimen()));
+    auto sim = prepare(s, specimen());
+    auto& p = sim.engine->particles();
+    const engine::Vec3 centre = 0.5 * (sim.specimen.low + sim.specimen.high);
+    std::size_t corner = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if ((p.position[i] - centre).norm() > (p.position[corner] - centre).norm())
+            corner = i;
+    p.velocity[corner] = speed * (p.position[corner] - centre).normalized();
+    Kicked k;
+    k.kick_energy = 0.5 * speed * speed / p.inverse_mass[corner];
+    loading::RunCallbacks cb;
+    cb.history = [&](const HistoryRecord& h) { k.outcome.history.push_back(h); };
+    k.outcome.summary = sim.protocol->run(s.output, cb);
+    k.ejected = sim.engine->ejected_spheres();
+    k.ejected_energy = sim.engine->ejected_kinetic_energy();
+    k.final_velocity = p.velocity[corner];
+    k.final_position = p.position[corner];
+    const engine::Vec3 size = sim.specimen.high - sim.specimen.low;
+    k.escape_low = sim.specimen.low - size;
+    k.escape_high = sim.specimen.high + size;
+    return k;
+}
+
+} // namespace
+
+// A sphere thrown out at a fragment's speed (20 m/s, a brittle failure's spalling) is parked
+// where it leaves the escape box, its kinetic energy counted with the damping: the run goes on,
+// and the energy put in (boundary work and the kick) balances within 1 %.
+TEST(StiffAndExtreme, AFragmentThrownOutOfTheSpecimenIsParkedNotAnInstability) {
+    omp_set_num_threads(1);
+    const auto k = kick_a_corner_sphere(20);
+    EXPECT_EQ(k.outcome.summary.stop_reason, "axial_strain");
+    EXPECT_EQ(k.ejected, 1u);
+    EXPECT_GT(k.ejected_energy, 0.0);
+    EXPECT_LT(k.ejected_energy, k.kick_energy);
+    EXPECT_EQ(k.final_velocity, engine::Vec3::Zero());
+    EXPECT_FALSE((k.final_position.array() > k.escape_low.array()).all() &&
+                 (k.final_position.array() < k.escape_high.array()).all());
+    const auto& h = k.outcome.history.back();
+    const double put_in = h.boundary_work + k.kick_energy;
+    const double accounted =
+        h.elastic + h.kinetic + h.damping + h.friction + h.fracture + h.compaction;
+    EXPECT_NEAR(accounted, put_in, 0.01 * put_in);
+}
+
+// Leaving at a tenth of its radius per step or faster is a blow-up, refused as one.
+TEST(StiffAndExtreme, ASphereLeavingTheBoxFasterThanAFragmentIsAnInstability) {
+    omp_set_num_threads(1);
+    try {
+        kick_a_corner_sphere(5000);
+        FAIL() << "a sphere thrown out at 5000 m/s was parked";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("over a tenth of its radius per step"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+// The parked fragments are part of a run's state: a run checkpointed after the ejection and
+// resumed ends as the straight run does, bit for bit, with the same fragment and energy.
+TEST(StiffAndExtreme, AParkedFragmentIsPartOfTheCheckpoint) {
+    omp_set_num_threads(1);
+    const auto straight = kick_a_corner_sphere(20);
+    ASSERT_EQ(straight.ejected, 1u);
+
+    auto s = test::uniform_scene(test::illustrative_mortar());
+    s.loading.type = LoadingType::uniaxial_compression;
+    s.loading.stop_axial_strain = 5e-4;
+    s.loading.axial_strain_rate = 5e-4 / (20000 * test::first_time_step(s, specimen()));
+    const auto path = std::filesystem::temp_directory_path() /
+                      ("tomodem-fragment-" + std::to_string(::getpid()) + ".checkpoint");
+    const io::CheckpointIdentity identity{"scene", "packing", 1};
+    {
+        auto sim = prepare(s, specimen());
+        auto& p = sim.engine->particles();
+        const engine::Vec3 centre = 0.5 * (sim.specimen.low + sim.specimen.high);
+        std::size_t corner = 0;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            if ((p.position[i] - centre).norm() > (p.position[corner] - centre).norm())
+                corner = i;
+        p.velocity[corner] = 20.0 * (p.position[corner] - centre).normalized();
+        std::vector<HistoryRecord> history;
+        bool written = false;
+        loading::RunCallbacks cb;
+        cb.history = [&](const HistoryRecord& h) { history.push_back(h); };
+        cb.checkpoint = [&](bool) {
+            if (!written && sim.engine->ejected_spheres() > 0 && sim.engine->steps() % 7 == 0) {
+                io::write_checkpoint(path, "{}", identity, *sim.protocol, history);
+                written = true;
+            }
+        };
+        cb.interrupted = [&] { return written; };
+        sim.protocol->run(s.output, cb);
+        ASSERT_TRUE(written);
+    }
+    auto sim = prepare(s, specimen());
+    sim.engine->prepare();
+    auto history = io::read_checkpoint(path, identity, *sim.protocol);
+    EXPECT_EQ(sim.engine->ejected_spheres(), 1u);
+    loading::RunCallbacks cb;
+    cb.history = [&](const HistoryRecord& h) { history.push_back(h); };
+    sim.protocol->run(s.output, cb);
+    EXPECT_EQ(sim.engine->ejected_spheres(), 1u);
+    EXPECT_EQ(sim.engine->ejected_kinetic_energy(), straight.ejected_energy);
+    ASSERT_EQ(history.size(), straight.outcome.history.size());
+    EXPECT_EQ(history.back().boundary_work, straight.outcome.history.back().boundary_work);
+    EXPECT_EQ(history.back().damping, straight.outcome.history.back().damping);
+    EXPECT_EQ(history.back().stress_walls, straight.outcome.history.back().stress_walls);
+    EXPECT_EQ(history.back().strain_platens, straight.outcome.history.back().strain_platens);
+    std::filesystem::remove(path);
 }

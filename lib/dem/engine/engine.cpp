@@ -14,6 +14,11 @@
 
 namespace tomodem::dem::engine {
 
+// A sphere outside the escape box that moves this many radii per step or more is a blow-up, not a
+// fragment: a tenth of its radius per step is about a tenth of its links' wave speed, where a
+// fragment of a brittle failure leaves at the failure strain times it (well under 1 %).
+constexpr double max_ejection_travel = 0.1;
+
 namespace {
 
 /// Per-thread partial sums added in thread order, so a sum does not depend on which thread
@@ -130,7 +135,7 @@ void Engine::rebuild_neighbours() {
         // The smallest gap between spheres that are not linked, searched up to the skin: until a
         // link breaks or spheres travel that far, no new contact can appear.
         const auto& l = model_->list();
-        const auto close = find_close_pairs(p_.position, p_.radius, 1.0, skin);
+        const auto close = find_close_pairs(p_.position, p_.radius, 1.0, skin, ejected_);
         std::size_t k = 0;
         dormant_gap_ = skin;
         for (const auto& c : close) {
@@ -149,7 +154,7 @@ void Engine::rebuild_neighbours() {
         detection_active_ = true;
 
     if (detection_active_) {
-        const auto close = find_close_pairs(p_.position, p_.radius, 1.0, skin);
+        const auto close = find_close_pairs(p_.position, p_.radius, 1.0, skin, ejected_);
         const auto& l = model_->list();
         std::vector<Pair> fresh;
         std::size_t k = 0;
@@ -332,17 +337,40 @@ bool Engine::wall_pass() {
     return stiffened;
 }
 
+void Engine::fit_free_spheres() {
+    std::vector<std::int32_t> free;
+    for (std::size_t i = 0; i < p_.size(); ++i)
+        if (p_.clamp[i] == free_motion && (ejected_.empty() || ejected_[i] == 0))
+            free.push_back(static_cast<std::int32_t>(i));
+    // A chain or a layer of free spheres has no homogeneous strain to fit.
+    free_spheres_ = StrainFit::determines_strain(p_.initial_position, free)
+                        ? StrainFit(p_.initial_position, std::move(free))
+                        : StrainFit();
+}
+
+void Engine::eject(std::size_t i) {
+    if (ejected_.empty())
+        ejected_.assign(p_.size(), 0);
+    ejected_[i] = 1;
+    ++ejected_count_;
+    Vec3& v = p_.velocity[i];
+    double energy = 0.5 * v.squaredNorm() / p_.inverse_mass[i];
+    if (p_.has_rotations()) {
+        energy += 0.5 * p_.angular_velocity[i].squaredNorm() / p_.inverse_inertia[i];
+        p_.angular_velocity[i] = Vec3::Zero();
+    }
+    ejected_max_speed_ = std::max(ejected_max_speed_, v.norm());
+    v = Vec3::Zero();
+    ejected_energy_ += energy;
+    p_.damping_work[i] += energy;
+    fit_free_spheres();
+}
+
 void Engine::prepare() {
     if (prepared_)
         return;
     prepared_ = true;
-    std::vector<std::int32_t> free;
-    for (std::size_t i = 0; i < p_.size(); ++i)
-        if (p_.clamp[i] == free_motion)
-            free.push_back(static_cast<std::int32_t>(i));
-    // A chain or a layer of free spheres has no homogeneous strain to fit.
-    if (StrainFit::determines_strain(p_.initial_position, free))
-        free_spheres_ = StrainFit(p_.initial_position, std::move(free));
+    fit_free_spheres();
     rebuild_neighbours();
     rebuild_gather();
     if (o_.density_scaling)
@@ -387,6 +415,8 @@ StepMeasures Engine::step(bool measure) {
         double* s = sums.of(omp_get_thread_num());
 #pragma omp for schedule(runtime)
         for (std::size_t i = 0; i < n; ++i) {
+            if (!ejected_.empty() && ejected_[i] != 0)
+                continue;
             Vec3 f = Vec3::Zero(), m = Vec3::Zero();
             for (auto k = first_start_[i]; k < first_start_[i + 1]; ++k) {
                 f -= force[k];
@@ -457,11 +487,17 @@ StepMeasures Engine::step(bool measure) {
                     "the run went unstable at step {}: sphere {} has a non-finite position (time "
                     "step {:.4g} s)",
                     steps_, p_.id[i], dt_));
-            if (!(x.array() > o_.escape_low.array()).all() ||
-                !(x.array() < o_.escape_high.array()).all())
+            const bool parked = !ejected_.empty() && ejected_[i] != 0;
+            if (parked || ((x.array() > o_.escape_low.array()).all() &&
+                           (x.array() < o_.escape_high.array()).all()))
+                continue;
+            const double speed = p_.velocity[i].norm();
+            if (speed * dt_ > max_ejection_travel * p_.radius[i])
                 throw std::runtime_error(fmt::format(
-                    "the run went unstable at step {}: sphere {} left the box (time step {:.4g} s)",
-                    steps_, p_.id[i], dt_));
+                    "the run went unstable at step {}: sphere {} left the box at {:.4g} m/s, "
+                    "over a tenth of its radius per step (time step {:.4g} s)",
+                    steps_, p_.id[i], speed, dt_));
+            eject(i);
         }
     }
 
@@ -545,6 +581,8 @@ void Engine::save(const StateWriter& out) const {
     spheres.put("inverse_inertia", p_.inverse_inertia);
     spheres.put("damping_work", p_.damping_work);
     spheres.put("clamp", p_.clamp);
+    if (ejected_count_ > 0)
+        spheres.put("ejected", ejected_);
 
     auto walls = out.group("walls");
     std::array<std::uint8_t, 6> active{};
@@ -581,6 +619,10 @@ void Engine::save(const StateWriter& out) const {
     counters.put("boundary_work", boundary_work_);
     counters.put("mass_increase", mass_increase_);
     counters.put("inertia_scaled_spheres", inertia_scaled_);
+    if (ejected_count_ > 0) {
+        counters.put("ejected_energy", ejected_energy_);
+        counters.put("ejected_max_speed", ejected_max_speed_);
+    }
 
     auto verlet = out.group("neighbours");
     verlet.put("reference_position", reference_position_);
@@ -618,6 +660,15 @@ void Engine::restore(const StateReader& in) {
     spheres.get("inverse_inertia", p_.inverse_inertia, n);
     spheres.get("damping_work", p_.damping_work, n);
     spheres.get("clamp", p_.clamp, n);
+    ejected_.clear();
+    ejected_count_ = 0;
+    ejected_energy_ = ejected_max_speed_ = 0;
+    if (spheres.has("ejected")) {
+        spheres.get("ejected", ejected_, n);
+        ejected_count_ = static_cast<std::size_t>(
+            std::count_if(ejected_.begin(), ejected_.end(), [](auto e) { return e != 0; }));
+    }
+    fit_free_spheres();
 
     const auto walls = in.group("walls");
     std::array<std::uint8_t, 6> active{};
@@ -654,6 +705,10 @@ void Engine::restore(const StateReader& in) {
     counters.get("boundary_work", boundary_work_);
     counters.get("mass_increase", mass_increase_);
     counters.get("inertia_scaled_spheres", inertia_scaled_);
+    if (ejected_count_ > 0) {
+        counters.get("ejected_energy", ejected_energy_);
+        counters.get("ejected_max_speed", ejected_max_speed_);
+    }
 
     const auto verlet = in.group("neighbours");
     verlet.get("reference_position", reference_position_, n);

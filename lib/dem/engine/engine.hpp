@@ -85,8 +85,11 @@ public:
     /// (done by the first step() otherwise).
     void prepare();
 
-    /// One step; throws std::runtime_error if the motion went unstable (non-finite position, or a
-    /// sphere outside the escape box).
+    /// One step; throws std::runtime_error if the motion went unstable: a non-finite position, or
+    /// a sphere that leaves the escape box faster than a tenth of its radius per step. A slower
+    /// one is a fragment thrown out of the specimen (a brittle failure's spalling): it is parked
+    /// where it left, out of the motion and the neighbour search, and its kinetic energy is
+    /// counted with the damping, since it leaves the system.
     StepMeasures step(bool measure);
 
     const Particles& particles() const { return p_; }
@@ -116,6 +119,11 @@ public:
     std::size_t inertia_scaled_spheres() const { return inertia_scaled_; }
     std::int64_t steps() const { return steps_; }
     bool contact_detection_active() const { return detection_active_; }
+    /// The fragments parked so far (see step()), the kinetic energy they took with them, J, and
+    /// the fastest one's speed, m/s.
+    std::size_t ejected_spheres() const { return ejected_count_; }
+    double ejected_kinetic_energy() const { return ejected_energy_; }
+    double ejected_max_speed() const { return ejected_max_speed_; }
 
     /// The spheres whose displacements give StepMeasures::gauge_strain (at least four, not all
     /// in one plane; throws InputError otherwise).
@@ -150,6 +158,10 @@ private:
     /// Index of a sphere in wall w's contacts (it must be near the wall).
     std::size_t wall_contact_index(int w, std::size_t sphere) const;
     void measure_state(StepMeasures& out) const;
+    /// Parks sphere i, thrown out of the specimen (see step()).
+    void eject(std::size_t i);
+    /// The fitted strain's spheres: the free ones that were not thrown out.
+    void fit_free_spheres();
     Eigen::Matrix3d stress_moment() const;
 
     Particles p_;
@@ -186,6 +198,10 @@ private:
     double dormant_gap_ = INFINITY; // smallest unlinked gap at the start, m
     double dormant_travel_ = 0;     // bound on any sphere's travel since the start, m
     double max_displacement_ = 0;   // since the last build, m
+    // 1 for a parked fragment; empty until the first.
+    std::vector<std::uint8_t> ejected_;
+    std::size_t ejected_count_ = 0;
+    double ejected_energy_ = 0, ejected_max_speed_ = 0;
 };
 
 } // namespace tomodem::dem::engine

@@ -28,14 +28,17 @@ struct Grid {
     }
 };
 
-Grid build_grid(const std::vector<Vec3>& x, double cell) {
+Grid build_grid(const std::vector<Vec3>& x, double cell,
+                const std::vector<std::uint8_t>& left_out) {
     Grid g;
     const std::size_t n = x.size();
-    Vec3 lo = x[0], hi = x[0];
-    for (const auto& p : x) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-    }
+    const auto in = [&](std::size_t i) { return left_out.empty() || left_out[i] == 0; };
+    Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+    for (std::size_t i = 0; i < n; ++i)
+        if (in(i)) {
+            lo = lo.cwiseMin(x[i]);
+            hi = hi.cwiseMax(x[i]);
+        }
     // Never more cells than about 8 per sphere, whatever the cell size asked for.
     const double volume = std::max((hi - lo).prod(), 1e-300);
     g.cell = std::max(cell, std::cbrt(volume / (8.0 * static_cast<double>(n))));
@@ -46,17 +49,21 @@ Grid build_grid(const std::vector<Vec3>& x, double cell) {
     const std::size_t cells = static_cast<std::size_t>(g.dims[0] * g.dims[1] * g.dims[2]);
     std::vector<std::int64_t> cell_of(n);
     g.start.assign(cells + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-        cell_of[i] = g.index(g.cell_of(x[i]));
-        ++g.start[static_cast<std::size_t>(cell_of[i]) + 1];
-    }
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        if (in(i)) {
+            cell_of[i] = g.index(g.cell_of(x[i]));
+            ++g.start[static_cast<std::size_t>(cell_of[i]) + 1];
+            ++kept;
+        }
     for (std::size_t c = 0; c < cells; ++c)
         g.start[c + 1] += g.start[c];
-    g.items.resize(n);
+    g.items.resize(kept);
     std::vector<std::int32_t> fill(g.start.begin(), g.start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
-        g.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] =
-            static_cast<std::int32_t>(i);
+        if (in(i))
+            g.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] =
+                static_cast<std::int32_t>(i);
     return g;
 }
 
@@ -64,9 +71,11 @@ Grid build_grid(const std::vector<Vec3>& x, double cell) {
 
 std::vector<PairWithRatio> find_close_pairs(const std::vector<Vec3>& x,
                                             const std::vector<double>& r, double factor,
-                                            double margin) {
+                                            double margin,
+                                            const std::vector<std::uint8_t>& left_out) {
     const std::size_t n = x.size();
-    if (n < 2)
+    if (n < 2 ||
+        (!left_out.empty() && std::count(left_out.begin(), left_out.end(), std::uint8_t{0}) < 2))
         return {};
     std::vector<double> sorted_r(r);
     const std::size_t q = (n * 9) / 10;
@@ -74,7 +83,7 @@ std::vector<PairWithRatio> find_close_pairs(const std::vector<Vec3>& x,
                      sorted_r.end());
     const double typical = sorted_r[q];
     const double r_max = *std::max_element(r.begin(), r.end());
-    const Grid g = build_grid(x, 2 * factor * typical + margin);
+    const Grid g = build_grid(x, 2 * factor * typical + margin, left_out);
 
     auto consider = [&](std::int32_t a, std::int32_t b, std::vector<PairWithRatio>& dst) {
         const double sum = r[static_cast<std::size_t>(a)] + r[static_cast<std::size_t>(b)];
@@ -90,6 +99,8 @@ std::vector<PairWithRatio> find_close_pairs(const std::vector<Vec3>& x,
         // large spheres scan every cell their range reaches, for all partners.
 #pragma omp for schedule(dynamic, 256) nowait
         for (std::size_t ia = 0; ia < n; ++ia) {
+            if (!left_out.empty() && left_out[ia] != 0)
+                continue;
             const auto a = static_cast<std::int32_t>(ia);
             const bool large = r[ia] > typical;
             const double reach = large ? factor * (r[ia] + r_max) + margin : g.cell;

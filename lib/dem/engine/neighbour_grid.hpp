@@ -18,9 +18,11 @@ struct PairWithRatio {
     double ratio; // D / (R_a + R_b)
 };
 
-/// Every pair a < b with D ≤ factor (R_a + R_b) + margin, sorted, with its D / (R_a + R_b).
+/// Every pair a < b with D ≤ factor (R_a + R_b) + margin, sorted, with its D / (R_a + R_b),
+/// among the spheres that `left_out` (empty, or one flag per sphere) does not mark.
 std::vector<PairWithRatio> find_close_pairs(const std::vector<Vec3>& position,
                                             const std::vector<double>& radius, double factor,
-                                            double margin);
+                                            double margin,
+                                            const std::vector<std::uint8_t>& left_out = {});
 
 } // namespace tomodem::dem::engine
