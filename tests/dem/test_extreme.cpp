@@ -239,12 +239,17 @@ struct Kicked {
     engine::Vec3 escape_low, escape_high;
 };
 
-Kicked kick_a_corner_sphere(double speed) {
+/// The uniaxial compression of kick_a_corner_sphere().
+Scene kick_scene() {
     auto s = test::uniform_scene(test::illustrative_mortar());
     s.loading.type = LoadingType::uniaxial_compression;
     s.loading.stop_axial_strain = 5e-4;
     s.loading.axial_strain_rate = 5e-4 / (20000 * test::first_time_step(s, specimen()));
-    auto sim = prepare(s, specimen());
+    return s;
+}
+
+/// Gives the corner sphere of `sim` farthest from the centre `speed` outwards; returns it.
+std::size_t kick_the_corner(Simulation& sim, double speed) {
     auto& p = sim.engine->particles();
     const engine::Vec3 centre = 0.5 * (sim.specimen.low + sim.specimen.high);
     std::size_t corner = 0;
@@ -252,6 +257,14 @@ Kicked kick_a_corner_sphere(double speed) {
         if ((p.position[i] - centre).norm() > (p.position[corner] - centre).norm())
             corner = i;
     p.velocity[corner] = speed * (p.position[corner] - centre).normalized();
+    return corner;
+}
+
+Kicked kick_a_corner_sphere(double speed) {
+    const Scene s = kick_scene();
+    auto sim = prepare(s, specimen());
+    const std::size_t corner = kick_the_corner(sim, speed);
+    const auto& p = sim.engine->particles();
     Kicked k;
     k.kick_energy = 0.5 * speed * speed / p.inverse_mass[corner];
     loading::RunCallbacks cb;
@@ -309,22 +322,13 @@ TEST(StiffAndExtreme, AParkedFragmentIsPartOfTheCheckpoint) {
     const auto straight = kick_a_corner_sphere(20);
     ASSERT_EQ(straight.ejected, 1u);
 
-    auto s = test::uniform_scene(test::illustrative_mortar());
-    s.loading.type = LoadingType::uniaxial_compression;
-    s.loading.stop_axial_strain = 5e-4;
-    s.loading.axial_strain_rate = 5e-4 / (20000 * test::first_time_step(s, specimen()));
+    const Scene s = kick_scene();
     const auto path = std::filesystem::temp_directory_path() /
                       ("tomodem-fragment-" + std::to_string(::getpid()) + ".checkpoint");
     const io::CheckpointIdentity identity{"scene", "packing", 1};
     {
         auto sim = prepare(s, specimen());
-        auto& p = sim.engine->particles();
-        const engine::Vec3 centre = 0.5 * (sim.specimen.low + sim.specimen.high);
-        std::size_t corner = 0;
-        for (std::size_t i = 0; i < p.size(); ++i)
-            if ((p.position[i] - centre).norm() > (p.position[corner] - centre).norm())
-                corner = i;
-        p.velocity[corner] = 20.0 * (p.position[corner] - centre).normalized();
+        kick_the_corner(sim, 20);
         std::vector<HistoryRecord> history;
         bool written = false;
         loading::RunCallbacks cb;
