@@ -14,6 +14,8 @@ tomodem_test(test_dem_limit_state_stop SOURCES test_limit_state_stop.cpp DEPS to
   tomodem_dem_test_packings LABELS dem)
 tomodem_test(test_dem_extreme SOURCES test_extreme.cpp DEPS tomodem::dem tomodem_dem_test_packings
   LABELS dem)
+tomodem_test(test_dem_sheared_links SOURCES test_sheared_links.cpp DEPS tomodem::dem
+  tomodem_dem_test_packings LABELS dem)
 tomodem_test(test_dem_scene_file SOURCES test_scene_file.cpp DEPS tomodem::dem LABELS dem)
 tomodem_test(test_dem_linear_network SOURCES test_linear_network.cpp
   DEPS tomodem::dem tomodem_dem_test_packings LABELS dem)

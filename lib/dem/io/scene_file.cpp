@@ -254,6 +254,10 @@ void read_model(Table& t, Scene& s) {
     s.parameters.cohesion_reading = t.choice(scene_key("model", "c1_reading")) == "bilinear_link"
                                         ? laws::CohesionReading::bilinear_link
                                         : laws::CohesionReading::contact_cohesion;
+    s.parameters.sheared_link_reference =
+        t.choice(scene_key("model", "sheared_link_reference")) == "touching_distance"
+            ? model::ShearedLinkReference::touching_distance
+            : model::ShearedLinkReference::initial_distance;
     t.finish();
 }
 

@@ -45,6 +45,18 @@ std::vector<SceneKey> make_keys() {
          "contacts without cohesion)",
          [](const Scene&) { return std::string("`\"contact_cohesion\"`"); },
          {"contact_cohesion", "bilinear_link"}},
+        {"model",
+         "sheared_link_reference",
+         K::choice,
+         "–",
+         "",
+         any,
+         "the reference distance of the contact a link becomes when it breaks in shear "
+         "(docs/model.md, \"Links that break\"): `\"initial_distance\"` (D_init, as YADE's "
+         "JCFpm) or `\"touching_distance\"` (R_a + R_b where shorter: no spring is left across "
+         "the gap of a link created between spheres that did not touch)",
+         [](const Scene&) { return std::string("`\"initial_distance\"`"); },
+         {"initial_distance", "touching_distance"}},
 
         {"materials", "density", K::number, "kg/m³", "required", Bounds::positive(),
          "material density; spheres get density / solid fraction so the specimen keeps the "

@@ -81,6 +81,7 @@ void ConcreteModel::append(std::int32_t a, std::int32_t b, InteractionState s, d
     shear_force_.emplace_back(Vec3::Zero());
     friction_work_.push_back(0);
     rupture_release_.push_back(0);
+    compaction_before_rupture_.push_back(0);
 }
 
 void ConcreteModel::sort_by_pair() {
@@ -122,6 +123,29 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
     const Vec3* v = p.velocity.data();
     const Vec3* w = p.has_rotations() ? p.angular_velocity.data() : nullptr;
     const double* radius = p.radius.data();
+    const bool rebase_sheared =
+        parameters_.sheared_link_reference == model::ShearedLinkReference::touching_distance;
+    // The normal force of a link that has just broken in shear, now a contact: from D_init, or
+    // rebased to the touching distance where that is shorter, its compaction so far kept in the
+    // books and its history continued from there (cp, cs become the contact's).
+    const auto sheared_contact_force = [&](std::size_t k, const PairLaw& law,
+                                           laws::CompressionParameters& cp,
+                                           laws::CompressionState& cs, double distance) {
+        double ref = d_ref_[k];
+        const double touch = radius[static_cast<std::size_t>(list_.first[k])] +
+                             radius[static_cast<std::size_t>(list_.second[k])];
+        if (rebase_sheared && touch < ref) {
+            const double before = laws::compression_dissipated_energy(cp, cs);
+            cs.delta_max = std::max(0.0, cs.delta_max - (ref - touch));
+            if constexpr (Compaction)
+                cp = law.compression(kn_[k], touch);
+            compaction_before_rupture_[k] += before - laws::compression_dissipated_energy(cp, cs);
+            d_ref_[k] = ref = touch;
+        }
+        const double fn = laws::compression_force(cp, cs, ref - distance).force;
+        delta_max_[k] = cs.delta_max;
+        return fn;
+    };
     bool broke = false, stiffened = false;
     // Blocks of engine::shear_lanes interactions at fixed places, whatever the thread count: the
     // shear kinematics of a block run as vector instructions, then the laws per interaction.
@@ -216,7 +240,7 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
                 // φ_i has a negative shear strength and breaks in shear, as with a shear spring.
                 if (st == link && laws::link_shear_strength(law.shear(kn, area_[k]), fn) < 0) {
                     const double before = laws::link_normal_stored_energy(cp, tp, ls, fn);
-                    fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
+                    fn = sheared_contact_force(k, law, cp, cs, g.distance);
                     rupture_release_[k] += before - laws::compression_stored_energy(cp, cs, fn);
                     st = broken_in_shear;
                     broke = true;
@@ -245,7 +269,7 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
                                 const double before =
                                     laws::link_normal_stored_energy(cp, tp, ls, fn) +
                                     laws::shear_stored_energy(sp, trial_squared);
-                                fn = laws::compression_force(cp, cs, d_ref - g.distance).force;
+                                fn = sheared_contact_force(k, law, cp, cs, g.distance);
                                 const double limit = laws::contact_shear_strength(sp, fn);
                                 const double trial = std::sqrt(trial_squared);
                                 if (trial > limit)
@@ -363,8 +387,10 @@ void ConcreteModel::remove_separated_contacts(const engine::Particles& p, double
     for (std::size_t k = 0; k < n; ++k) {
         if (!keep(k)) {
             retired_friction_ += friction_work_[k];
-            retired_compaction_ += laws::compression_dissipated_energy(
-                laws_[type_[k]].compression(kn_[k], d_ref_[k]), {delta_max_[k]});
+            retired_compaction_ +=
+                compaction_before_rupture_[k] +
+                laws::compression_dissipated_energy(laws_[type_[k]].compression(kn_[k], d_ref_[k]),
+                                                    {delta_max_[k]});
             continue;
         }
         for_each_column(*this, [&](const char*, auto& v) { v[out] = v[k]; });
@@ -412,7 +438,8 @@ engine::InteractionEnergies ConcreteModel::energies(const engine::Particles& p) 
         if (law.shear_ratio > 0)
             e.elastic += 0.5 * shear_force_[k].squaredNorm() / (law.shear_ratio * kn_[k]);
         e.friction += friction_work_[k];
-        e.compaction += laws::compression_dissipated_energy(cp, ls.compression);
+        e.compaction +=
+            compaction_before_rupture_[k] + laws::compression_dissipated_energy(cp, ls.compression);
         if (state_[k] != contact && std::isfinite(tp.f_max))
             e.fracture += laws::tension_dissipated_energy(tp, ls.tension);
         e.fracture += rupture_release_[k];

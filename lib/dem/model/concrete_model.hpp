@@ -105,6 +105,7 @@ private:
         f("shear_force", self.shear_force_);
         f("friction_work", self.friction_work_);
         f("rupture_release", self.rupture_release_);
+        f("compaction_before_rupture", self.compaction_before_rupture_);
     }
 
     ModelParameters parameters_;
@@ -118,9 +119,12 @@ private:
     std::vector<double> area_;      // S_int, m²
     std::vector<double> delta_max_; // compaction history, m
     std::vector<double> u_max_;     // tension history, m
-    std::vector<engine::Vec3> shear_force_;                // on `second`, N
-    std::vector<double> friction_work_;                    // dissipated by slip, J
-    std::vector<double> rupture_release_;                  // elastic energy released at rupture, J
+    std::vector<engine::Vec3> shear_force_; // on `second`, N
+    std::vector<double> friction_work_;     // dissipated by slip, J
+    std::vector<double> rupture_release_;   // elastic energy released at rupture, J
+    // Compaction work of a sheared link rebased to its touching distance, J: the contact's
+    // compaction history starts again from there.
+    std::vector<double> compaction_before_rupture_;
     double retired_friction_ = 0, retired_compaction_ = 0; // of removed contacts, J
     std::uint64_t version_ = 0;
 };

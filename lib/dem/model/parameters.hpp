@@ -70,10 +70,17 @@ InteractionMaterial interface_material(const InteractionMaterial& mortar,
 void validate(const InteractionMaterial& m, const std::string& where,
               laws::CohesionReading reading);
 
+/// The reference distance of the contact a link becomes when it breaks in shear (docs/model.md,
+/// "Links that break"): its creation distance D_init, as YADE's JCFpm keeps it, or the touching
+/// distance R_a + R_b where that is shorter, so a link created across a gap leaves no spring
+/// across it.
+enum class ShearedLinkReference : unsigned char { initial_distance, touching_distance };
+
 struct ModelParameters {
     std::array<InteractionMaterial, pair_type_count> pair; // indexed by PairType
     std::array<double, 3> density{0, 0, 0}; // particle density per phase code, kg/m³
     laws::CohesionReading cohesion_reading = laws::CohesionReading::contact_cohesion;
+    ShearedLinkReference sheared_link_reference = ShearedLinkReference::initial_distance;
 };
 
 } // namespace tomodem::dem::model
