@@ -194,8 +194,8 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
             throw InputError(fmt::format(
                 "the target ratio sigma_c/sigma_t = {:.3g} is beyond what this packing and its "
                 "other micro-parameters give for C0/T from {} to {}: the runs gave {:.3g} to "
-                "{:.3g} (the softening zeta and the friction angle phi_i move the reachable "
-                "range; or give the compressive strength priority, as the paper did for its rock)",
+                "{:.3g} (K_S/K_N, set by nu, moves the reachable range most; or give the "
+                "compressive strength priority, as the paper did for its rock)",
                 sc / st, smallest_cohesion_ratio, largest_cohesion_ratio, r_min, r_max));
         out.tensile_left_over = true;
         out.reachable_ratio_low = r_min;
