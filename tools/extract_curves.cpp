@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
                    "plateau, contractancy-dilatancy transition, residual strength; a loading "
                    "path stage by stage) and figures (PNG + SVG in the paper's layout) from "
                    "dem-run result files.");
-    std::vector<std::string> inputs, experimental, labels;
+    std::vector<std::string> inputs, experimental, labels, weakened_mortar;
     std::string output, limits, summary, stages, plot, stress_paths, title,
         stress = "walls", strain = "gauges", fit_range = "0.1:0.4", stage_fit_range = "0.1:0.4";
     // Concrete, mortar and rock stay linear under hydrostatic pressure up to about 50 MPa; past
@@ -76,6 +76,12 @@ int main(int argc, char** argv) {
     app.add_option("--experimental", experimental,
                    "Measured curve CSV(s) to overlay (eps_a, eps_t, eps_v, q_MPa, p_MPa, ...; "
                    "see docs/formats.md)")
+        ->check(CLI::ExistingFile);
+    app.add_option("--weakened-mortar", weakened_mortar,
+                   "Results of the same campaign with the mortar's T and C0 halved (a uniaxial "
+                   "compression and a triaxial test at one of the inputs' confinements): adds the "
+                   "finding that at high confinement the limit state depends little on the "
+                   "mortar's strength")
         ->check(CLI::ExistingFile);
     app.add_option("--label", labels, "Legend label of each input, in order");
     app.add_option("--title", title, "Figure title (default: from the loading)");
@@ -164,15 +170,18 @@ int main(int argc, char** argv) {
             paths_gnu_out.emplace(stress_paths + ".gnu");
         }
 
+        const auto read = [&](const std::string& path) {
+            run.add_input(path);
+            AnalysedTest t;
+            t.history = read_history(
+                path, source, strain == "gauges" ? StrainSource::gauges : StrainSource::platens,
+                parse_history_format(input_format));
+            t.curve = to_compression_positive(t.history);
+            return t;
+        };
         std::vector<AnalysedTest> tests;
         for (std::size_t i = 0; i < inputs.size(); ++i) {
-            run.add_input(inputs[i]);
-            AnalysedTest t;
-            t.history =
-                read_history(inputs[i], source,
-                             strain == "gauges" ? StrainSource::gauges : StrainSource::platens,
-                             parse_history_format(input_format));
-            t.curve = to_compression_positive(t.history);
+            AnalysedTest t = read(inputs[i]);
             if (t.history.loading == Loading::path) {
                 if (summary_out)
                     throw InputError(fmt::format("'{}' is a loading path: --summary tabulates "
@@ -209,7 +218,26 @@ int main(int argc, char** argv) {
                 summary_rows.push_back({test_name(t.history.source), &t.history, &t.states});
                 states.push_back(&t.states);
             }
-        const auto findings = confinement_findings(states);
+        auto findings = confinement_findings(states);
+        if (!weakened_mortar.empty()) {
+            std::vector<AnalysedTest> weakened;
+            std::vector<const LimitStates*> weakened_states;
+            for (const auto& path : weakened_mortar) {
+                AnalysedTest t = read(path);
+                if (t.history.loading == Loading::path)
+                    throw InputError("--weakened-mortar '" + path + "' is a loading path");
+                t.states = find_limit_states(t.history, t.curve, options_for(t.history));
+                weakened.push_back(std::move(t));
+            }
+            for (const auto& t : weakened)
+                weakened_states.push_back(&t.states);
+            const auto m = mortar_strength_finding(states, weakened_states);
+            if (m.empty())
+                throw InputError("--weakened-mortar needs a uniaxial compression and a triaxial "
+                                 "test at one of the inputs' confinements, among both the inputs "
+                                 "and the weakened results");
+            findings.insert(findings.end(), m.begin(), m.end());
+        }
         nlohmann::json findings_json = nlohmann::json::array();
         for (const auto& f : findings) {
             run.info("finding: " + f.statement);

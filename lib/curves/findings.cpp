@@ -116,4 +116,43 @@ std::vector<Finding> confinement_findings(const std::vector<const LimitStates*>&
     return out;
 }
 
+std::vector<Finding> mortar_strength_finding(const std::vector<const LimitStates*>& tests,
+                                             const std::vector<const LimitStates*>& weakened) {
+    const auto find = [](const std::vector<const LimitStates*>& set, Loading loading,
+                         double pressure) -> const LimitStates* {
+        for (const auto* s : set)
+            if (s->loading == loading &&
+                (loading == Loading::uniaxial_compression || s->confining_pressure_pa == pressure))
+                return s;
+        return nullptr;
+    };
+    const LimitStates *uc = find(tests, Loading::uniaxial_compression, 0),
+                      *uc_weak = find(weakened, Loading::uniaxial_compression, 0);
+    const LimitStates *high = nullptr, *high_weak = nullptr;
+    for (const auto* s : tests)
+        if (s->loading == Loading::triaxial &&
+            (!high || s->confining_pressure_pa > high->confining_pressure_pa))
+            if (const auto* w = find(weakened, Loading::triaxial, s->confining_pressure_pa)) {
+                high = s;
+                high_weak = w;
+            }
+    if (!uc || !uc_weak || !high)
+        return {};
+    const double uniaxial_change = uc_weak->limit.sigma_a / uc->limit.sigma_a - 1;
+    const double confined_change = high_weak->limit.q / high->limit.q - 1;
+    const bool bounded = limit_reached(uc->limit_kind) && limit_reached(uc_weak->limit_kind) &&
+                         limit_reached(high->limit_kind) && limit_reached(high_weak->limit_kind);
+    const Verdict v = !bounded ? Verdict::undecided
+                      : std::abs(confined_change) < 0.25 * std::abs(uniaxial_change)
+                          ? Verdict::holds
+                          : Verdict::fails;
+    return {{"mortar_strength", v,
+             fmt::format("at high confinement the limit state depends little on the mortar's "
+                         "strength (mortar weakened: sigma_c {:.4g} -> {:.4g} MPa, {:+.1f} %; q at "
+                         "{} {:.5g} -> {:.5g} MPa, {:+.2f} %): {}",
+                         std::abs(uc->limit.sigma_a) / 1e6, std::abs(uc_weak->limit.sigma_a) / 1e6,
+                         100 * uniaxial_change, confinement(*high), high->limit.q / 1e6,
+                         high_weak->limit.q / 1e6, 100 * confined_change, verdict_name(v))}};
+}
+
 } // namespace tomodem::curves

@@ -24,4 +24,13 @@ struct Finding {
 /// The findings on the compression tests among `tests` (at least two confinements; none else).
 std::vector<Finding> confinement_findings(const std::vector<const LimitStates*>& tests);
 
+/// The finding that at high confinement the limit state depends little on the mortar's strength
+/// (id mortar_strength): `weakened` are tests of the same campaign with the mortar's T and C0
+/// halved. It compares the change of the uniaxial compressive strength with that of q at the
+/// highest confinement both sets hold, and holds when the latter is under a quarter of the
+/// former [design: "much less"]; undecided when a limit of the four is a lower bound. Empty
+/// when either set lacks a uniaxial compression or a triaxial test at a shared confinement.
+std::vector<Finding> mortar_strength_finding(const std::vector<const LimitStates*>& tests,
+                                             const std::vector<const LimitStates*>& weakened);
+
 } // namespace tomodem::curves

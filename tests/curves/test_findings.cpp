@@ -20,6 +20,7 @@ struct Campaign {
         s.confining_pressure_pa = confinement_mpa * 1e6;
         s.limit_kind = kind;
         s.limit.q = q_mpa * 1e6;
+        s.limit.sigma_a = (q_mpa + confinement_mpa) * 1e6;
         s.limit.eps_a = eps_a;
         if (transition)
             s.transition = StatePoint{};
@@ -95,6 +96,38 @@ TEST(Findings, OneConfinementOrNoCompressionTestGivesNone) {
     c.states[1].loading = Loading::hydrostatic;
     c.states[1].confining_pressure_pa = 650e6;
     EXPECT_TRUE(confinement_findings(c.rows()).empty());
+}
+
+// The weakened campaign halves the uniaxial strength; the 650 MPa limit moves by 2 % (holds), by
+// 20 % (more than a quarter of 50 %: does not hold), or is a lower bound (undecided). The
+// comparison is at the highest confinement both campaigns have.
+TEST(Findings, TheMortarStrengthFindingComparesUniaxialAndHighestSharedConfinement) {
+    const auto c = paper_like();
+    const auto weakened = [](double q650, LimitKind kind) {
+        Campaign w;
+        w.add(0, LimitKind::peak, 15, 0.002, true);
+        w.add(200, LimitKind::plateau, 400, 0.03, true);
+        w.add(650, kind, q650, 0.08, true);
+        return w;
+    };
+    const auto holds = weakened(980, LimitKind::plateau);
+    const auto f = mortar_strength_finding(c.rows(), holds.rows());
+    ASSERT_EQ(f.size(), 1u);
+    EXPECT_EQ(f[0].id, "mortar_strength");
+    EXPECT_EQ(f[0].verdict, Verdict::holds) << f[0].statement;
+    EXPECT_NE(f[0].statement.find("-50.0 %"), std::string::npos) << f[0].statement;
+    EXPECT_NE(f[0].statement.find("q at 650 MPa 1000 -> 980 MPa, -2.00 %"), std::string::npos)
+        << f[0].statement;
+    EXPECT_EQ(
+        mortar_strength_finding(c.rows(), weakened(800, LimitKind::plateau).rows())[0].verdict,
+        Verdict::fails);
+    EXPECT_EQ(mortar_strength_finding(c.rows(), weakened(980, LimitKind::end_of_history).rows())[0]
+                  .verdict,
+              Verdict::undecided);
+    Campaign no_shared;
+    no_shared.add(0, LimitKind::peak, 15, 0.002, true);
+    no_shared.add(400, LimitKind::plateau, 700, 0.05, true);
+    EXPECT_TRUE(mortar_strength_finding(c.rows(), no_shared.rows()).empty());
 }
 
 } // namespace

@@ -332,6 +332,8 @@ TEST(ExtractCurves, UsageErrorsExitWithTwo) {
         {{(dir / "exp.csv").string(), "--limits", out + ".json", "--input-format", "result"},
          "not an HDF5 file"},
         {{uc.string(), "--limits", (dir / "no" / "such" / "dir.json").string()}, "dir.json"},
+        {{uc.string(), tx.string(), "--limits", out + ".json", "--weakened-mortar", uc.string()},
+         "--weakened-mortar needs a uniaxial compression and a triaxial test"},
     };
     for (const auto& [args, message] : cases) {
         const auto r = test::run_tool("extract-curves", args);
@@ -340,6 +342,28 @@ TEST(ExtractCurves, UsageErrorsExitWithTwo) {
         EXPECT_EQ(lines_with(r.err, "error"), 1u) << r.err;
     }
     EXPECT_FALSE(fs::exists(out + ".json"));
+}
+
+TEST(ExtractCurves, AWeakenedMortarCampaignAddsTheMortarStrengthFinding) {
+    const auto dir = test::scratch_dir();
+    auto weak_uc = uniaxial();
+    weak_uc.peak_q_pa = 15e6;
+    const std::vector<std::string> args = {result(dir, "uc.h5", uniaxial()).string(),
+                                           result(dir, "tx.h5", triaxial(50, 150)).string(),
+                                           "--summary",
+                                           (dir / "summary.csv").string(),
+                                           "--weakened-mortar",
+                                           result(dir, "uc-weak.h5", weak_uc).string(),
+                                           result(dir, "tx-weak.h5", triaxial(50, 147)).string()};
+    const auto r = test::run_tool("extract-curves", args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto summary = test::read_file(dir / "summary.csv");
+    EXPECT_NE(summary.find("# finding: at high confinement the limit state depends little on the "
+                           "mortar's strength"),
+              std::string::npos)
+        << summary;
+    EXPECT_NE(summary.find("-50.0 %"), std::string::npos) << summary;
+    EXPECT_NE(summary.find("): holds"), std::string::npos) << summary;
 }
 
 TEST(ExtractCurves, HydrostaticFiguresShowTheMeanStress) {
