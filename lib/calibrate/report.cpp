@@ -95,7 +95,7 @@ nlohmann::json report(const StrengthTargets& targets, const StrengthCalibration&
     e["compressive_strength_relative_error"] =
         c.compressive_strength / targets.compressive_strength - 1;
     e["tensile_strength_relative_error"] = c.tensile_strength / targets.tensile_strength - 1;
-    e["priority"] = targets.priority == StrengthPriority::both ? "both" : "compressive";
+    e["priority"] = strength_priority_name(targets.priority);
     e["tensile_left_over"] = c.tensile_left_over;
     if (c.tensile_left_over)
         e["reachable_ratio"] = {c.reachable_ratio_low, c.reachable_ratio_high};

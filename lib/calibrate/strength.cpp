@@ -57,6 +57,10 @@ StrengthPriority strength_priority_from_name(const std::string& name) {
     throw InputError("strength priority '" + name + "' is not 'both' or 'compressive'");
 }
 
+const char* strength_priority_name(StrengthPriority priority) {
+    return priority == StrengthPriority::both ? "both" : "compressive";
+}
+
 StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::Packing& packing,
                                        double young_modulus, const StrengthTargets& targets,
                                        const std::function<void(const std::string&)>& log) {

@@ -55,8 +55,9 @@ struct StrengthCalibration {
     double reachable_ratio_low = 0, reachable_ratio_high = 0;
 };
 
-/// The values of --strength-priority and of a targets file's strength_priority.
+/// The values of --strength-priority and of a targets file's strength_priority, both ways.
 StrengthPriority strength_priority_from_name(const std::string& name);
+const char* strength_priority_name(StrengthPriority priority);
 
 /// `scene`'s mortar material, made homogeneous, with its stiffnesses as they are: T and C0 are
 /// searched, starting from the scene's. `young_modulus` (Pa), the specimen's, sets how far the

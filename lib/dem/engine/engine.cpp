@@ -340,7 +340,7 @@ bool Engine::wall_pass() {
 void Engine::fit_free_spheres() {
     std::vector<std::int32_t> free;
     for (std::size_t i = 0; i < p_.size(); ++i)
-        if (p_.clamp[i] == free_motion && (ejected_.empty() || ejected_[i] == 0))
+        if (p_.clamp[i] == free_motion && !ejected(i))
             free.push_back(static_cast<std::int32_t>(i));
     // A chain or a layer of free spheres has no homogeneous strain to fit.
     free_spheres_ = StrainFit::determines_strain(p_.initial_position, free)
@@ -348,11 +348,15 @@ void Engine::fit_free_spheres() {
                         : StrainFit();
 }
 
+std::size_t Engine::ejected_spheres() const {
+    return static_cast<std::size_t>(
+        std::count_if(ejected_.begin(), ejected_.end(), [](std::uint8_t e) { return e != 0; }));
+}
+
 void Engine::eject(std::size_t i) {
     if (ejected_.empty())
         ejected_.assign(p_.size(), 0);
     ejected_[i] = 1;
-    ++ejected_count_;
     Vec3& v = p_.velocity[i];
     double energy = 0.5 * v.squaredNorm() / p_.inverse_mass[i];
     if (p_.has_rotations()) {
@@ -415,7 +419,7 @@ StepMeasures Engine::step(bool measure) {
         double* s = sums.of(omp_get_thread_num());
 #pragma omp for schedule(runtime)
         for (std::size_t i = 0; i < n; ++i) {
-            if (!ejected_.empty() && ejected_[i] != 0)
+            if (ejected(i))
                 continue;
             Vec3 f = Vec3::Zero(), m = Vec3::Zero();
             for (auto k = first_start_[i]; k < first_start_[i + 1]; ++k) {
@@ -487,9 +491,8 @@ StepMeasures Engine::step(bool measure) {
                     "the run went unstable at step {}: sphere {} has a non-finite position (time "
                     "step {:.4g} s)",
                     steps_, p_.id[i], dt_));
-            const bool parked = !ejected_.empty() && ejected_[i] != 0;
-            if (parked || ((x.array() > o_.escape_low.array()).all() &&
-                           (x.array() < o_.escape_high.array()).all()))
+            if (ejected(i) || ((x.array() > o_.escape_low.array()).all() &&
+                               (x.array() < o_.escape_high.array()).all()))
                 continue;
             const double speed = p_.velocity[i].norm();
             if (speed * dt_ > max_ejection_travel * p_.radius[i])
@@ -581,7 +584,7 @@ void Engine::save(const StateWriter& out) const {
     spheres.put("inverse_inertia", p_.inverse_inertia);
     spheres.put("damping_work", p_.damping_work);
     spheres.put("clamp", p_.clamp);
-    if (ejected_count_ > 0)
+    if (!ejected_.empty())
         spheres.put("ejected", ejected_);
 
     auto walls = out.group("walls");
@@ -619,7 +622,7 @@ void Engine::save(const StateWriter& out) const {
     counters.put("boundary_work", boundary_work_);
     counters.put("mass_increase", mass_increase_);
     counters.put("inertia_scaled_spheres", inertia_scaled_);
-    if (ejected_count_ > 0) {
+    if (!ejected_.empty()) {
         counters.put("ejected_energy", ejected_energy_);
         counters.put("ejected_max_speed", ejected_max_speed_);
     }
@@ -661,13 +664,9 @@ void Engine::restore(const StateReader& in) {
     spheres.get("damping_work", p_.damping_work, n);
     spheres.get("clamp", p_.clamp, n);
     ejected_.clear();
-    ejected_count_ = 0;
     ejected_energy_ = ejected_max_speed_ = 0;
-    if (spheres.has("ejected")) {
+    if (spheres.has("ejected"))
         spheres.get("ejected", ejected_, n);
-        ejected_count_ = static_cast<std::size_t>(
-            std::count_if(ejected_.begin(), ejected_.end(), [](auto e) { return e != 0; }));
-    }
     fit_free_spheres();
 
     const auto walls = in.group("walls");
@@ -705,7 +704,7 @@ void Engine::restore(const StateReader& in) {
     counters.get("boundary_work", boundary_work_);
     counters.get("mass_increase", mass_increase_);
     counters.get("inertia_scaled_spheres", inertia_scaled_);
-    if (ejected_count_ > 0) {
+    if (!ejected_.empty()) {
         counters.get("ejected_energy", ejected_energy_);
         counters.get("ejected_max_speed", ejected_max_speed_);
     }

@@ -121,7 +121,7 @@ public:
     bool contact_detection_active() const { return detection_active_; }
     /// The fragments parked so far (see step()), the kinetic energy they took with them, J, and
     /// the fastest one's speed, m/s.
-    std::size_t ejected_spheres() const { return ejected_count_; }
+    std::size_t ejected_spheres() const;
     double ejected_kinetic_energy() const { return ejected_energy_; }
     double ejected_max_speed() const { return ejected_max_speed_; }
 
@@ -160,6 +160,7 @@ private:
     void measure_state(StepMeasures& out) const;
     /// Parks sphere i, thrown out of the specimen (see step()).
     void eject(std::size_t i);
+    bool ejected(std::size_t i) const { return !ejected_.empty() && ejected_[i] != 0; }
     /// The fitted strain's spheres: the free ones that were not thrown out.
     void fit_free_spheres();
     Eigen::Matrix3d stress_moment() const;
@@ -200,7 +201,6 @@ private:
     double max_displacement_ = 0;   // since the last build, m
     // 1 for a parked fragment; empty until the first.
     std::vector<std::uint8_t> ejected_;
-    std::size_t ejected_count_ = 0;
     double ejected_energy_ = 0, ejected_max_speed_ = 0;
 };
 

@@ -28,11 +28,16 @@ struct Grid {
     }
 };
 
+/// Whether `left_out` (empty, or one flag per sphere) keeps sphere i out of the search.
+bool is_left_out(const std::vector<std::uint8_t>& left_out, std::size_t i) {
+    return !left_out.empty() && left_out[i] != 0;
+}
+
 Grid build_grid(const std::vector<Vec3>& x, double cell,
                 const std::vector<std::uint8_t>& left_out) {
     Grid g;
     const std::size_t n = x.size();
-    const auto in = [&](std::size_t i) { return left_out.empty() || left_out[i] == 0; };
+    const auto in = [&](std::size_t i) { return !is_left_out(left_out, i); };
     Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
     for (std::size_t i = 0; i < n; ++i)
         if (in(i)) {
@@ -99,7 +104,7 @@ std::vector<PairWithRatio> find_close_pairs(const std::vector<Vec3>& x,
         // large spheres scan every cell their range reaches, for all partners.
 #pragma omp for schedule(dynamic, 256) nowait
         for (std::size_t ia = 0; ia < n; ++ia) {
-            if (!left_out.empty() && left_out[ia] != 0)
+            if (is_left_out(left_out, ia))
                 continue;
             const auto a = static_cast<std::int32_t>(ia);
             const bool large = r[ia] > typical;
