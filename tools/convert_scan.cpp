@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "segment/label_output.hpp"
+#include "segment/ring_removal.hpp"
 #include "segment/scan_input.hpp"
 #include "volume/scan_io.hpp"
 #include "volume/vdb_io.hpp"
@@ -23,12 +24,15 @@ int main(int argc, char** argv) {
         ".mhd + .raw and a VDB FloatGrid 'gray'. The output form follows the output "
         "name: .tif/.tiff, .mhd, .vdb, anything else is a slice directory. A VDB mask "
         "or label grid (--grid) converts to an 8-bit .tif/.tiff or .mhd. --roi and --bin cut "
-        "and bin the scan on the way; the report gives the box's corner in the "
-        "source's frame (source_origin_m).");
+        "and bin the scan on the way, and --remove-rings takes ring artefacts out of it "
+        "(before binning); the report gives the box's corner in the source's frame "
+        "(source_origin_m).");
     std::string input, output, grid = "gray", roi;
     std::vector<double> voxel_size;
     std::int64_t binning = 1;
-    bool force = false;
+    bool force = false, remove_rings = false;
+    std::vector<double> ring_centre;
+    segment::RingRemovalOptions rings;
     auto& app = tool.app();
     app.add_option("input", input, "Scan: slice directory, .tif/.tiff, .mhd or .vdb")->required();
     app.add_option("output", output, "Converted scan")->required();
@@ -41,6 +45,23 @@ int main(int argc, char** argv) {
     app.add_option("--bin", binning, volume::bin_help)
         ->capture_default_str()
         ->check(cli::positive());
+    app.add_flag("--remove-rings", remove_rings,
+                 "Take ring artefacts out: each slice's median gray level per one-voxel ring "
+                 "about the axis of rotation, taken over --ring-slab slices, minus its running "
+                 "median over --ring-window rings, is subtracted (docs/own-scan.md)");
+    app.add_option("--ring-centre", ring_centre,
+                   "Axis of rotation: x y in voxels of the source scan's slice (voxel i spans "
+                   "[i, i+1)); default its centre")
+        ->expected(2)
+        ->check(cli::finite());
+    app.add_option("--ring-window", rings.radial_window,
+                   "Rings wider than about half this many voxels are left alone (odd)")
+        ->capture_default_str()
+        ->check(cli::in_range(3, 1001));
+    app.add_option("--ring-slab", rings.slab,
+                   "Slices whose profiles' median is a slice's profile (odd; 1: each slice alone)")
+        ->capture_default_str()
+        ->check(cli::in_range(1, 1001));
     app.add_option("--grid", grid,
                    "Grid of a .vdb input: a FloatGrid of gray levels, or a BoolGrid mask or "
                    "Int32Grid label volume (codes 0..255)")
@@ -48,6 +69,9 @@ int main(int argc, char** argv) {
     tool.add_force_flag(force);
 
     return tool.run(argc, argv, [&](cli::Run& run) {
+        if (!remove_rings &&
+            (!ring_centre.empty() || app.count("--ring-window") || app.count("--ring-slab")))
+            throw InputError("--ring-centre, --ring-window and --ring-slab need --remove-rings");
         volume::ScanReadOptions options = segment::scan_read_options(voxel_size);
         if (!roi.empty())
             options.roi = volume::parse_roi(roi);
@@ -59,9 +83,9 @@ int main(int argc, char** argv) {
                 if (g.name == grid)
                     type = g.type;
             if (type == "bool" || type == "int32") {
-                if (!roi.empty() || binning != 1)
-                    throw InputError("--roi and --bin take a gray-level scan, not a mask or "
-                                     "label grid");
+                if (!roi.empty() || binning != 1 || remove_rings)
+                    throw InputError("--roi, --bin and --remove-rings take a gray-level scan, "
+                                     "not a mask or label grid");
                 if (ext == ".vdb")
                     throw InputError("'" + input + "' is a VDB already");
                 segment::LabelOutput out(output, force);
@@ -95,6 +119,26 @@ int main(int argc, char** argv) {
         for (const auto& note : scan.notes)
             run.warn(note);
         const auto source_voxel_size = scan.gray.voxel_size_m;
+        if (remove_rings) {
+            // The axis is given in the source's frame; the box moved the slice's origin.
+            const std::array<double, 2> axis =
+                ring_centre.empty()
+                    ? std::array<double, 2>{scan.source_dims.nx / 2.0, scan.source_dims.ny / 2.0}
+                    : std::array<double, 2>{ring_centre[0], ring_centre[1]};
+            rings.centre_voxels = {axis[0] - static_cast<double>(scan.box.begin[0]),
+                                   axis[1] - static_cast<double>(scan.box.begin[1])};
+            rings.max_value = scan.bit_depth == 8 ? 255 : 65535;
+            auto removed = segment::remove_rings(scan.gray, rings);
+            scan.gray = std::move(removed.gray);
+            run.report()["rings"] = {{"centre_voxels", axis},
+                                     {"radial_window", rings.radial_window},
+                                     {"slab", rings.slab},
+                                     {"max_offset", removed.max_offset},
+                                     {"rms_offset", removed.rms_offset}};
+            run.info(fmt::format("removed rings about ({:g}, {:g}): offsets up to {:.0f}, rms "
+                                 "{:.0f} gray levels",
+                                 axis[0], axis[1], removed.max_offset, removed.rms_offset));
+        }
         if (binning != 1)
             scan.gray = volume::bin(scan.gray, binning);
         const auto origin = volume::box_origin_m(scan.box, source_voxel_size);

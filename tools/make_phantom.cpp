@@ -74,6 +74,36 @@ int main(int argc, char** argv) {
     app.add_option("--cupping", o.cupping, "Relative darkening at the specimen axis")
         ->capture_default_str()
         ->check(cli::in_range(0, 1));
+    app.add_option("--mortar-level", o.mortar_level, "Mean gray level of the mortar")
+        ->capture_default_str()
+        ->check(cli::in_range(0, 65535));
+    app.add_option("--aggregate-level", o.aggregate_level,
+                   "Mean gray level of the aggregates (each aggregate's own level is drawn "
+                   "about it); its distance to --mortar-level is the contrast")
+        ->capture_default_str()
+        ->check(cli::in_range(0, 65535));
+    app.add_option("--texture-std", o.mortar_texture_std,
+                   "Std of the mortar's granular texture, gray levels")
+        ->capture_default_str()
+        ->check(cli::non_negative());
+    app.add_option("--texture-grain", o.texture_grain_voxels,
+                   "Grain size of the mortar's texture: sigma of the Gaussian that blurs white "
+                   "noise into it, voxels")
+        ->capture_default_str()
+        ->check(cli::in_range(0.05, 8));
+    app.add_option("--rings", o.ring_count,
+                   "Number of ring artefacts (a miscalibrated detector element), about the "
+                   "scan's centre, through every slice")
+        ->capture_default_str()
+        ->check(cli::in_range(0, 10000));
+    app.add_option("--ring-amplitude", o.ring_amplitude,
+                   "Std of the rings' gray-level offsets (each ring's is drawn from N(0, it))")
+        ->capture_default_str()
+        ->check(cli::non_negative());
+    app.add_option("--ring-width", o.ring_width_voxels,
+                   "Sigma of a ring's Gaussian profile across, voxels")
+        ->capture_default_str()
+        ->check(cli::in_range(0.05, 8));
     app.add_option("--seed", o.seed, "Random seed")
         ->capture_default_str()
         ->check(cli::non_negative());
@@ -161,6 +191,17 @@ int main(int argc, char** argv) {
         r["bit_depth"] = bit_depth;
         r["seed"] = o.seed;
         r["touching_aggregates"] = o.touching_aggregates;
+        r["gray_model"] = {{"air_level", o.air_level},
+                           {"mortar_level", o.mortar_level},
+                           {"aggregate_level", o.aggregate_level},
+                           {"texture_std", o.mortar_texture_std},
+                           {"texture_grain_voxels", o.texture_grain_voxels},
+                           {"noise_std", o.noise_std},
+                           {"blur_sigma_voxels", o.blur_sigma_voxels},
+                           {"cupping", o.cupping},
+                           {"rings", o.ring_count},
+                           {"ring_amplitude", o.ring_amplitude},
+                           {"ring_width_voxels", o.ring_width_voxels}};
         r["specimen_voxels"] = s.specimen_voxels;
         r["requested_fractions"] = {{"mortar", o.mortar_fraction},
                                     {"aggregate", o.aggregate_fraction},

@@ -45,6 +45,16 @@ void check_options(const PhantomOptions& o) {
         bad("the specimen diameter fraction must lie in (0, 1]");
     if (o.noise_std < 0 || o.blur_sigma_voxels < 0 || o.cupping < 0 || o.cupping >= 1)
         bad("noise, blur and cupping must be non-negative (cupping < 1)");
+    for (double level : {o.air_level, o.mortar_level, o.aggregate_level})
+        if (!(level >= 0 && level <= 65535))
+            bad("gray levels must lie in [0, 65535]");
+    if (!(o.mortar_texture_std >= 0) ||
+        !(o.texture_grain_voxels > 0 && o.texture_grain_voxels <= 8))
+        bad("the texture needs a non-negative std and a grain size in (0, 8] voxels");
+    if (o.ring_count < 0 || o.ring_count > 10000 || !(o.ring_amplitude >= 0) ||
+        !(o.ring_width_voxels > 0 && o.ring_width_voxels <= 8))
+        bad("rings need a count in [0, 10000], a non-negative amplitude and a width in (0, 8] "
+            "voxels");
 }
 
 /// An ellipsoid in voxel units: inside iff |S^-1 R^T (p - c)| <= 1.
@@ -365,7 +375,7 @@ Phantom make_phantom(const PhantomOptions& o, const std::function<void(double)>&
             for (std::size_t i = 0; i < texture.slice_size(); ++i)
                 p[i] = n01(local);
         }
-        const double grain_sigma = 0.7;
+        const double grain_sigma = o.texture_grain_voxels;
         blur(texture, grain_sigma);
         double k2 = 0;
         for (float w : gaussian_kernel(grain_sigma))
@@ -383,6 +393,25 @@ Phantom make_phantom(const PhantomOptions& o, const std::function<void(double)>&
     blur(gray, o.blur_sigma_voxels);
     report(0.9);
 
+    // The rings' offset against the distance from the scan's centre, tabulated at a tenth of a
+    // voxel: one draw of radii and amplitudes, the same in every slice.
+    constexpr double ring_table_step = 0.1;
+    std::vector<double> ring_offset;
+    if (o.ring_count > 0) {
+        const double field = std::hypot(d.nx, d.ny) / 2;
+        ring_offset.assign(static_cast<std::size_t>(field / ring_table_step) + 2, 0.0);
+        std::mt19937_64 ring_rng(o.seed ^ 0x9e3779b97f4a7c15ULL);
+        std::uniform_real_distribution<double> where(0, std::min(d.nx, d.ny) / 2.0);
+        std::normal_distribution<double> n01(0, 1);
+        for (int r = 0; r < o.ring_count; ++r) {
+            const double radius = where(ring_rng), amplitude = o.ring_amplitude * n01(ring_rng);
+            for (std::size_t t = 0; t < ring_offset.size(); ++t) {
+                const double u =
+                    (static_cast<double>(t) * ring_table_step - radius) / o.ring_width_voxels;
+                ring_offset[t] += amplitude * std::exp(-0.5 * u * u);
+            }
+        }
+    }
     ph.gray = volume::Volume<std::uint16_t>(d, vs, 0);
 #pragma omp parallel for schedule(static)
     for (std::int64_t z = 0; z < d.nz; ++z) {
@@ -393,7 +422,10 @@ Phantom make_phantom(const PhantomOptions& o, const std::function<void(double)>&
                 const auto i = gray.index(x, y, z);
                 const double rr = cyl.r2(x + 0.5, y + 0.5) / (cyl.radius * cyl.radius);
                 const double cup = rr < 1 ? 1 - o.cupping * (1 - rr) : 1.0;
-                const double v = gray.values[i] * cup + o.noise_std * noise(local);
+                double v = gray.values[i] * cup + o.noise_std * noise(local);
+                if (!ring_offset.empty())
+                    v += ring_offset[static_cast<std::size_t>(std::lround(
+                        std::hypot(x + 0.5 - d.nx / 2.0, y + 0.5 - d.ny / 2.0) / ring_table_step))];
                 ph.gray.values[i] =
                     static_cast<std::uint16_t>(std::clamp(std::lround(v), 0L, 65535L));
             }

@@ -4,7 +4,7 @@
 // what the paper's segmentation relies on (its Figures 1-2): air around the cylinder; mortar
 // with a fine granular texture (high local variance); large aggregates of varied size and
 // elongation, homogeneous and slightly brighter, whose gray levels overlap the mortar's; dark
-// entrapped pores; then partial-volume blur, radial cupping and noise.
+// entrapped pores; then partial-volume blur, radial cupping, ring artefacts and noise.
 #include "volume/volume.hpp"
 
 #include <cstdint>
@@ -30,12 +30,19 @@ struct PhantomOptions {
     // Gray levels (16-bit units).
     double air_level = 3000;
     double mortar_level = 27000;
-    double mortar_texture_std = 3500; // granular texture amplitude
+    double mortar_texture_std = 3500;  // granular texture amplitude
+    double texture_grain_voxels = 0.7; // sigma of the blur that makes the texture's grains
     double aggregate_level = 30500;
     double aggregate_level_spread = 800; // std of the mean level between aggregates
     double noise_std = 600;              // additive Gaussian noise
     double blur_sigma_voxels = 0.6;      // partial-volume blur
     double cupping = 0.06;               // relative darkening at the axis
+    // Ring artefacts (a miscalibrated detector element): rings about the axis of rotation (the
+    // scan's centre), at radii drawn uniformly over the field of view, Gaussian across with a
+    // sigma of ring_width_voxels, offsets drawn from N(0, ring_amplitude), through every slice.
+    int ring_count = 0;
+    double ring_amplitude = 2000; // gray levels
+    double ring_width_voxels = 0.5;
     std::uint64_t seed = 1;
     bool object_ids = false; // also fill Phantom::aggregate_ids and pore_ids
 };

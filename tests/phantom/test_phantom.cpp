@@ -185,3 +185,64 @@ TEST(Phantom, TouchingAggregatesShareFacesButKeepTheirFraction) {
     EXPECT_GT(touching_pairs(ph.aggregate_ids), 100u);
     EXPECT_NEAR(ph.stats.aggregate_fraction, o.aggregate_fraction, 0.01);
 }
+
+TEST(Phantom, RingsAreOffsetsThatDependOnTheRadiusAlone) {
+    PhantomOptions o;
+    o.dims = {48, 48, 6};
+    o.seed = 3;
+    const auto plain = make_phantom(o);
+    o.ring_count = 5;
+    o.ring_amplitude = 3000;
+    const auto ringed = make_phantom(o);
+    ASSERT_EQ(plain.labels.values, ringed.labels.values); // the truth does not see the rings
+    const auto& d = o.dims;
+    auto offset = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+        return static_cast<int>(ringed.gray(x, y, z)) - static_cast<int>(plain.gray(x, y, z));
+    };
+    int largest = 0;
+    for (std::int64_t z = 0; z < d.nz; ++z)
+        for (std::int64_t y = 0; y < d.ny; ++y)
+            for (std::int64_t x = 0; x < d.nx; ++x) {
+                const int here = offset(x, y, z);
+                largest = std::max(largest, std::abs(here));
+                // The same offset in every slice, and at the mirrored voxels (same radius),
+                // within the rounding to whole gray levels.
+                EXPECT_LE(std::abs(here - offset(x, y, 0)), 1) << x << " " << y << " " << z;
+                EXPECT_LE(std::abs(here - offset(d.nx - 1 - x, d.ny - 1 - y, z)), 1);
+                EXPECT_LE(std::abs(here - offset(y, x, z)), 1);
+            }
+    EXPECT_GT(largest, 1000);
+}
+
+TEST(Phantom, LevelsTextureAndGrainFollowTheirOptions) {
+    PhantomOptions o;
+    o.dims = {64, 64, 24};
+    o.noise_std = 0;
+    o.blur_sigma_voxels = 0;
+    o.cupping = 0;
+    o.mortar_level = 20000;
+    o.aggregate_level = 26000;
+    o.aggregate_level_spread = 0;
+    o.mortar_texture_std = 1500;
+    const auto fine = make_phantom(o);
+    EXPECT_NEAR(fine.stats.gray_mean[Phase::mortar], 20000, 100);
+    EXPECT_NEAR(fine.stats.gray_mean[Phase::aggregate], 26000, 1);
+    EXPECT_NEAR(fine.stats.gray_std[Phase::mortar], 1500, 150);
+    // Coarser grains at the same std: windows of three voxels see less of the variation.
+    o.texture_grain_voxels = 2.0;
+    const auto coarse = make_phantom(o);
+    EXPECT_NEAR(coarse.stats.gray_std[Phase::mortar], 1500, 300);
+    EXPECT_LT(mean_local_std(coarse, Phase::mortar), 0.6 * mean_local_std(fine, Phase::mortar));
+}
+
+TEST(Phantom, RefusesLevelsOutsideTheGrayRangeAndBadRings) {
+    PhantomOptions o;
+    o.aggregate_level = 70000;
+    EXPECT_THROW(make_phantom(o), InputError);
+    o = {};
+    o.ring_count = -1;
+    EXPECT_THROW(make_phantom(o), InputError);
+    o = {};
+    o.texture_grain_voxels = 0;
+    EXPECT_THROW(make_phantom(o), InputError);
+}
