@@ -6,7 +6,7 @@
 #
 # Stages (tools in $(BIN)), each writing one folder of $(OUT) (03-04: packing.mk, 06: tests.mk,
 # 07-08: curves.mk):
-#   00-scan        convert-scan (only with ROI, BINNING or VOXEL_SIZE)
+#   00-scan        convert-scan (only with ROI, BINNING, VOXEL_SIZE or REMOVE_RINGS=yes)
 #   01-pores       segment-pores        02-aggregates  segment-aggregates
 #   03-mesh        mesh-cube            04-packing     pack-spheres
 #   05-specimen    tag-phases           06-tests/<t>   dem-run, one folder per test
@@ -41,8 +41,14 @@ ROI ?=
 ##   BINNING=<b>        mean over b x b x b blocks, voxels b times larger (the box a multiple
 ##                      of b on every axis)                          [1]
 BINNING ?= 1
+##   REMOVE_RINGS=yes|no  take ring artefacts out before the segmentation (convert-scan
+##                      --remove-rings, about the scan's centre or RING_CENTRE)   [no]
+REMOVE_RINGS ?= no
+$(call yes_or_no,REMOVE_RINGS)
+##   RING_CENTRE="x y"  axis of rotation in the scan's slice, voxels     [the slice's centre]
+RING_CENTRE ?=
 # Like DEM_LAUNCH, these reach recipes from the environment too.
-$(foreach v,VOXEL_SIZE ROI BINNING,$(if $(filter environment%,$(origin $(v))),\
+$(foreach v,VOXEL_SIZE ROI BINNING RING_CENTRE,$(if $(filter environment%,$(origin $(v))),\
   $(call check_words,$(v))))
 
 ## Segmentation (01-pores, 02-aggregates; skipped when LABELS is given):
@@ -81,7 +87,9 @@ $(foreach f,$(if $(wildcard $(SCAN)/.),$(SCAN_FILES)),$(if $(filter $(SCAN)/%,$(
 # 00-scan: the box, binned, with its voxel size, as a VDB the segmentation reads instead.
 SCAN_DIR  := $(OUT)/00-scan
 SCAN_ARGS = $(if $(VOXEL_SIZE),--voxel-size $(VOXEL_SIZE)) $(if $(ROI),--roi $(ROI)) \
-            $(if $(filter-out 1,$(BINNING)),--bin $(BINNING))
+            $(if $(filter-out 1,$(BINNING)),--bin $(BINNING)) \
+            $(if $(filter yes,$(REMOVE_RINGS)),--remove-rings \
+              $(if $(RING_CENTRE),--ring-centre $(RING_CENTRE)))
 SEGMENT_SCAN       := $(if $(strip $(SCAN_ARGS)),$(SCAN_DIR)/scan.vdb,$(SCAN))
 SEGMENT_SCAN_FILES := $(if $(strip $(SCAN_ARGS)),$(SEGMENT_SCAN),$(SCAN_FILES))
 $(SCAN_DIR)/params: FORCE
@@ -89,8 +97,8 @@ $(SCAN_DIR)/params: FORCE
 $(SCAN_DIR)/scan.vdb: $(SCAN_FILES) $(SCAN_DIR)/params $(BIN)/convert-scan
 	$(BIN)/convert-scan $(SCAN) $@ $(SCAN_ARGS) --report $(@D)/report.json -q
 .PHONY: scan
-##   scan        the scan as the segmentation reads it (00-scan/scan.vdb, with ROI, BINNING or
-##               VOXEL_SIZE)
+##   scan        the scan as the segmentation reads it (00-scan/scan.vdb, with ROI, BINNING,
+##               VOXEL_SIZE or REMOVE_RINGS=yes)
 scan: $(SEGMENT_SCAN_FILES)
 PORES_DIR      := $(OUT)/01-pores
 AGGREGATES_DIR := $(OUT)/02-aggregates

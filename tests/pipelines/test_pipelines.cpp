@@ -771,6 +771,25 @@ TEST(ConcretePipeline, AnOwnScanIsCutBinnedAndSegmentedInItsBoxFrame) {
     EXPECT_EQ(calls_of(log, "convert-scan"), 0u) << log;
     EXPECT_NE(log.find("segment-pores " + scan.string()), std::string::npos) << log;
 
+    // Rings: the scan goes through convert-scan again, with the axis given or not.
+    r = sh(bin.make(out, "REMOVE_RINGS=yes SCAN=" + scan.string() + " CUBE_EDGE=0.008 TESTS=uc",
+                    true));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    log = bin.take();
+    EXPECT_NE(log.find("--remove-rings"), std::string::npos) << log;
+    EXPECT_NE(test::read_file(out / "00-scan" / "report.json").find("\"max_offset\""),
+              std::string::npos);
+    r = sh(bin.make(out,
+                    "REMOVE_RINGS=yes 'RING_CENTRE=36 35' SCAN=" + scan.string() +
+                        " CUBE_EDGE=0.008 TESTS=uc",
+                    true));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(bin.take().find("--remove-rings --ring-centre 36 35"), std::string::npos);
+    r = sh(bin.make(out, "REMOVE_RINGS=maybe SCAN=" + scan.string(), true));
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.out.find("REMOVE_RINGS='maybe'"), std::string::npos) << r.out;
+    EXPECT_EQ(bin.take(), "");
+
     // Bad values: the tool's one-line error (exit 2), no scan left behind.
     for (const std::string bad : {"BINNING=0", "BINNING=7", "ROI=:,:,70:90", "ROI=5:5,:,:"}) {
         const auto refused = dir / "refused";
@@ -782,7 +801,7 @@ TEST(ConcretePipeline, AnOwnScanIsCutBinnedAndSegmentedInItsBoxFrame) {
     }
     // Strings Make or the shell would read are refused before anything runs, from the command
     // line and from the environment.
-    for (const std::string variable : {"ROI", "BINNING", "VOXEL_SIZE"}) {
+    for (const std::string variable : {"ROI", "BINNING", "VOXEL_SIZE", "RING_CENTRE"}) {
         const std::string hostile = variable + "='1;touch " + (dir / "PWNED").string() + "'";
         for (const auto& command :
              {bin.make(dir / "hostile", hostile + " SCAN=" + scan.string(), true),

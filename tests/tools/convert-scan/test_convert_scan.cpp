@@ -137,7 +137,12 @@ TEST(ConvertScanTool, BadBoxesAndFactorsAreOneLineErrors) {
         {{"--bin", "-3"}, "--bin: must be a finite number > 0"},
         {{"--bin", "1.5"}, "--bin"},
         {{"--bin", "5"}, "larger than the 4 voxels along z"},
-        {{"--roi", ":,:,1:4", "--bin", "2"}, "the 3 voxels along z are not a multiple of 2"}};
+        {{"--roi", ":,:,1:4", "--bin", "2"}, "the 3 voxels along z are not a multiple of 2"},
+        {{"--ring-centre", "3", "3"}, "need --remove-rings"},
+        {{"--remove-rings", "--ring-window", "4"}, "must be odd and at least 3, not 4"},
+        {{"--remove-rings", "--ring-slab", "2"}, "an odd number of slices, not 2"},
+        {{"--remove-rings", "--ring-centre", "3", "40"}, "more than a slice's width away"},
+        {{"--remove-rings", "--ring-centre", "3", "nan"}, "--ring-centre"}};
     for (const auto& [args, message] : cases) {
         std::vector<std::string> a = {(dir / "scan.tif").string(), (dir / "out.vdb").string()};
         a.insert(a.end(), args.begin(), args.end());

@@ -4,4 +4,4 @@ tomodem_test(test_segment_aggregates_tool SOURCES test_segment_aggregates.cpp
 target_include_directories(test_segment_aggregates_tool PRIVATE
   ${CMAKE_SOURCE_DIR}/tests/tools/segment-pores)
 add_dependencies(test_segment_aggregates_tool make-phantom segment-pores segment-aggregates
-  score-segmentation)
+  score-segmentation convert-scan)

@@ -2,6 +2,7 @@
 // segment-aggregates from the command line: the accuracy targets on 256^3 phantoms (default
 // noise, twice the noise, a seed no development run used), outputs, figures, bad input.
 #include "segment_test_helpers.hpp"
+#include "volume/roi.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -200,6 +201,62 @@ TEST(SegmentAggregatesTool, NoiseSpecklesAreNoPores) {
     // Measured: 279 pores for 287 (-2.8 %); without the filter 1504 (+424 %).
     EXPECT_LT(std::abs(pores({}).at("count_error").get<double>()), 0.15);
     EXPECT_GT(pores({"--min-pore-voxels", "1"}).at("count_error").get<double>(), 1.0);
+}
+
+// Ring artefacts read as texture to the standard-deviation filter, so the aggregates they cross
+// are lost; convert-scan --remove-rings before the segmentation gives them back. Seed 5106.
+TEST(SegmentAggregatesTool, RingsRemovedByConvertScanGiveTheAggregatesBack) {
+    const auto dir = test::scratch_dir();
+    const auto plain = dir / "plain", ringed = dir / "ringed", removed = dir / "removed";
+    for (const auto& d : {plain, ringed, removed})
+        fs::create_directories(d);
+    test::make_phantom(plain, 128, 5106, {"--touching-aggregates"});
+    test::make_phantom(ringed, 128, 5106,
+                       {"--touching-aggregates", "--rings", "12", "--ring-amplitude", "2500"});
+    fs::copy_file(ringed / "truth.vdb", removed / "truth.vdb");
+    auto r = test::run_tool("convert-scan", {(ringed / "scan").string(),
+                                             (removed / "scan").string(), "--remove-rings", "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto dice = [](const nlohmann::json& score) {
+        return score.at("phases").at("aggregate").at("dice").get<double>();
+    };
+    const double clean = dice(segment_and_score(plain)),
+                 with_rings = dice(segment_and_score(ringed)),
+                 after = dice(segment_and_score(removed));
+    // Measured: 0.931 without rings, 0.831 with them, 0.930 once removed.
+    EXPECT_LT(with_rings, clean - 0.05);
+    EXPECT_GT(after, clean - 0.01);
+
+    // A box off the axis: the axis stays the source's centre, so the box's voxels are corrected
+    // as in the whole scan's correction; an axis 8 voxels off is not.
+    auto box = [&](const std::string& name, std::vector<std::string> extra) {
+        std::vector<std::string> args = {(ringed / "scan").string(),
+                                         (ringed / name).string(),
+                                         "--remove-rings",
+                                         "--roi",
+                                         "16:128,:,:",
+                                         "-q"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const auto run = test::run_tool("convert-scan", args);
+        EXPECT_EQ(run.exit_code, 0) << run.err;
+        return volume::read_scan(ringed / name).gray;
+    };
+    const auto whole = volume::read_scan(removed / "scan").gray,
+               source = volume::read_scan(ringed / "scan").gray;
+    auto rms_against_whole = [&](const volume::Volume<std::uint16_t>& cut) {
+        double sum = 0;
+        for (std::int64_t z = 0; z < cut.dims.nz; ++z)
+            for (std::int64_t y = 0; y < cut.dims.ny; ++y)
+                for (std::int64_t x = 0; x < cut.dims.nx; ++x) {
+                    const double d = static_cast<double>(cut(x, y, z)) - whole(x + 16, y, z);
+                    sum += d * d;
+                }
+        return std::sqrt(sum / static_cast<double>(cut.size()));
+    };
+    const double uncorrected =
+        rms_against_whole(volume::crop(source, {{16, 0, 0}, {128, 128, 128}}));
+    EXPECT_LT(rms_against_whole(box("axis.mhd", {})), 0.3 * uncorrected);
+    EXPECT_GT(rms_against_whole(box("off.mhd", {"--ring-centre", "56", "64"})), 0.6 * uncorrected);
 }
 
 TEST(SegmentAggregatesTool, EightBitScan) {
