@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
                    "errors, confusion matrix; with --truth-objects, the aggregates and pores as "
                    "objects too. Prints a table; --report writes the figures.");
     std::string segmented, truth, truth_objects, grid = "phases", truth_grid = "phases";
-    double size_class_mm = 1, min_size_mm = 0;
+    double size_class_mm = 1, min_size_mm = 0, min_pore_mm = 0;
     auto& app = tool.app();
     app.add_option("segmented", segmented, "Segmentation (.vdb, Int32Grid)")->required();
     app.add_option("-t,--truth", truth, "Ground truth (.vdb, Int32Grid)")->required();
@@ -90,6 +90,12 @@ int main(int argc, char** argv) {
                    "of the object scores, mm (set it to segment-aggregates' "
                    "--min-aggregate-size, 1.5 by default: else the truth's aggregates cut to "
                    "fragments by the scan's faces count as misses)")
+        ->capture_default_str()
+        ->check(cli::non_negative());
+    app.add_option("--min-pore-size", min_pore_mm,
+                   "Pores of smaller equivalent diameter, truth or segmented, are left out of the "
+                   "object scores, mm: a pore of a voxel or two, blurred, is no darker than the "
+                   "mortar's texture, so no threshold can find it (docs/pipelines.md)")
         ->capture_default_str()
         ->check(cli::non_negative());
 
@@ -140,9 +146,11 @@ int main(int argc, char** argv) {
                                            : components_of(phases, Phase::aggregate),
                                        size_class_m, min_m);
             objects[1] = segment::score_objects(volume::read_vdb_ids(truth_objects, "pore_ids"),
-                                                components_of(phases, Phase::pore), size_class_m);
-            std::cout << fmt::format("objects ({:g} mm size classes; aggregates from {:g} mm)\n",
-                                     size_class_mm, min_size_mm);
+                                                components_of(phases, Phase::pore), size_class_m,
+                                                min_pore_mm * 1e-3);
+            std::cout << fmt::format(
+                "objects ({:g} mm size classes; aggregates from {:g} mm, pores from {:g} mm)\n",
+                size_class_mm, min_size_mm, min_pore_mm);
             std::cout << fmt::format("{:<11}{:>8}{:>11}{:>13}{:>13}{:>15}\n", "phase", "truth",
                                      "segmented", "count error", "grading err", "matched Dice");
             for (int k = 0; k < 2; ++k) {
@@ -157,7 +165,7 @@ int main(int argc, char** argv) {
         auto& r = run.report();
         if (objects[0]) {
             r["objects"]["aggregate"] = object_report(*objects[0], min_size_mm * 1e-3);
-            r["objects"]["pore"] = object_report(*objects[1], 0);
+            r["objects"]["pore"] = object_report(*objects[1], min_pore_mm * 1e-3);
         }
         for (int p = Phase::background; p < phase_count; ++p) {
             const auto u = static_cast<std::size_t>(p);

@@ -2,6 +2,8 @@
 // score-segmentation from the command line.
 #include "segment_test_helpers.hpp"
 
+#include <cmath>
+#include <map>
 #include <set>
 #include <tuple>
 
@@ -94,4 +96,34 @@ TEST(MakePhantomTool, ObjectTruthHoldsOneIdPerAggregateAndPore) {
         "make-phantom", "must be a .vdb file");
     EXPECT_FALSE(std::filesystem::exists(dir / "s2"));
     EXPECT_FALSE(std::filesystem::exists(dir / "objects.tif"));
+}
+
+// Pores below --min-pore-size leave the object scores on both sides: a truth scored against
+// itself counts exactly its pores of that size and more.
+TEST(ScoreSegmentationTool, PoresBelowTheMinimumSizeAreLeftOutOfTheObjectScores) {
+    const auto dir = test::scratch_dir();
+    test::make_phantom(dir, 64, 48,
+                       {"--truth-objects", (dir / "objects.vdb").string(), "--pore-min-diameter",
+                        "0.00025", "--pore-max-diameter", "0.002"});
+    const auto ids = volume::read_vdb_ids(dir / "objects.vdb", "pore_ids");
+    std::map<std::int32_t, std::uint64_t> voxels;
+    for (auto id : ids.values)
+        if (id)
+            ++voxels[id];
+    const double voxel = ids.voxel_volume_m3();
+    std::size_t large = 0;
+    for (const auto& [id, n] : voxels)
+        large += std::cbrt(6 * static_cast<double>(n) * voxel / 3.141592653589793) >= 1e-3;
+    ASSERT_GT(large, 0u);
+    ASSERT_LT(large, voxels.size());
+    const auto truth = (dir / "truth.vdb").string();
+    const auto r = test::run_tool("score-segmentation",
+                                  {truth, "-t", truth, "--truth-objects",
+                                   (dir / "objects.vdb").string(), "--min-pore-size", "1", "-q",
+                                   "--report", (dir / "r.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto pores = test::read_json(dir / "r.json").at("objects").at("pore");
+    EXPECT_EQ(pores.at("truth_count").get<std::size_t>(), large);
+    EXPECT_EQ(pores.at("segmented_count").get<std::size_t>(), large);
+    EXPECT_DOUBLE_EQ(pores.at("min_diameter_m").get<double>(), 1e-3);
 }
