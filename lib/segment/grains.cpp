@@ -6,7 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <queue>
+#include <cstring>
 #include <unordered_map>
 
 namespace tomodem::segment {
@@ -32,39 +32,87 @@ template <class F> void for_face_neighbours(const volume::Dims& d, std::size_t i
         f(i + plane);
 }
 
+/// The distinct values a flood over the mask can take, ascending, and each voxel's rank among
+/// them: the floods below keep one bucket per value instead of a heap (linear, not n log n),
+/// and the ranks compare as the values do. Distance maps take few values (squared distances are
+/// sums of squared voxel steps), so the buckets are few.
+struct Levels {
+    std::vector<float> values;
+    std::unordered_map<std::uint32_t, std::uint32_t> rank_of_bits;
+
+    explicit Levels(std::vector<float> candidates) {
+        std::sort(candidates.begin(), candidates.end());
+        candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+        values = std::move(candidates);
+        rank_of_bits.reserve(values.size());
+        for (std::size_t r = 0; r < values.size(); ++r)
+            rank_of_bits.emplace(bits(values[r]), static_cast<std::uint32_t>(r));
+    }
+    std::uint32_t rank(float v) const { return rank_of_bits.at(bits(v)); }
+    static std::uint32_t bits(float v) {
+        std::uint32_t b;
+        std::memcpy(&b, &v, sizeof b);
+        return b;
+    }
+};
+
+/// Each mask voxel's value, once: a distance map's values repeat many times over.
+std::vector<float> distinct_values(const volume::Volume<float>& values,
+                                   const volume::Volume<std::uint8_t>& mask, float shift) {
+    std::unordered_map<std::uint32_t, float> seen;
+    for (std::size_t i = 0; i < values.size(); ++i)
+        if (mask.values[i]) {
+            seen.emplace(Levels::bits(values.values[i]), values.values[i]);
+            const float shifted = std::max(0.0f, values.values[i] - shift);
+            seen.emplace(Levels::bits(shifted), shifted);
+        }
+    std::vector<float> out;
+    out.reserve(seen.size());
+    for (const auto& [b, v] : seen)
+        out.push_back(v);
+    return out;
+}
+
 /// Reconstruction by dilation of max(dist - h, 0) under dist, in the mask: the h-maxima
 /// transform. Each voxel rises to the highest level it reaches from a neighbour, capped by its
-/// own distance; a max-priority queue settles the highest levels first.
-std::vector<float> h_maxima_transform(const volume::Volume<float>& dist,
-                                      const volume::Volume<std::uint8_t>& mask, float h) {
-    std::vector<float> rec(dist.size(), 0.0f);
-    std::priority_queue<std::pair<float, std::size_t>> queue;
+/// own distance; the highest levels are settled first (one bucket per level, as the result does
+/// not depend on the order within a level). Returns each voxel's level as a rank of `levels`.
+std::vector<std::uint32_t> h_maxima_transform(const volume::Volume<float>& dist,
+                                              const volume::Volume<std::uint8_t>& mask, float h,
+                                              const Levels& levels,
+                                              const std::vector<std::uint32_t>& dist_rank) {
+    std::vector<std::uint32_t> rec(dist.size(), 0);
+    std::vector<std::vector<std::size_t>> bucket(levels.values.size());
     for (std::size_t i = 0; i < rec.size(); ++i)
         if (mask.values[i]) {
-            rec[i] = std::max(0.0f, dist.values[i] - h);
-            queue.emplace(rec[i], i);
+            rec[i] = levels.rank(std::max(0.0f, dist.values[i] - h));
+            bucket[rec[i]].push_back(i);
         }
-    while (!queue.empty()) {
-        const auto [level, i] = queue.top();
-        queue.pop();
-        if (level != rec[i])
-            continue; // raised again since it was queued
-        for_face_neighbours(dist.dims, i, [&, level = level](std::size_t j) {
-            if (!mask.values[j])
-                return;
-            const float up = std::min(level, dist.values[j]);
-            if (up > rec[j]) {
-                rec[j] = up;
-                queue.emplace(up, j);
-            }
-        });
+    for (std::size_t r = bucket.size(); r-- > 0;) {
+        auto& here = bucket[r];
+        while (!here.empty()) {
+            const std::size_t i = here.back();
+            here.pop_back();
+            if (rec[i] != r)
+                continue; // raised again since it was queued
+            for_face_neighbours(dist.dims, i, [&](std::size_t j) {
+                if (!mask.values[j])
+                    return;
+                const std::uint32_t up = std::min(static_cast<std::uint32_t>(r), dist_rank[j]);
+                if (up > rec[j]) {
+                    rec[j] = up;
+                    bucket[up].push_back(j);
+                }
+            });
+        }
+        here.shrink_to_fit();
     }
     return rec;
 }
 
 /// Regional maxima of `level` in the mask (face-connected plateaus without a higher neighbour)
 /// as ids 1..n in `ids`, 0 elsewhere; returns n.
-std::int32_t regional_maxima(const std::vector<float>& level,
+std::int32_t regional_maxima(const std::vector<std::uint32_t>& level,
                              const volume::Volume<std::uint8_t>& mask,
                              volume::Volume<std::int32_t>& ids) {
     constexpr std::int32_t not_maximum = -1;
@@ -73,7 +121,7 @@ std::int32_t regional_maxima(const std::vector<float>& level,
     for (std::size_t i = 0; i < level.size(); ++i) {
         if (!mask.values[i] || ids.values[i] != 0)
             continue;
-        const float v = level[i];
+        const auto v = level[i];
         bool higher = false;
         plateau.clear();
         stack.assign(1, i);
@@ -153,25 +201,27 @@ void merge_small_grains(volume::Volume<std::int32_t>& ids, std::uint64_t min_vox
 volume::Volume<std::int32_t> separate_grains(const volume::Volume<std::uint8_t>& mask, double h_m,
                                              double min_diameter_m) {
     const volume::Volume<float> dist = distance_to_unset(mask);
+    const auto h = static_cast<float>(h_m);
+    const Levels levels(distinct_values(dist, mask, h));
+    std::vector<std::uint32_t> dist_rank(dist.size(), 0);
+    for (std::size_t i = 0; i < dist.size(); ++i)
+        if (mask.values[i])
+            dist_rank[i] = levels.rank(dist.values[i]);
     volume::Volume<std::int32_t> ids(mask.dims, mask.voxel_size_m, 0);
-    regional_maxima(h_maxima_transform(dist, mask, static_cast<float>(h_m)), mask, ids);
+    regional_maxima(h_maxima_transform(dist, mask, h, levels, dist_rank), mask, ids);
 
-    // Priority flood: the queued voxel of largest distance first, then the earliest queued.
-    struct Entry {
-        float dist;
-        std::uint64_t order;
-        std::size_t voxel;
-        bool operator<(const Entry& o) const {
-            return dist != o.dist ? dist < o.dist : order > o.order;
-        }
-    };
-    std::priority_queue<Entry> queue;
-    std::uint64_t order = 0;
+    // Priority flood: the queued voxel of largest distance first, then the earliest queued. A
+    // bucket per distance, read in the order it was filled, with the highest non-empty one on
+    // top, pops exactly that order.
+    std::vector<std::vector<std::size_t>> bucket(levels.values.size());
+    std::vector<std::size_t> head(levels.values.size(), 0);
+    std::size_t top = 0;
     auto spread = [&](std::size_t i) {
         for_face_neighbours(mask.dims, i, [&](std::size_t j) {
             if (mask.values[j] && ids.values[j] == 0) {
                 ids.values[j] = ids.values[i];
-                queue.push({dist.values[j], order++, j});
+                bucket[dist_rank[j]].push_back(j);
+                top = std::max<std::size_t>(top, dist_rank[j]);
             }
         });
     };
@@ -182,10 +232,12 @@ volume::Volume<std::int32_t> separate_grains(const volume::Volume<std::uint8_t>&
             markers.push_back(i);
     for (auto i : markers)
         spread(i);
-    while (!queue.empty()) {
-        const std::size_t i = queue.top().voxel;
-        queue.pop();
-        spread(i);
+    for (;;) {
+        while (head[top] == bucket[top].size() && top > 0)
+            --top;
+        if (head[top] == bucket[top].size())
+            break;
+        spread(bucket[top][head[top]++]);
     }
     const auto& vs = mask.voxel_size_m;
     const double min_volume = pi / 6 * min_diameter_m * min_diameter_m * min_diameter_m;
