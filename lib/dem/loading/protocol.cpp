@@ -571,11 +571,15 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
             const std::int64_t broken =
                 run.have_last ? run.last.links_broken_tension + run.last.links_broken_shear : 0;
             const bool walls = all_walls(spec_.type);
+            // What a laboratory reads: the gauges' strain (of the last history row) and the
+            // stress, compression positive as in every report.
+            const double gauges =
+                run.have_last ? -run.last.strain_gauges[static_cast<std::size_t>(spec_.axis)] : 0.0;
             cb.progress(stage_label(), fraction,
-                        fmt::format("step {}, axial strain {:+.4f} %, {} {:+.3f} MPa (tension +), "
-                                    "{} broken links",
-                                    engine_.steps(), 100 * run.axial_strain,
-                                    walls ? "deviator" : "axial stress", 1e-6 * run.stress,
+                        fmt::format("step {}, axial strain {:+.4f} % (gauges), {} {:+.3f} MPa "
+                                    "(compression +), {} broken links",
+                                    engine_.steps(), 100 * gauges,
+                                    walls ? "deviator" : "axial stress", -1e-6 * run.stress,
                                     broken));
         }
         if (run.stopping && output.snapshot_at_end)
