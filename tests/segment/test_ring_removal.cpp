@@ -107,3 +107,13 @@ TEST(RingRemoval, RefusesEvenWindowsAndFarCentres) {
     o.centre_voxels = {{-4, 8}}; // outside the slice, as for a box off the axis: fine
     EXPECT_NO_THROW(segment::remove_rings(g, o));
 }
+
+TEST(RingRemoval, FlatAndDegenerateScansComeBackUnchanged) {
+    for (const volume::Dims d : {volume::Dims{1, 1, 1}, volume::Dims{1, 9, 3},
+                                 volume::Dims{40, 40, 1}, volume::Dims{2, 2, 200}}) {
+        const Gray flat(d, {1e-3, 1e-3, 1e-3}, 1234);
+        const auto r = segment::remove_rings(flat);
+        EXPECT_EQ(r.gray.values, flat.values) << d.nx << "x" << d.ny << "x" << d.nz;
+        EXPECT_EQ(r.max_offset, 0.0);
+    }
+}
