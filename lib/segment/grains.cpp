@@ -200,6 +200,9 @@ void merge_small_grains(volume::Volume<std::int32_t>& ids, std::uint64_t min_vox
 
 volume::Volume<std::int32_t> separate_grains(const volume::Volume<std::uint8_t>& mask, double h_m,
                                              double min_diameter_m) {
+    volume::Volume<std::int32_t> ids(mask.dims, mask.voxel_size_m, 0);
+    if (std::none_of(mask.values.begin(), mask.values.end(), [](std::uint8_t v) { return v; }))
+        return ids;
     const volume::Volume<float> dist = distance_to_unset(mask);
     const auto h = static_cast<float>(h_m);
     const Levels levels(distinct_values(dist, mask, h));
@@ -207,7 +210,6 @@ volume::Volume<std::int32_t> separate_grains(const volume::Volume<std::uint8_t>&
     for (std::size_t i = 0; i < dist.size(); ++i)
         if (mask.values[i])
             dist_rank[i] = levels.rank(dist.values[i]);
-    volume::Volume<std::int32_t> ids(mask.dims, mask.voxel_size_m, 0);
     regional_maxima(h_maxima_transform(dist, mask, h, levels, dist_rank), mask, ids);
 
     // Priority flood: the queued voxel of largest distance first, then the earliest queued. A

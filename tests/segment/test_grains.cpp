@@ -6,6 +6,7 @@
 #include "segment/grains.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <gtest/gtest.h>
 #include <omp.h>
 #include <random>
@@ -155,4 +156,11 @@ TEST(Grains, SplintersBelowTheMinimumSizeJoinTheirLargestNeighbour) {
     const auto merged = segment::separate_grains(m, 0.25e-3, 2.5e-3);
     for (std::size_t i = 0; i < m.size(); ++i)
         ASSERT_EQ(merged.values[i], m.values[i] ? 1 : 0) << i;
+}
+
+TEST(Grains, AnEmptyMaskHasNoGrains) {
+    const volume::Volume<std::uint8_t> none({12, 10, 8}, {1e-3, 1e-3, 1e-3}, 0);
+    const auto ids = segment::separate_grains(none, 0.25e-3, 1e-3);
+    EXPECT_EQ(ids.dims, none.dims);
+    EXPECT_TRUE(std::all_of(ids.values.begin(), ids.values.end(), [](auto id) { return id == 0; }));
 }
