@@ -174,6 +174,8 @@ int main(int argc, char** argv) {
         run.report()["roi_voxels"] = scan.box.text();
         run.report()["source_origin_m"] = origin;
         run.report()["binning"] = binning;
+        if (scan.file_first_voxel_centre_m)
+            run.report()["file_first_voxel_centre_m"] = *scan.file_first_voxel_centre_m;
         run.info(fmt::format("wrote {} ({}x{}x{} voxels of {:g} mm, {}-bit; voxels {} of the "
                              "source, binned by {})",
                              output, d.nx, d.ny, d.nz, scan.gray.voxel_size_m[0] * 1e3,

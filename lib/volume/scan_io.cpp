@@ -622,6 +622,49 @@ Scan read_mhd(const fs::path& header_path) {
         scan.gray.voxel_size_m = {s[0] * 1e-3, s[1] * 1e-3, s[2] * 1e-3};
         scan.voxel_size_known = true;
     }
+    // Offset (or its synonyms Origin, Position) places the first voxel's centre in the file's
+    // frame. tomodem's frame has that voxel's corner at 0 (formats.md), so the offset is not
+    // applied; it is kept, and a note says how to go back unless it is the half voxel that
+    // tomodem itself writes.
+    for (const char* key : {"Offset", "Origin", "Position"})
+        if (keys.count(key)) {
+            const auto o = numbers(h, key, keys[key], 3);
+            for (double v : o)
+                if (!std::isfinite(v))
+                    bad("'" + h + "': " + key + " must be finite");
+            scan.file_first_voxel_centre_m = {o[0] * 1e-3, o[1] * 1e-3, o[2] * 1e-3};
+            break;
+        }
+    if (scan.file_first_voxel_centre_m) {
+        const auto& c = *scan.file_first_voxel_centre_m;
+        const auto& vs = scan.gray.voxel_size_m;
+        std::array<double, 3> shift{};
+        bool ours = true;
+        for (std::size_t a = 0; a < 3; ++a) {
+            shift[a] = c[a] - 0.5 * vs[a];
+            ours = ours && std::abs(shift[a]) <= 1e-6 * vs[a];
+        }
+        if (!scan.voxel_size_known)
+            scan.notes.push_back(fmt::format(
+                "'{}': its Offset puts the first voxel's centre at ({:g}, {:g}, {:g}) mm; "
+                "positions here have that voxel's corner at 0",
+                h, c[0] * 1e3, c[1] * 1e3, c[2] * 1e3));
+        else if (!ours)
+            scan.notes.push_back(fmt::format(
+                "'{}': its Offset puts the first voxel's centre at ({:g}, {:g}, {:g}) mm; "
+                "positions here have that voxel's corner at 0: add ({:g}, {:g}, {:g}) mm to go "
+                "back to the file's frame",
+                h, c[0] * 1e3, c[1] * 1e3, c[2] * 1e3, shift[0] * 1e3, shift[1] * 1e3,
+                shift[2] * 1e3));
+    }
+    if (keys.count("TransformMatrix")) {
+        const auto m = numbers(h, "TransformMatrix", keys["TransformMatrix"], 9);
+        const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+        if (!std::equal(m.begin(), m.end(), identity))
+            scan.notes.push_back(fmt::format("'{}': its TransformMatrix (a rotation of the axes) "
+                                             "is ignored: the scan is read along its own axes",
+                                             h));
+    }
     const bool msb =
         (keys.count("BinaryDataByteOrderMSB") && truthy(keys["BinaryDataByteOrderMSB"])) ||
         (keys.count("ElementByteOrderMSB") && truthy(keys["ElementByteOrderMSB"]));
@@ -837,6 +880,9 @@ void write_mhd_header(const fs::path& header, const std::string& element_data_fi
       << fmt::format("DimSize = {} {} {}\n", gray.dims.nx, gray.dims.ny, gray.dims.nz)
       << fmt::format("ElementSpacing = {} {} {}\n", gray.voxel_size_m[0] * 1e3,
                      gray.voxel_size_m[1] * 1e3, gray.voxel_size_m[2] * 1e3)
+      // MetaImage's Offset is the first voxel's centre; tomodem's frame has its corner at 0.
+      << fmt::format("Offset = {} {} {}\n", gray.voxel_size_m[0] * 0.5e3,
+                     gray.voxel_size_m[1] * 0.5e3, gray.voxel_size_m[2] * 0.5e3)
       << "ElementType = " << (bit_depth == 16 ? "MET_USHORT" : "MET_UCHAR") << '\n'
       << "BinaryData = True\nBinaryDataByteOrderMSB = False\nCompressedData = False\n"
       << "ElementDataFile = " << element_data_file << '\n';

@@ -4,7 +4,8 @@
 //   - a directory of single-channel TIFF or PNG slices, in natural name order;
 //   - a multipage TIFF (libtiff: 8/16/32-bit signed or unsigned integers, 32-bit floats);
 //   - a raw volume with a MetaImage .mhd header (MET_UCHAR/CHAR/USHORT/SHORT/UINT/INT/FLOAT;
-//     ElementSpacing in mm);
+//     ElementSpacing in mm; Offset, the first voxel's centre, is reported, not applied, and
+//     written as half a voxel, where tomodem's frame has it);
 //   - a .vdb file holding a FloatGrid of gray levels.
 // The segmentation works on 16-bit gray levels. Intensities that are all integers in 0..65535
 // are kept as they are; any others (negatives, fractions, values above 65535) are mapped
@@ -33,6 +34,9 @@ struct Scan {
     /// ScanReadOptions::roi was given).
     Dims source_dims;
     Box box;
+    /// A MetaImage's Offset: where the file's frame puts the first voxel's centre, m (not
+    /// applied: tomodem's frame has that voxel's corner at 0).
+    std::optional<std::array<double, 3>> file_first_voxel_centre_m;
     bool rescaled() const { return intensity_offset != 0 || intensity_scale != 1; }
 };
 

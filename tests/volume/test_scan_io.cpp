@@ -505,3 +505,36 @@ TEST(ScanIo, OnlyTheNamesWriteTiffSlicesGivesAreItsOwn) {
                               "my_slice_0000.tif", "slice_00a0.tif", "slice_0000.tif.bak", ""})
         EXPECT_FALSE(is_written_slice_name(other)) << other;
 }
+
+// MetaImage's Offset is the first voxel's centre. tomodem writes half a voxel (its frame has
+// the corner at 0) and reads that back without a word; any other offset is kept and reported
+// with the shift back to the file's frame, and a rotation of the axes is said to be ignored.
+TEST(ScanIoFrames, TheMetaImageOffsetIsWrittenAsHalfAVoxelAndOthersAreReported) {
+    const auto dir = test::scratch_dir();
+    Volume<std::uint16_t> v({5, 4, 3}, {2.5e-4, 2.5e-4, 5e-4}, 300);
+    write_mhd(dir / "ours.mhd", dir / "ours.raw", "ours.raw", v, 16);
+    EXPECT_NE(test::read_file(dir / "ours.mhd").find("Offset = 0.125 0.125 0.25\n"),
+              std::string::npos);
+    const auto ours = read_scan(dir / "ours.mhd");
+    EXPECT_TRUE(ours.notes.empty());
+    ASSERT_TRUE(ours.file_first_voxel_centre_m);
+    EXPECT_NEAR((*ours.file_first_voxel_centre_m)[2], 2.5e-4, 1e-15);
+
+    auto header = [&](const std::string& extra) {
+        std::ofstream(dir / "theirs.mhd")
+            << "NDims = 3\nDimSize = 5 4 3\nElementSpacing = 0.25 0.25 0.5\n"
+            << extra << "ElementType = MET_USHORT\nElementDataFile = ours.raw\n";
+        return read_scan(dir / "theirs.mhd");
+    };
+    const auto moved = header("Offset = 10 -20 30.25\n");
+    ASSERT_EQ(moved.notes.size(), 1u);
+    EXPECT_NE(moved.notes[0].find("add (9.875, -20.125, 30) mm"), std::string::npos)
+        << moved.notes[0];
+    EXPECT_EQ(moved.gray.values, v.values); // the voxels are read as they are
+    const auto turned = header("TransformMatrix = 0 1 0 -1 0 0 0 0 1\n");
+    ASSERT_EQ(turned.notes.size(), 1u);
+    EXPECT_NE(turned.notes[0].find("TransformMatrix"), std::string::npos);
+    EXPECT_TRUE(header("TransformMatrix = 1 0 0 0 1 0 0 0 1\n").notes.empty());
+    EXPECT_THROW(header("Offset = 1 2\n"), InputError);
+    EXPECT_THROW(header("Origin = 1 nan 2\n"), InputError);
+}
