@@ -7,7 +7,8 @@ tomodem_tool(tomodem-info SOURCES tomodem_info.cpp DEPS tomodem::cli tomodem::vo
 tomodem_tool(extract-curves SOURCES extract_curves.cpp DEPS tomodem::cli tomodem::curves)
 tomodem_tool(mesh-cube SOURCES mesh_cube.cpp DEPS tomodem::cli tomodem::mesh tomodem::packer)
 tomodem_tool(pack-spheres SOURCES pack_spheres.cpp DEPS tomodem::cli tomodem::mesh tomodem::packer)
-tomodem_tool(tag-phases SOURCES tag_phases.cpp DEPS tomodem::cli tomodem::tag tomodem::volume)
+tomodem_tool(tag-phases SOURCES tag_phases.cpp DEPS tomodem::cli tomodem::tag tomodem::segment
+  tomodem::volume)
 tomodem_tool(dem-run SOURCES dem_run.cpp DEPS tomodem::cli tomodem::dem)
 tomodem_tool(segment-pores SOURCES segment_pores.cpp DEPS tomodem::cli tomodem::segment)
 tomodem_tool(segment-aggregates SOURCES segment_aggregates.cpp DEPS tomodem::cli tomodem::segment)

@@ -5,6 +5,7 @@
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "segment/components.hpp"
+#include "segment/label_output.hpp"
 #include "segment/scoring.hpp"
 #include "volume/vdb_io.hpp"
 
@@ -24,12 +25,6 @@ volume::Volume<std::int32_t> components_of(const volume::Volume<std::uint8_t>& p
     for (std::size_t i = 0; i < mask.size(); ++i)
         mask.values[i] = phases.values[i] == phase;
     return segment::Components(mask).ids();
-}
-
-bool has_grid(const std::string& path, const std::string& name) {
-    const auto grids = volume::list_vdb_grids(path);
-    return std::any_of(grids.begin(), grids.end(),
-                       [&](const volume::VdbGridInfo& g) { return g.name == name; });
 }
 
 /// (segmented - truth) / truth count.
@@ -70,10 +65,13 @@ int main(int argc, char** argv) {
     std::string segmented, truth, truth_objects, grid = "phases", truth_grid = "phases";
     double size_class_mm = 1, min_size_mm = 0, min_pore_mm = 0;
     auto& app = tool.app();
-    app.add_option("segmented", segmented, "Segmentation (.vdb, Int32Grid)")->required();
-    app.add_option("-t,--truth", truth, "Ground truth (.vdb, Int32Grid)")->required();
-    app.add_option("--grid", grid, "Grid of the segmentation")->capture_default_str();
-    app.add_option("--truth-grid", truth_grid, "Grid of the truth")->capture_default_str();
+    app.add_option("segmented", segmented,
+                   "Segmentation: .vdb (Int32Grid), or an 8-bit slice directory, .tif/.tiff or "
+                   ".mhd of phase codes")
+        ->required();
+    app.add_option("-t,--truth", truth, "Ground truth, in the same forms")->required();
+    app.add_option("--grid", grid, "Grid of a .vdb segmentation")->capture_default_str();
+    app.add_option("--truth-grid", truth_grid, "Grid of a .vdb truth")->capture_default_str();
     app.add_option("--truth-objects", truth_objects,
                    "Object truth (.vdb, Int32Grids 'aggregate_ids' and 'pore_ids', as make-phantom "
                    "--truth-objects writes): adds object counts, grading curves (volume fraction "
@@ -106,9 +104,8 @@ int main(int argc, char** argv) {
             throw InputError("--size-class must be positive");
         if (!(min_size_mm >= 0))
             throw InputError("--min-aggregate-size must be >= 0");
-        const auto phases = volume::read_vdb_labels(segmented, grid);
-        const auto s =
-            segment::score_segmentation(volume::read_vdb_labels(truth, truth_grid), phases);
+        const auto phases = segment::read_labels(segmented, grid);
+        const auto s = segment::score_segmentation(segment::read_labels(truth, truth_grid), phases);
         std::cout << fmt::format("{:<11}{:>8}{:>14}{:>14}{:>14}\n", "phase", "Dice", "truth frac",
                                  "segm. frac", "error");
         for (int p = Phase::background; p < phase_count; ++p) {
@@ -141,7 +138,7 @@ int main(int argc, char** argv) {
             const double size_class_m = size_class_mm * 1e-3, min_m = min_size_mm * 1e-3;
             objects[0] =
                 segment::score_objects(volume::read_vdb_ids(truth_objects, "aggregate_ids"),
-                                       has_grid(segmented, "aggregate_ids")
+                                       volume::has_vdb_grid(segmented, "aggregate_ids")
                                            ? volume::read_vdb_ids(segmented, "aggregate_ids")
                                            : components_of(phases, Phase::aggregate),
                                        size_class_m, min_m);

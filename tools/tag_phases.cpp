@@ -7,6 +7,7 @@
 #include "cli/tool.hpp"
 #include "core/error.hpp"
 #include "packing/packing.hpp"
+#include "segment/label_output.hpp"
 #include "tag/laguerre.hpp"
 #include "tag/overlay.hpp"
 #include "volume/vdb_io.hpp"
@@ -55,12 +56,14 @@ int main(int argc, char** argv) {
     app.add_option("-p,--packing", packing_path, "Sphere packing (.h5, from pack-spheres)")
         ->required();
     app.add_option("-l,--labels", labels_path,
-                   "Phase-label volume (.vdb, Int32Grid: 0 background, 1 mortar, 2 aggregate, 3 "
-                   "pore; from segment-aggregates or make-phantom --truth); its Int32Grid "
-                   "'aggregate_ids', if any (segment-aggregates), numbers the aggregates, else "
-                   "each connected component of aggregate voxels is one")
+                   "Phase-label volume, codes 0 background, 1 mortar, 2 aggregate, 3 pore: a .vdb "
+                   "Int32Grid (segment-aggregates, make-phantom --truth), or an 8-bit slice "
+                   "directory, .tif/.tiff or .mhd with its voxel size (a segmentation made in "
+                   "Fiji or porespy). A .vdb's Int32Grid 'aggregate_ids', if any "
+                   "(segment-aggregates), numbers the aggregates, else each connected component "
+                   "of aggregate voxels is one")
         ->required();
-    app.add_option("--grid", grid, "Name of the label grid")->capture_default_str();
+    app.add_option("--grid", grid, "Name of the label grid of a .vdb")->capture_default_str();
     app.add_option("-o,--output", output, "Tagged packing to write (.h5, scan frame)")->required();
     app.add_option("--centre", centre,
                    "Where the centre of the packing's box goes, x y z in m in the scan frame "
@@ -85,13 +88,11 @@ int main(int argc, char** argv) {
         run.add_input(packing_path);
         run.add_input(labels_path);
         const auto packing = packing::read_packing(packing_path);
-        const auto labels = volume::read_vdb_labels(labels_path, grid);
+        const auto labels = segment::read_labels(labels_path, grid);
         tag::validate_labels(labels, labels_path);
         tag::TagOptions o;
-        const auto grids = volume::list_vdb_grids(labels_path);
         std::optional<volume::Volume<std::int32_t>> aggregate_ids;
-        if (std::any_of(grids.begin(), grids.end(),
-                        [](const volume::VdbGridInfo& g) { return g.name == "aggregate_ids"; })) {
+        if (volume::has_vdb_grid(labels_path, "aggregate_ids")) {
             aggregate_ids = volume::read_vdb_ids(labels_path, "aggregate_ids");
             o.aggregate_ids = &*aggregate_ids;
             o.aggregate_ids_source = labels_path;

@@ -1,8 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "segment/label_output.hpp"
 
+#include "core/error.hpp"
 #include "core/text.hpp"
 #include "volume/scan_io.hpp"
+#include "volume/vdb_io.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
 
 namespace tomodem::segment {
 
@@ -37,6 +42,21 @@ void LabelOutput::write(const volume::Volume<std::uint8_t>& labels,
         volume::write_mhd(out_.temp_path(), raw_->temp_path(), raw_name_, labels);
     else
         throw std::logic_error("LabelOutput::write is for TIFF and MetaImage outputs");
+}
+
+volume::Volume<std::uint8_t> read_labels(const fs::path& path, const std::string& vdb_grid) {
+    if (to_lower(path.extension().string()) == ".vdb")
+        return volume::read_vdb_labels(path, vdb_grid);
+    const auto scan = volume::read_scan(path);
+    const auto top = std::max_element(scan.gray.values.begin(), scan.gray.values.end());
+    if (scan.rescaled() || (top != scan.gray.values.end() && *top > 255))
+        throw InputError(fmt::format("'{}' is no label volume: its values are not whole codes "
+                                     "from 0 to 255",
+                                     path.string()));
+    volume::Volume<std::uint8_t> labels(scan.gray.dims, scan.gray.voxel_size_m);
+    std::transform(scan.gray.values.begin(), scan.gray.values.end(), labels.values.begin(),
+                   [](std::uint16_t v) { return static_cast<std::uint8_t>(v); });
+    return labels;
 }
 
 void LabelOutput::commit() {

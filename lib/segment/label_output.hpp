@@ -3,7 +3,8 @@
 // Where a segmentation tool writes its mask or label volume, chosen by the output's extension:
 // .tif/.tiff (one 8-bit multipage TIFF, read by Fiji, porespy and ParaView), .mhd (MetaImage
 // header with a .raw beside it), any other name a VDB file (grids the caller adds to a
-// VdbWriter). Every file goes through cli::AtomicOutput.
+// VdbWriter). Every file goes through cli::AtomicOutput. read_labels reads any of these back,
+// and label volumes made elsewhere (Fiji, porespy) in the scan forms.
 #include "cli/atomic_output.hpp"
 #include "volume/volume.hpp"
 
@@ -33,5 +34,12 @@ private:
     std::optional<cli::AtomicOutput> raw_;
     std::string raw_name_;
 };
+
+/// A label volume (codes 0..255): the Int32Grid `vdb_grid` of a .vdb file, or an 8-bit (or
+/// 16-bit, with codes under 256) slice directory, multipage TIFF or MetaImage with its voxel
+/// size. Throws InputError naming the file for a missing grid or voxel size, or a code above
+/// 255.
+volume::Volume<std::uint8_t> read_labels(const std::filesystem::path& path,
+                                         const std::string& vdb_grid);
 
 } // namespace tomodem::segment

@@ -3,7 +3,9 @@
 
 #include "core/error.hpp"
 #include "core/output_file.hpp"
+#include "core/text.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <fstream>
 #include <openvdb/io/File.h>
@@ -382,6 +384,14 @@ Volume<std::int32_t> read_vdb_ids(const fs::path& path, const std::string& name)
         if (x < 0)
             bad(path, fmt::format("grid '{}' holds object id {}, ids are >= 0", name, x));
     return ids;
+}
+
+bool has_vdb_grid(const std::filesystem::path& path, const std::string& name) {
+    if (to_lower(path.extension().string()) != ".vdb")
+        return false;
+    const auto grids = list_vdb_grids(path);
+    return std::any_of(grids.begin(), grids.end(),
+                       [&](const VdbGridInfo& g) { return g.name == name; });
 }
 
 } // namespace tomodem::volume

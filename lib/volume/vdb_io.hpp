@@ -57,6 +57,8 @@ private:
 
 /// Lists the grids of a file; throws InputError if it is missing or not a VDB file.
 std::vector<VdbGridInfo> list_vdb_grids(const std::filesystem::path& path);
+/// Whether `path` is a .vdb file holding a grid of that name (false for any other form).
+bool has_vdb_grid(const std::filesystem::path& path, const std::string& name);
 
 /// Each reader throws InputError naming the file and grid if the grid is absent or of another type.
 Volume<float> read_vdb_gray(const std::filesystem::path& path, const std::string& name);

@@ -117,13 +117,33 @@ TEST(ScoreSegmentationTool, PoresBelowTheMinimumSizeAreLeftOutOfTheObjectScores)
     ASSERT_GT(large, 0u);
     ASSERT_LT(large, voxels.size());
     const auto truth = (dir / "truth.vdb").string();
-    const auto r = test::run_tool("score-segmentation",
-                                  {truth, "-t", truth, "--truth-objects",
-                                   (dir / "objects.vdb").string(), "--min-pore-size", "1", "-q",
-                                   "--report", (dir / "r.json").string()});
+    const auto r =
+        test::run_tool("score-segmentation",
+                       {truth, "-t", truth, "--truth-objects", (dir / "objects.vdb").string(),
+                        "--min-pore-size", "1", "-q", "--report", (dir / "r.json").string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto pores = test::read_json(dir / "r.json").at("objects").at("pore");
     EXPECT_EQ(pores.at("truth_count").get<std::size_t>(), large);
     EXPECT_EQ(pores.at("segmented_count").get<std::size_t>(), large);
     EXPECT_DOUBLE_EQ(pores.at("min_diameter_m").get<double>(), 1e-3);
+}
+
+// Labels from elsewhere come as 8-bit TIFF or MetaImage: scored as the .vdb they came from.
+TEST(ScoreSegmentationTool, LabelsAsTiffOrMetaImageScoreAsTheVdb) {
+    const auto dir = test::scratch_dir();
+    test::make_phantom(dir, 48, 49);
+    const auto truth = (dir / "truth.vdb").string();
+    for (const std::string form : {"t.tif", "t.mhd"}) {
+        ASSERT_EQ(
+            test::run_tool("convert-scan", {"-q", truth, (dir / form).string(), "--grid", "phases"})
+                .exit_code,
+            0);
+        const auto r =
+            test::run_tool("score-segmentation", {(dir / form).string(), "-t", truth, "-q",
+                                                  "--report", (dir / "r.json").string()});
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        const auto rep = test::read_json(dir / "r.json");
+        for (const char* p : {"background", "mortar", "aggregate", "pore"})
+            EXPECT_DOUBLE_EQ(rep.at("phases").at(p).at("dice").get<double>(), 1.0) << form << p;
+    }
 }

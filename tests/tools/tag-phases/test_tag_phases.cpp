@@ -3,8 +3,10 @@
 // (its ground truth stands in for segment-aggregates' output), and bad input.
 #include "packing/packing.hpp"
 #include "specimen_tool_checks.hpp"
+#include "volume/scan_io.hpp"
 #include "volume/vdb_io.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -153,4 +155,37 @@ TEST(TagPhasesTool, BadInput) {
     test::expect_rejected("tag-phases",
                           {"-p", p, "-l", truth.string(), "-o", out.string(), "--rule", "mean"},
                           out, "mean");
+}
+
+// A label volume made elsewhere (Fiji, porespy) comes as an 8-bit TIFF or MetaImage: tag-phases
+// reads it as it reads the .vdb, and tags the same phases.
+TEST(TagPhasesTool, LabelsAsTiffOrMetaImageTagAsTheVdb) {
+    const auto dir = test::scratch_dir();
+    test::run_ok("mesh-cube",
+                 {"-q", "-o", (dir / "m.h5").string(), "--cube", "0.02", "--spheres", "2000"});
+    test::run_ok("pack-spheres", {"-q", "-m", (dir / "m.h5").string(), "-o",
+                                  (dir / "p.h5").string(), "--spheres", "2000"});
+    auto tag = [&](const fs::path& labels, const std::string& out) {
+        test::run_ok("tag-phases", {"-q", "-p", (dir / "p.h5").string(), "-l", labels.string(),
+                                    "-o", (dir / out).string()});
+        return packing::read_packing(dir / out);
+    };
+    const auto from_vdb = tag(truth, "vdb.h5");
+    for (const std::string form : {"truth.tif", "truth.mhd"}) {
+        test::run_ok("convert-scan",
+                     {"-q", truth.string(), (dir / form).string(), "--grid", "phases"});
+        const auto other = tag(dir / form, form + ".h5");
+        ASSERT_EQ(other.size(), from_vdb.size()) << form;
+        EXPECT_EQ(other.phase, from_vdb.phase) << form;
+    }
+    // A gray-level scan is no label volume: one line, nothing written.
+    volume::Volume<std::uint16_t> gray({8, 8, 8}, {1e-3, 1e-3, 1e-3}, 30000);
+    volume::write_multipage_tiff(dir / "gray.tif", gray, 16, "");
+    const auto r =
+        test::run_tool("tag-phases", {"-p", (dir / "p.h5").string(), "-l",
+                                      (dir / "gray.tif").string(), "-o", (dir / "no.h5").string()});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("is no label volume"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "no.h5"));
 }
