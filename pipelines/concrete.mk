@@ -22,8 +22,9 @@ include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 SCAN ?= $(ROOT)/sample_data/scan
 ##   OUT=<dir>          where every stage writes its folder        [out/concrete]
 OUT  ?= out/concrete
-##   LABELS=<vdb>       phase labels to tag the spheres with, instead of segmenting SCAN
-##                      (e.g. sample_data/truth.vdb, the phantom's ground truth)
+##   LABELS=<file>      phase labels to tag the spheres with, instead of segmenting SCAN: a
+##                      .vdb (e.g. sample_data/truth.vdb, the phantom's ground truth) or an
+##                      8-bit .tif/.tiff or .mhd of codes 0-3 (a segmentation from Fiji)
 LABELS ?=
 ##   CONFINEMENTS="..." triaxial confining pressures, MPa          [50 100 200 400 650]
 CONFINEMENTS ?= 50 100 200 400 650
@@ -127,7 +128,8 @@ LABELS_FILE := $(or $(LABELS),$(AGGREGATES_DIR)/phases.vdb)
 TAG_ARGS = --rule $(TAG_RULE) $(if $(CUBE_CENTRE),--centre $(CUBE_CENTRE))
 $(SPECIMEN_DIR)/params: FORCE
 	$(call write_params,$(TAG_ARGS))
-$(SPECIMEN): $(PACKING) $(LABELS_FILE) $(SPECIMEN_DIR)/params $(BIN)/tag-phases
+$(SPECIMEN): $(PACKING) $(LABELS_FILE) $(if $(LABELS),$(wildcard $(basename $(LABELS)).raw)) \
+    $(SPECIMEN_DIR)/params $(BIN)/tag-phases
 	$(BIN)/tag-phases -p $< -l $(LABELS_FILE) -o $@ $(TAG_ARGS) --vtu $(@D)/cells.vtu \
 	  --report $(@D)/report.json -q
 ##   specimen    the numerical concrete specimen (05-specimen/specimen.h5)
