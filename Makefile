@@ -45,7 +45,7 @@ demo: build
 .PHONY: concrete
 ## concrete  : build and run the whole pipeline on your own scan (docs/own-scan.md):
 ##             make concrete SCAN=<scan> [VOXEL_SIZE=<m>] [ROI=x0:x1,y0:y1,z0:z1] [BINNING=<b>]
-##             [REMOVE_RINGS=yes]
+##             [ROI_MM=x0:x1,y0:y1,z0:z1 in mm] [REMOVE_RINGS=yes]
 ##             [OUT=<dir>, default out/concrete] [any pipelines/concrete.mk parameter]
 concrete: build
 	$(if $(value SCAN),,$(error make concrete needs SCAN=<your scan> (docs/own-scan.md); `make demo` \

@@ -6,7 +6,7 @@
 #
 # Stages (tools in $(BIN)), each writing one folder of $(OUT) (03-04: packing.mk, 06: tests.mk,
 # 07-08: curves.mk):
-#   00-scan        convert-scan (only with ROI, BINNING, VOXEL_SIZE or REMOVE_RINGS=yes)
+#   00-scan        convert-scan (only with ROI, ROI_MM, BINNING, VOXEL_SIZE or REMOVE_RINGS=yes)
 #   01-pores       segment-pores        02-aggregates  segment-aggregates
 #   03-mesh        mesh-cube            04-packing     pack-spheres
 #   05-specimen    tag-phases           06-tests/<t>   dem-run, one folder per test
@@ -39,6 +39,8 @@ VOXEL_SIZE ?=
 ##                      the scan's edge); positions such as CUBE_CENTRE are then in the box's
 ##                      frame, whose corner is 00-scan/report.json's source_origin_m
 ROI ?=
+##   ROI_MM=x0:x1,y0:y1,z0:z1  the same box in mm from the scan's corner (instead of ROI)
+ROI_MM ?=
 ##   BINNING=<b>        mean over b x b x b blocks, voxels b times larger (the box a multiple
 ##                      of b on every axis)                          [1]
 BINNING ?= 1
@@ -49,7 +51,7 @@ $(call yes_or_no,REMOVE_RINGS)
 ##   RING_CENTRE="x y"  axis of rotation in the scan's slice, voxels     [the slice's centre]
 RING_CENTRE ?=
 # Like DEM_LAUNCH, these reach recipes from the environment too.
-$(foreach v,VOXEL_SIZE ROI BINNING RING_CENTRE,$(if $(filter environment%,$(origin $(v))),\
+$(foreach v,VOXEL_SIZE ROI ROI_MM BINNING RING_CENTRE,$(if $(filter environment%,$(origin $(v))),\
   $(call check_words,$(v))))
 
 ## Segmentation (01-pores, 02-aggregates; skipped when LABELS is given):
@@ -88,6 +90,7 @@ $(foreach f,$(if $(wildcard $(SCAN)/.),$(SCAN_FILES)),$(if $(filter $(SCAN)/%,$(
 # 00-scan: the box, binned, with its voxel size, as a VDB the segmentation reads instead.
 SCAN_DIR  := $(OUT)/00-scan
 SCAN_ARGS = $(if $(VOXEL_SIZE),--voxel-size $(VOXEL_SIZE)) $(if $(ROI),--roi $(ROI)) \
+            $(if $(ROI_MM),--roi-mm $(ROI_MM)) \
             $(if $(filter-out 1,$(BINNING)),--bin $(BINNING)) \
             $(if $(filter yes,$(REMOVE_RINGS)),--remove-rings \
               $(if $(RING_CENTRE),--ring-centre $(RING_CENTRE)))

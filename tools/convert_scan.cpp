@@ -18,16 +18,16 @@ using namespace tomodem;
 namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
-    cli::Tool tool(
-        "convert-scan",
-        "Convert a CT scan between a slice directory, a multipage TIFF, a MetaImage "
-        ".mhd + .raw and a VDB FloatGrid 'gray'. The output form follows the output "
-        "name: .tif/.tiff, .mhd, .vdb, anything else is a slice directory. A VDB mask "
-        "or label grid (--grid) converts to an 8-bit .tif/.tiff or .mhd. --roi and --bin cut "
-        "and bin the scan on the way, and --remove-rings takes ring artefacts out of it "
-        "(before binning); the report gives the box's corner in the source's frame "
-        "(source_origin_m).");
-    std::string input, output, grid = "gray", roi;
+    cli::Tool tool("convert-scan",
+                   "Convert a CT scan between a slice directory, a multipage TIFF, a MetaImage "
+                   ".mhd + .raw and a VDB FloatGrid 'gray'. The output form follows the output "
+                   "name: .tif/.tiff, .mhd, .vdb, anything else is a slice directory. A VDB mask "
+                   "or label grid (--grid) converts to an 8-bit .tif/.tiff or .mhd. --roi (or "
+                   "--roi-mm) and --bin cut "
+                   "and bin the scan on the way, and --remove-rings takes ring artefacts out of it "
+                   "(before binning); the report gives the box's corner in the source's frame "
+                   "(source_origin_m).");
+    std::string input, output, grid = "gray", roi, roi_mm;
     std::vector<double> voxel_size;
     std::int64_t binning = 1;
     bool force = false, remove_rings = false;
@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
                    "it does not carry it")
         ->expected(1, 3)
         ->check(cli::positive());
-    app.add_option("--roi", roi, volume::roi_help);
+    auto* roi_option = app.add_option("--roi", roi, volume::roi_help);
+    app.add_option("--roi-mm", roi_mm, volume::roi_mm_help)->excludes(roi_option);
     app.add_option("--bin", binning, volume::bin_help)
         ->capture_default_str()
         ->check(cli::positive());
@@ -83,9 +84,9 @@ int main(int argc, char** argv) {
                 if (g.name == grid)
                     type = g.type;
             if (type == "bool" || type == "int32") {
-                if (!roi.empty() || binning != 1 || remove_rings)
-                    throw InputError("--roi, --bin and --remove-rings take a gray-level scan, "
-                                     "not a mask or label grid");
+                if (!roi.empty() || !roi_mm.empty() || binning != 1 || remove_rings)
+                    throw InputError("--roi, --roi-mm, --bin and --remove-rings take a "
+                                     "gray-level scan, not a mask or label grid");
                 if (ext == ".vdb")
                     throw InputError("'" + input + "' is a VDB already");
                 segment::LabelOutput out(output, force);
@@ -114,6 +115,13 @@ int main(int argc, char** argv) {
         if (to_mhd)
             raw_out.emplace(fs::path(output).parent_path() / raw_name);
 
+        if (!roi_mm.empty()) {
+            // The voxel size first: from a slice directory or multipage TIFF, one slice is read.
+            volume::ScanReadOptions first = options;
+            first.roi = volume::parse_roi(":,:,0:1");
+            options.roi =
+                volume::parse_roi_mm(roi_mm, volume::read_scan(input, first).gray.voxel_size_m);
+        }
         run.add_input(input);
         auto scan = volume::read_scan(input, options);
         for (const auto& note : scan.notes)
@@ -172,6 +180,8 @@ int main(int argc, char** argv) {
         run.report()["source_dims"] = {sd.nx, sd.ny, sd.nz};
         run.report()["source_voxel_size_m"] = source_voxel_size;
         run.report()["roi_voxels"] = scan.box.text();
+        if (!roi_mm.empty())
+            run.report()["roi_mm"] = roi_mm;
         run.report()["source_origin_m"] = origin;
         run.report()["binning"] = binning;
         if (scan.file_first_voxel_centre_m)

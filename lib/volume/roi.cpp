@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "core/text.hpp"
 
+#include <cmath>
 #include <fmt/format.h>
 #include <vector>
 
@@ -31,10 +32,15 @@ std::string Box::text() const {
     return fmt::format("{}:{},{}:{},{}:{}", begin[0], end[0], begin[1], end[1], begin[2], end[2]);
 }
 
-RoiSpec parse_roi(const std::string& text) {
+namespace {
+
+/// "x0:x1,y0:y1,z0:z1" with either bound of an axis left out; `index(field, axis, bad)` turns
+/// a bound into a voxel index, or calls bad.
+template <class Index>
+RoiSpec parse_box(const std::string& text, const char* option, const char* units, Index index) {
     const auto bad = [&](const std::string& why) {
-        throw InputError("--roi '" + text + "': " + why +
-                         "; expected x0:x1,y0:y1,z0:z1 (voxel indices, x1 excluded)");
+        throw InputError(fmt::format("{} '{}': {}; expected x0:x1,y0:y1,z0:z1 ({}, x1 excluded)",
+                                     option, text, why, units));
     };
     const auto axes = split_all(text, ',');
     if (axes.size() != 3)
@@ -44,19 +50,41 @@ RoiSpec parse_roi(const std::string& text) {
         const auto bounds = split_all(axes[a], ':');
         if (bounds.size() != 2)
             bad(fmt::format("axis {} is not a range lo:hi", axis_names[a]));
-        std::int64_t v[2] = {0, 0};
         for (std::size_t i = 0; i < 2; ++i) {
             const auto field = trim(bounds[i]);
             if (field.empty())
                 continue;
-            if (!parse_int64(field, v[i]) || v[i] < 0)
-                bad(fmt::format("'{}' is not a voxel index (a non-negative integer)", field));
+            const std::int64_t v = index(field, a, bad);
+            if (i == 0)
+                roi.begin[a] = v;
+            else
+                roi.end[a] = v;
         }
-        roi.begin[a] = v[0];
-        if (!trim(bounds[1]).empty())
-            roi.end[a] = v[1];
     }
     return roi;
+}
+
+} // namespace
+
+RoiSpec parse_roi(const std::string& text) {
+    return parse_box(
+        text, "--roi", "voxel indices", [](std::string_view field, std::size_t, const auto& bad) {
+            std::int64_t v = 0;
+            if (!parse_int64(field, v) || v < 0)
+                bad(fmt::format("'{}' is not a voxel index (a non-negative integer)", field));
+            return v;
+        });
+}
+
+RoiSpec parse_roi_mm(const std::string& text, const std::array<double, 3>& voxel_size_m) {
+    return parse_box(text, "--roi-mm", "mm from the scan's corner",
+                     [&](std::string_view field, std::size_t a, const auto& bad) {
+                         double mm = 0;
+                         if (!parse_double(field, mm) || !std::isfinite(mm) || mm < 0 || mm > 1e9)
+                             bad(fmt::format("'{}' is not a length in mm (a number >= 0)", field));
+                         return static_cast<std::int64_t>(
+                             std::llround(mm * 1e-3 / voxel_size_m[a]));
+                     });
 }
 
 std::array<std::int64_t, 2> resolve_axis(const RoiSpec& roi, int axis, std::int64_t n) {

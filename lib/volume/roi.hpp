@@ -25,6 +25,9 @@ inline constexpr const char* roi_help =
     "Region of interest x0:x1,y0:y1,z0:z1 in voxel indices of the scan, from 0, x1 excluded; a "
     "missing bound is the scan's edge (:,:,100:300 keeps slices 100 to 299). Only its slices "
     "are read from a slice directory or multipage TIFF";
+inline constexpr const char* roi_mm_help =
+    "Region of interest x0:x1,y0:y1,z0:z1 in mm from the scan's corner (its voxel 0's corner), "
+    "each bound rounded to the nearest voxel boundary; a missing bound is the scan's edge";
 inline constexpr const char* bin_help =
     "Binning factor b: the mean of each b x b x b block of voxels (after --roi) becomes one "
     "voxel b times larger; the extent must be a multiple of b on every axis";
@@ -50,6 +53,9 @@ struct RoiSpec {
 /// Reads "x0:x1,y0:y1,z0:z1" (non-negative integers, either bound of an axis may be left out);
 /// throws InputError with a one-line message otherwise.
 RoiSpec parse_roi(const std::string& text);
+/// The same box given in mm from the scan's corner (its voxel (0, 0, 0)'s corner), each bound
+/// rounded to the nearest voxel boundary.
+RoiSpec parse_roi_mm(const std::string& text, const std::array<double, 3>& voxel_size_m);
 
 /// [begin, end) of one axis (0 x, 1 y, 2 z) of a scan with n voxels on it; throws InputError if
 /// it is empty or reaches past the scan.

@@ -771,6 +771,16 @@ TEST(ConcretePipeline, AnOwnScanIsCutBinnedAndSegmentedInItsBoxFrame) {
     EXPECT_EQ(calls_of(log, "convert-scan"), 0u) << log;
     EXPECT_NE(log.find("segment-pores " + scan.string()), std::string::npos) << log;
 
+    // The same box in mm: 1 to 19 mm of 0.25 mm slices are slices 4 to 75.
+    r = sh(bin.make(out,
+                    "BINNING=2 SCAN=" + scan.string() +
+                        " VOXEL_SIZE=2.5e-4 ROI_MM=:,:,1:19 CUBE_EDGE=0.008 TESTS=uc",
+                    true));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(bin.take().find("--roi-mm :,:,1:19"), std::string::npos);
+    EXPECT_NE(test::read_file(out / "00-scan" / "report.json").find("0:72,0:72,4:76"),
+              std::string::npos);
+
     // Rings: the scan goes through convert-scan again, with the axis given or not.
     r = sh(bin.make(out, "REMOVE_RINGS=yes SCAN=" + scan.string() + " CUBE_EDGE=0.008 TESTS=uc",
                     true));
@@ -801,7 +811,7 @@ TEST(ConcretePipeline, AnOwnScanIsCutBinnedAndSegmentedInItsBoxFrame) {
     }
     // Strings Make or the shell would read are refused before anything runs, from the command
     // line and from the environment.
-    for (const std::string variable : {"ROI", "BINNING", "VOXEL_SIZE", "RING_CENTRE"}) {
+    for (const std::string variable : {"ROI", "ROI_MM", "BINNING", "VOXEL_SIZE", "RING_CENTRE"}) {
         const std::string hostile = variable + "='1;touch " + (dir / "PWNED").string() + "'";
         for (const auto& command :
              {bin.make(dir / "hostile", hostile + " SCAN=" + scan.string(), true),

@@ -187,3 +187,17 @@ TEST(RoiRead, SlicesOutsideTheBoxAreNotRead) {
     EXPECT_EQ(scan.gray.values,
               std::vector<std::uint16_t>(v.values.begin() + 20, v.values.begin() + 100));
 }
+
+TEST(Roi, MillimetresRoundToTheNearestVoxelBoundary) {
+    // 0.25 mm voxels along x and y, 0.5 mm along z.
+    const std::array<double, 3> voxel{2.5e-4, 2.5e-4, 5e-4};
+    const auto r = parse_roi_mm("1:4.1, :2.9,0.74:", voxel);
+    EXPECT_EQ(r.begin, (std::array<std::int64_t, 3>{4, 0, 1}));
+    EXPECT_EQ(r.end[0], 16);
+    EXPECT_EQ(r.end[1], 12);
+    EXPECT_FALSE(r.end[2]);
+    for (const char* text : {"1:4,2:3", "-1:4,:,:", "a:4,:,:", "1:nan,:,:", "1:inf,:,:"})
+        EXPECT_NE(input_error([&] { parse_roi_mm(text, voxel); }).find("--roi-mm"),
+                  std::string::npos)
+            << text;
+}

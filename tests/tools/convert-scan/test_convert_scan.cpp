@@ -125,6 +125,30 @@ TEST(ConvertScanTool, RoiAndBinningCutBinAndRecordTheBox) {
     EXPECT_NEAR(grids[0].metadata.numbers.at("source_origin_z_m"), 4e-4, 1e-12);
 }
 
+// The box in mm is the box in voxels it rounds to: 0.2-0.8 mm of 0.1 mm voxels along x.
+TEST(ConvertScanTool, ABoxInMillimetresCutsAsItsVoxels) {
+    const auto dir = test::scratch_dir();
+    volume::Volume<std::uint16_t> v({10, 9, 8}, {1e-4, 1e-4, 2e-4});
+    for (std::size_t i = 0; i < v.size(); ++i)
+        v.values[i] = static_cast<std::uint16_t>((i * 7919) % 4000);
+    volume::write_multipage_tiff(dir / "scan.tif", v, 16, "");
+    const auto r = test::run_tool(
+        "convert-scan", {(dir / "scan.tif").string(), (dir / "mm.mhd").string(), "--roi-mm",
+                         "0.2:0.8,0.1:,0.4:1.2", "--report", (dir / "r.json").string(), "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto out = volume::read_scan(dir / "mm.mhd");
+    EXPECT_EQ(out.gray.values, volume::crop(v, {{2, 1, 2}, {8, 9, 6}}).values);
+    const auto report = nlohmann::json::parse(test::read_file(dir / "r.json"));
+    EXPECT_EQ(report.at("roi_voxels"), "2:8,1:9,2:6");
+    EXPECT_EQ(report.at("roi_mm"), "0.2:0.8,0.1:,0.4:1.2");
+    const auto both =
+        test::run_tool("convert-scan", {(dir / "scan.tif").string(), (dir / "no.mhd").string(),
+                                        "--roi-mm", "0:1,:,:", "--roi", "0:5,:,:"});
+    EXPECT_EQ(both.exit_code, 2) << both.err;
+    EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
+    EXPECT_FALSE(fs::exists(dir / "no.mhd"));
+}
+
 TEST(ConvertScanTool, BadBoxesAndFactorsAreOneLineErrors) {
     const auto dir = test::scratch_dir();
     volume::Volume<std::uint16_t> v({6, 6, 4}, {1e-4, 1e-4, 1e-4}, 100);
