@@ -49,7 +49,9 @@ int main(int argc, char** argv) {
     std::vector<double> voxel_size;
     auto& app = tool.app();
     app.add_option("scan", input, segment::scan_input_help)->required();
-    app.add_option("--pores", pores_path, "Output of segment-pores (.vdb: 'pores', 'specimen')")
+    app.add_option("--pores", pores_path,
+                   "Output of segment-pores: .vdb ('pores', 'specimen'), or its 8-bit .tif/.tiff "
+                   "or .mhd (0 background, 1 specimen solid, 3 pore)")
         ->required();
     app.add_option("-o,--output", output,
                    "Volumes to write: .vdb (BoolGrid 'aggregates', Int32Grid 'phases', Int32Grid "
@@ -121,8 +123,25 @@ int main(int argc, char** argv) {
             run.warn(note);
         auto& gray = scan.gray;
         const volume::Dims d = gray.dims;
-        Mask pores = volume::read_vdb_mask(pores_path, "pores");
-        Mask material = volume::read_vdb_mask(pores_path, "specimen");
+        Mask pores, material;
+        if (volume::has_vdb_grid(pores_path, "pores")) {
+            pores = volume::read_vdb_mask(pores_path, "pores");
+            material = volume::read_vdb_mask(pores_path, "specimen");
+        } else {
+            // segment-pores' 8-bit form: 0 background, 1 specimen solid, 3 pore.
+            const auto codes = segment::read_labels(pores_path, "pores");
+            pores = Mask(codes.dims, codes.voxel_size_m, 0);
+            material = Mask(codes.dims, codes.voxel_size_m, 0);
+            for (std::size_t i = 0; i < codes.size(); ++i) {
+                const auto c = codes.values[i];
+                if (c != 0 && c != 1 && c != 3)
+                    throw InputError(fmt::format("'{}' holds the code {}: segment-pores writes 0 "
+                                                 "background, 1 specimen solid and 3 pore",
+                                                 pores_path, c));
+                pores.values[i] = c == 3;
+                material.values[i] = c != 0;
+            }
+        }
         if (pores.dims != d || material.dims != d)
             throw InputError(fmt::format("'{}' holds {}x{}x{}-voxel masks but the scan is "
                                          "{}x{}x{}",

@@ -388,3 +388,29 @@ TEST(SegmentAggregatesTool, PhasesAsTiffAndMetaImageMatchTheVdb) {
             EXPECT_NEAR(codes.gray.voxel_size_m[a], phases.voxel_size_m[a], 1e-15);
     }
 }
+
+// segment-pores' masks as an 8-bit TIFF or MetaImage feed segment-aggregates as the .vdb does.
+TEST(SegmentAggregatesTool, PoresAsTiffOrMetaImageGiveTheSamePhases) {
+    const auto dir = test::scratch_dir();
+    test::make_phantom(dir, 64, 5107);
+    auto phases = [&](const std::string& pores) {
+        auto r = test::run_tool("segment-pores",
+                                {(dir / "scan").string(), "-o", (dir / pores).string(), "-q"});
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        const auto out = dir / (pores + ".phases.tif");
+        r = test::run_tool(
+            "segment-aggregates",
+            {(dir / "scan").string(), "--pores", (dir / pores).string(), "-o", out.string(), "-q"});
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return volume::read_scan(out).gray.values;
+    };
+    const auto from_vdb = phases("pores.vdb");
+    EXPECT_EQ(phases("pores.tif"), from_vdb);
+    EXPECT_EQ(phases("pores.mhd"), from_vdb);
+    // Phase labels are no pore masks: the aggregate code 2 is refused in one line.
+    const auto r = test::run_tool("segment-aggregates", {(dir / "scan").string(), "--pores",
+                                                         (dir / "pores.vdb.phases.tif").string(),
+                                                         "-o", (dir / "no.tif").string()});
+    test::expect_one_line_error(r, "segment-aggregates", "holds the code 2");
+    EXPECT_FALSE(fs::exists(dir / "no.tif"));
+}
