@@ -25,8 +25,8 @@ struct RingRemovalOptions {
     // Width of the radial bins, voxels: a ring is about a voxel wide, so a profile of one-voxel
     // bins would blur it; the bins far from the axis still hold many pixels.
     double bin_voxels = 0.25;
-    int slab = 65;          // slices whose profiles' median is a slice's profile; odd, clipped at
-                            // the scan's ends
+    int slab = 65; // slices whose profiles' median is a slice's profile; odd, clipped at
+                   // the scan's ends
     std::uint16_t max_value = 65535; // corrected values are clamped to [0, max_value]
 };
 

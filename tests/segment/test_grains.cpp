@@ -5,8 +5,8 @@
 #include "segment/distance.hpp"
 #include "segment/grains.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <gtest/gtest.h>
 #include <omp.h>
 #include <random>
