@@ -12,6 +12,8 @@
 #include "dem/engine/particles.hpp"
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 
 namespace tomodem::dem::engine {
 
@@ -44,15 +46,21 @@ TOMODEM_HOT double inverse_sqrt_one_plus(double x) {
 /// computed and ignored.
 inline constexpr int shear_lanes = 8;
 
+/// The per-sphere and per-interaction arrays the kinematics read, as flat doubles (three per
+/// Vec3): positions, velocities, spins, radii, and the shear forces of the previous step.
+struct ShearSources {
+    const double *x, *v, *w, *radius, *shear_force;
+};
+
 struct alignas(64) ShearLanes {
-    // Inputs: positions, velocities and spins (spins zero without rotations) of a and b, R_a,
-    // 1 / (R_a + R_b), and the shear force of the previous step.
-    double xa[3][shear_lanes], xb[3][shear_lanes], va[3][shear_lanes], vb[3][shear_lanes];
-    double wa[3][shear_lanes], wb[3][shear_lanes], ra[shear_lanes], inv_radius_sum[shear_lanes];
-    double fs[3][shear_lanes];
-    // Outputs: the geometry at step n, the relative tangential displacement of b with respect to
-    // a at the contact point (m), and the previous shear force carried into the current tangent
-    // plane (N).
+    // Inputs: each lane's spheres a and b and its interaction. The kinematics load the spheres'
+    // values straight into vector registers: copying them into lanes first cost a store per
+    // value, the gather's bottleneck.
+    std::int32_t a[shear_lanes], b[shear_lanes], k[shear_lanes];
+    // Outputs: 1 / (R_a + R_b), the geometry at step n, the relative tangential displacement of
+    // b with respect to a at the contact point (m), and the previous shear force carried into
+    // the current tangent plane (N).
+    double inv_radius_sum[shear_lanes];
     double branch[3][shear_lanes], normal[3][shear_lanes], distance[shear_lanes];
     double displacement[3][shear_lanes], rotated[3][shear_lanes];
 };
@@ -61,16 +69,18 @@ struct alignas(64) ShearLanes {
 /// contact point from the mid-step normal, and the shear force carried from the previous tangent
 /// plane into the current one (the swing previous → current normal, then the twist by the mean
 /// spin about the normal).
-inline void shear_kinematics(ShearLanes& l, double dt) {
+inline void shear_kinematics(ShearLanes& l, const ShearSources& s, double dt) {
 #pragma omp simd
     for (int j = 0; j < shear_lanes; ++j) {
-        const double d0 = l.xb[0][j] - l.xa[0][j], d1 = l.xb[1][j] - l.xa[1][j],
-                     d2 = l.xb[2][j] - l.xa[2][j];
+        const std::ptrdiff_t a = 3 * std::ptrdiff_t{l.a[j]}, b = 3 * std::ptrdiff_t{l.b[j]},
+                             k = 3 * std::ptrdiff_t{l.k[j]};
+        const double d0 = s.x[b] - s.x[a], d1 = s.x[b + 1] - s.x[a + 1],
+                     d2 = s.x[b + 2] - s.x[a + 2];
         const double dd = d0 * d0 + d1 * d1 + d2 * d2;
         const double inv = 1.0 / std::sqrt(dd);
         const double n0 = d0 * inv, n1 = d1 * inv, n2 = d2 * inv, D = dd * inv;
-        const double dv0 = l.vb[0][j] - l.va[0][j], dv1 = l.vb[1][j] - l.va[1][j],
-                     dv2 = l.vb[2][j] - l.va[2][j];
+        const double dv0 = s.v[b] - s.v[a], dv1 = s.v[b + 1] - s.v[a + 1],
+                     dv2 = s.v[b + 2] - s.v[a + 2];
         const double p0 = d0 - dv0 * dt, p1 = d1 - dv1 * dt, p2 = d2 - dv2 * dt;
         // |dp|² = D² (1 + x).
         const double x = (p0 * p0 + p1 * p1 + p2 * p2) * inv * inv - 1;
@@ -80,10 +90,13 @@ inline void shear_kinematics(ShearLanes& l, double dt) {
         // |previous + normal|² = 2 + 2c = 4 (1 − (1 − c)/2).
         const double sm = 0.5 * inverse_sqrt_one_plus(-0.5 * (1 - c));
         const double m0 = (q0 + n0) * sm, m1 = (q1 + n1) * sm, m2 = (q2 + n2) * sm;
-        const double arm_a = D * l.ra[j] * l.inv_radius_sum[j], arm_b = D - arm_a;
-        const double s0 = arm_a * l.wa[0][j] + arm_b * l.wb[0][j];
-        const double s1 = arm_a * l.wa[1][j] + arm_b * l.wb[1][j];
-        const double s2 = arm_a * l.wa[2][j] + arm_b * l.wb[2][j];
+        const double ra = s.radius[l.a[j]], inv_radius_sum = 1.0 / (ra + s.radius[l.b[j]]);
+        const double wa0 = s.w[a], wa1 = s.w[a + 1], wa2 = s.w[a + 2];
+        const double wb0 = s.w[b], wb1 = s.w[b + 1], wb2 = s.w[b + 2];
+        const double arm_a = D * ra * inv_radius_sum, arm_b = D - arm_a;
+        const double s0 = arm_a * wa0 + arm_b * wb0;
+        const double s1 = arm_a * wa1 + arm_b * wb1;
+        const double s2 = arm_a * wa2 + arm_b * wb2;
         const double v0 = dv0 - (s1 * m2 - s2 * m1), v1 = dv1 - (s2 * m0 - s0 * m2),
                      v2 = dv2 - (s0 * m1 - s1 * m0);
         const double vm = v0 * m0 + v1 * m1 + v2 * m2;
@@ -93,7 +106,7 @@ inline void shear_kinematics(ShearLanes& l, double dt) {
         u1 -= un * n1;
         u2 -= un * n2;
 
-        const double f0 = l.fs[0][j], f1 = l.fs[1][j], f2 = l.fs[2][j];
+        const double f0 = s.shear_force[k], f1 = s.shear_force[k + 1], f2 = s.shear_force[k + 2];
         const double a0 = q1 * n2 - q2 * n1, a1 = q2 * n0 - q0 * n2, a2 = q0 * n1 - q1 * n0;
         // 1/(1 + c) with c = cos θ close to 1: the series is exact to rounding for θ < 0.02 rad.
         const double e = 1.0 - c;
@@ -103,10 +116,7 @@ inline void shear_kinematics(ShearLanes& l, double dt) {
         double g1 = c * f1 + (a2 * f0 - a0 * f2) + a1 * af;
         double g2 = c * f2 + (a0 * f1 - a1 * f0) + a2 * af;
         // The twist, Cayley: t is half the twist angle.
-        const double t = 0.25 *
-                         ((l.wa[0][j] + l.wb[0][j]) * m0 + (l.wa[1][j] + l.wb[1][j]) * m1 +
-                          (l.wa[2][j] + l.wb[2][j]) * m2) *
-                         dt;
+        const double t = 0.25 * ((wa0 + wb0) * m0 + (wa1 + wb1) * m1 + (wa2 + wb2) * m2) * dt;
         const double t2 = t * t;
         const double it = t2 < 1e-6 ? 1 - t2 * (1 - t2) : 1.0 / (1 + t2);
         const double h0 = ((1 - t2) * g0 + 2 * t * (n1 * g2 - n2 * g1)) * it;
@@ -114,6 +124,7 @@ inline void shear_kinematics(ShearLanes& l, double dt) {
         const double h2 = ((1 - t2) * g2 + 2 * t * (n0 * g1 - n1 * g0)) * it;
         const double hn = h0 * n0 + h1 * n1 + h2 * n2;
 
+        l.inv_radius_sum[j] = inv_radius_sum;
         l.branch[0][j] = d0;
         l.branch[1][j] = d1;
         l.branch[2][j] = d2;

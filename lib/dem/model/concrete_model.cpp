@@ -123,6 +123,14 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
     const Vec3* v = p.velocity.data();
     const Vec3* w = p.has_rotations() ? p.angular_velocity.data() : nullptr;
     const double* radius = p.radius.data();
+    // Spheres without rotations (the model driven without the engine) have zero spins.
+    if (Shear && !w) {
+        zero_spins_.assign(p.size(), Vec3::Zero());
+        w = zero_spins_.data();
+    }
+    const auto flat = [](const Vec3* q) { return q ? q->data() : nullptr; };
+    [[maybe_unused]] const engine::ShearSources sources{flat(x), flat(v), flat(w), radius,
+                                                        flat(shear_force_.data())};
     const bool rebase_sheared =
         parameters_.sheared_link_reference == model::ShearedLinkReference::touching_distance;
     // The normal force of a link that has just broken in shear, now a contact: from D_init, or
@@ -164,21 +172,11 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
             for (std::ptrdiff_t j = 0; j < lanes; ++j) {
                 // A padded lane repeats the last interaction; its result is not used.
                 const auto k = static_cast<std::size_t>(std::min(k0 + j, n - 1));
-                const auto a = static_cast<std::size_t>(list_.first[k]);
-                const auto b = static_cast<std::size_t>(list_.second[k]);
-                for (int c = 0; c < 3; ++c) {
-                    sl.xa[c][j] = x[a][c];
-                    sl.xb[c][j] = x[b][c];
-                    sl.va[c][j] = v[a][c];
-                    sl.vb[c][j] = v[b][c];
-                    sl.wa[c][j] = w ? w[a][c] : 0.0;
-                    sl.wb[c][j] = w ? w[b][c] : 0.0;
-                    sl.fs[c][j] = shear_force_[k][c];
-                }
-                sl.ra[j] = radius[a];
-                sl.inv_radius_sum[j] = 1.0 / (radius[a] + radius[b]);
+                sl.a[j] = list_.first[k];
+                sl.b[j] = list_.second[k];
+                sl.k[j] = static_cast<std::int32_t>(k);
             }
-            engine::shear_kinematics(sl, dt);
+            engine::shear_kinematics(sl, sources, dt);
         }
         for (std::ptrdiff_t j = 0; j < std::min(lanes, n - k0); ++j) {
             const auto k = static_cast<std::size_t>(k0 + j);

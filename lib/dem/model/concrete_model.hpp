@@ -126,6 +126,7 @@ private:
     // compaction history starts again from there.
     std::vector<double> compaction_before_rupture_;
     double retired_friction_ = 0, retired_compaction_ = 0; // of removed contacts, J
+    std::vector<engine::Vec3> zero_spins_;                 // the spins of spheres without rotations
     std::uint64_t version_ = 0;
 };
 
