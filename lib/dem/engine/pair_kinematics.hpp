@@ -46,17 +46,19 @@ TOMODEM_HOT double inverse_sqrt_one_plus(double x) {
 /// computed and ignored.
 inline constexpr int shear_lanes = 8;
 
-/// The per-sphere and per-interaction arrays the kinematics read, as flat doubles (three per
-/// Vec3): positions, velocities, spins, radii, and the shear forces of the previous step.
+/// The per-sphere arrays the kinematics read, as flat doubles (three per Vec3): positions,
+/// velocities, spins and radii.
 struct ShearSources {
-    const double *x, *v, *w, *radius, *shear_force;
+    const double *x, *v, *w, *radius;
 };
 
 struct alignas(64) ShearLanes {
-    // Inputs: each lane's spheres a and b and its interaction. The kinematics load the spheres'
-    // values straight into vector registers: copying them into lanes first cost a store per
-    // value, the gather's bottleneck.
-    std::int32_t a[shear_lanes], b[shear_lanes], k[shear_lanes];
+    // Inputs: the lanes' spheres a and b and their shear forces of the previous step (three
+    // doubles a lane), read in place from the interaction arrays. The kinematics load the
+    // spheres' values straight into vector registers: copying them into lanes first cost a store
+    // per value, the gather's bottleneck.
+    const std::int32_t *a, *b;
+    const double* shear_force;
     // Outputs: 1 / (R_a + R_b), the geometry at step n, the relative tangential displacement of
     // b with respect to a at the contact point (m), and the previous shear force carried into
     // the current tangent plane (N).
@@ -72,8 +74,7 @@ struct alignas(64) ShearLanes {
 inline void shear_kinematics(ShearLanes& l, const ShearSources& s, double dt) {
 #pragma omp simd
     for (int j = 0; j < shear_lanes; ++j) {
-        const std::ptrdiff_t a = 3 * std::ptrdiff_t{l.a[j]}, b = 3 * std::ptrdiff_t{l.b[j]},
-                             k = 3 * std::ptrdiff_t{l.k[j]};
+        const std::ptrdiff_t a = 3 * std::ptrdiff_t{l.a[j]}, b = 3 * std::ptrdiff_t{l.b[j]};
         const double d0 = s.x[b] - s.x[a], d1 = s.x[b + 1] - s.x[a + 1],
                      d2 = s.x[b + 2] - s.x[a + 2];
         const double dd = d0 * d0 + d1 * d1 + d2 * d2;
@@ -106,7 +107,8 @@ inline void shear_kinematics(ShearLanes& l, const ShearSources& s, double dt) {
         u1 -= un * n1;
         u2 -= un * n2;
 
-        const double f0 = s.shear_force[k], f1 = s.shear_force[k + 1], f2 = s.shear_force[k + 2];
+        const double f0 = l.shear_force[3 * j], f1 = l.shear_force[3 * j + 1],
+                     f2 = l.shear_force[3 * j + 2];
         const double a0 = q1 * n2 - q2 * n1, a1 = q2 * n0 - q0 * n2, a2 = q0 * n1 - q1 * n0;
         // 1/(1 + c) with c = cos θ close to 1: the series is exact to rounding for θ < 0.02 rad.
         const double e = 1.0 - c;

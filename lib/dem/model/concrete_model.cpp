@@ -129,8 +129,7 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
         w = zero_spins_.data();
     }
     const auto flat = [](const Vec3* q) { return q ? q->data() : nullptr; };
-    [[maybe_unused]] const engine::ShearSources sources{flat(x), flat(v), flat(w), radius,
-                                                        flat(shear_force_.data())};
+    [[maybe_unused]] const engine::ShearSources sources{flat(x), flat(v), flat(w), radius};
     const bool rebase_sheared =
         parameters_.sheared_link_reference == model::ShearedLinkReference::touching_distance;
     // The normal force of a link that has just broken in shear, now a contact: from D_init, or
@@ -169,12 +168,25 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
         const std::ptrdiff_t k0 = block * lanes;
         [[maybe_unused]] engine::ShearLanes sl;
         if constexpr (Shear) {
-            for (std::ptrdiff_t j = 0; j < lanes; ++j) {
-                // A padded lane repeats the last interaction; its result is not used.
-                const auto k = static_cast<std::size_t>(std::min(k0 + j, n - 1));
-                sl.a[j] = list_.first[k];
-                sl.b[j] = list_.second[k];
-                sl.k[j] = static_cast<std::int32_t>(k);
+            // A full block reads the interaction arrays in place; the last one a padded copy,
+            // whose padded lanes repeat its last interaction and whose results are not used.
+            std::int32_t pad_a[lanes], pad_b[lanes];
+            double pad_fs[3 * lanes];
+            if (k0 + lanes <= n) {
+                sl.a = list_.first.data() + k0;
+                sl.b = list_.second.data() + k0;
+                sl.shear_force = shear_force_[static_cast<std::size_t>(k0)].data();
+            } else {
+                for (std::ptrdiff_t j = 0; j < lanes; ++j) {
+                    const auto k = static_cast<std::size_t>(std::min(k0 + j, n - 1));
+                    pad_a[j] = list_.first[k];
+                    pad_b[j] = list_.second[k];
+                    for (int c = 0; c < 3; ++c)
+                        pad_fs[3 * j + c] = shear_force_[k][c];
+                }
+                sl.a = pad_a;
+                sl.b = pad_b;
+                sl.shear_force = pad_fs;
             }
             engine::shear_kinematics(sl, sources, dt);
         }
