@@ -19,7 +19,9 @@ struct DampedStep {
 [[gnu::always_inline]] inline DampedStep damped_leapfrog(double v, double f, double inverse_mass,
                                                          double dt, double damping) {
     const double v_mid = v + 0.5 * f * inverse_mass * dt;
-    const double sign = v_mid > 0 ? 1.0 : (v_mid < 0 ? -1.0 : 0.0);
+    // sign(v_mid) by copysign, which the compiler cannot turn into a branch on the sign: spins
+    // change sign from step to step, and that branch mispredicted (only v_mid = 0 is tested).
+    const double sign = std::copysign(static_cast<double>(v_mid != 0), v_mid);
     const double damped = f - damping * std::abs(f) * sign;
     const double v_new = v + damped * inverse_mass * dt;
     return {v_new, (f - damped) * 0.5 * (v + v_new) * dt};
