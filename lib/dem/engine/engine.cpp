@@ -407,17 +407,12 @@ StepMeasures Engine::step(bool measure) {
     double max_d2 = 0;
     bool escaped = false;
     OrderedSums sums(4); // kinetic before, kinetic after, Σ|F| free spheres, free spheres
-    // A sphere's update is its own, so spheres go to whichever thread is free (one that the
-    // machine's other load delays does not hold the step up), except on a measured step: there
-    // the per-thread sums need the same spheres on the same thread every run.
-    if (measure)
-        omp_set_schedule(omp_sched_static, 0);
-    else
-        omp_set_schedule(omp_sched_dynamic, 256);
+    // The same spheres on the same thread every step, as the force pass's blocks: their state
+    // stays in that core's caches, and a measured step's per-thread sums need it.
 #pragma omp parallel reduction(max : max_d2) reduction(|| : escaped) if (n >= min_parallel_items)
     {
         double* s = sums.of(omp_get_thread_num());
-#pragma omp for schedule(runtime)
+#pragma omp for schedule(static)
         for (std::size_t i = 0; i < n; ++i) {
             if (ejected(i))
                 continue;

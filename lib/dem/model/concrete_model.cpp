@@ -158,10 +158,10 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
     // shear kinematics of a block run as vector instructions, then the laws per interaction.
     constexpr std::ptrdiff_t lanes = engine::shear_lanes;
     const std::ptrdiff_t blocks = (n + lanes - 1) / lanes;
-    // Each interaction writes only its own state, so the blocks go to whichever thread is free
-    // (a thread the machine's other load delays does not hold the step up) and the result is
-    // the same.
-#pragma omp parallel for schedule(dynamic, 32)                                                     \
+    // The same blocks on the same thread every step: their interactions' state stays in that
+    // core's caches (handing blocks to whichever thread was free moved it between cores every
+    // step, and two threads ran no faster than one).
+#pragma omp parallel for schedule(static)                                                          \
     reduction(||                                                                                   \
               : broke, stiffened) if (list_.size() >= engine::min_parallel_items)
     for (std::ptrdiff_t block = 0; block < blocks; ++block) {
