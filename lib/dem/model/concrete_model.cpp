@@ -123,6 +123,13 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
     const Vec3* v = p.velocity.data();
     const Vec3* w = p.has_rotations() ? p.angular_velocity.data() : nullptr;
     const double* radius = p.radius.data();
+    // Spheres without rotations (the model driven without the engine) have zero spins.
+    if (Shear && !w) {
+        zero_spins_.assign(p.size(), Vec3::Zero());
+        w = zero_spins_.data();
+    }
+    const auto flat = [](const Vec3* q) { return q ? q->data() : nullptr; };
+    [[maybe_unused]] const engine::ShearSources sources{flat(x), flat(v), flat(w), radius};
     const bool rebase_sheared =
         parameters_.sheared_link_reference == model::ShearedLinkReference::touching_distance;
     // The normal force of a link that has just broken in shear, now a contact: from D_init, or
@@ -151,34 +158,37 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
     // shear kinematics of a block run as vector instructions, then the laws per interaction.
     constexpr std::ptrdiff_t lanes = engine::shear_lanes;
     const std::ptrdiff_t blocks = (n + lanes - 1) / lanes;
-    // Each interaction writes only its own state, so the blocks go to whichever thread is free
-    // (a thread the machine's other load delays does not hold the step up) and the result is
-    // the same.
-#pragma omp parallel for schedule(dynamic, 32)                                                     \
+    // The same blocks on the same thread every step: their interactions' state stays in that
+    // core's caches (handing blocks to whichever thread was free moved it between cores every
+    // step, and two threads ran no faster than one).
+#pragma omp parallel for schedule(static)                                                          \
     reduction(||                                                                                   \
               : broke, stiffened) if (list_.size() >= engine::min_parallel_items)
     for (std::ptrdiff_t block = 0; block < blocks; ++block) {
         const std::ptrdiff_t k0 = block * lanes;
         [[maybe_unused]] engine::ShearLanes sl;
         if constexpr (Shear) {
-            for (std::ptrdiff_t j = 0; j < lanes; ++j) {
-                // A padded lane repeats the last interaction; its result is not used.
-                const auto k = static_cast<std::size_t>(std::min(k0 + j, n - 1));
-                const auto a = static_cast<std::size_t>(list_.first[k]);
-                const auto b = static_cast<std::size_t>(list_.second[k]);
-                for (int c = 0; c < 3; ++c) {
-                    sl.xa[c][j] = x[a][c];
-                    sl.xb[c][j] = x[b][c];
-                    sl.va[c][j] = v[a][c];
-                    sl.vb[c][j] = v[b][c];
-                    sl.wa[c][j] = w ? w[a][c] : 0.0;
-                    sl.wb[c][j] = w ? w[b][c] : 0.0;
-                    sl.fs[c][j] = shear_force_[k][c];
+            // A full block reads the interaction arrays in place; the last one a padded copy,
+            // whose padded lanes repeat its last interaction and whose results are not used.
+            std::int32_t pad_a[lanes], pad_b[lanes];
+            double pad_fs[3 * lanes];
+            if (k0 + lanes <= n) {
+                sl.a = list_.first.data() + k0;
+                sl.b = list_.second.data() + k0;
+                sl.shear_force = shear_force_[static_cast<std::size_t>(k0)].data();
+            } else {
+                for (std::ptrdiff_t j = 0; j < lanes; ++j) {
+                    const auto k = static_cast<std::size_t>(std::min(k0 + j, n - 1));
+                    pad_a[j] = list_.first[k];
+                    pad_b[j] = list_.second[k];
+                    for (int c = 0; c < 3; ++c)
+                        pad_fs[3 * j + c] = shear_force_[k][c];
                 }
-                sl.ra[j] = radius[a];
-                sl.inv_radius_sum[j] = 1.0 / (radius[a] + radius[b]);
+                sl.a = pad_a;
+                sl.b = pad_b;
+                sl.shear_force = pad_fs;
             }
-            engine::shear_kinematics(sl, dt);
+            engine::shear_kinematics(sl, sources, dt);
         }
         for (std::ptrdiff_t j = 0; j < std::min(lanes, n - k0); ++j) {
             const auto k = static_cast<std::size_t>(k0 + j);
