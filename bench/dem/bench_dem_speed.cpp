@@ -154,25 +154,28 @@ int main(int argc, char** argv) {
     std::size_t max_spheres = 200000;
     std::string packing_file;
     bool peer = true, only_peer = false;
+    constexpr const char* usage_text =
+        "usage: bench_dem_speed [--steps N] [--repeats N] [--max-spheres N] [--packing FILE.h5] "
+        "[--skip-peer] [--only-peer]\n";
     for (int i = 1; i < argc; ++i) {
+        const bool valued = i + 1 < argc;
         if (!std::strcmp(argv[i], "--skip-peer")) {
             peer = false;
-            continue;
-        }
-        if (!std::strcmp(argv[i], "--only-peer")) {
+        } else if (!std::strcmp(argv[i], "--only-peer")) {
             only_peer = true;
-            continue;
-        }
-        if (i + 1 >= argc)
-            break;
-        if (!std::strcmp(argv[i], "--steps"))
+        } else if (valued && !std::strcmp(argv[i], "--steps")) {
             steps = std::atoi(argv[++i]);
-        else if (!std::strcmp(argv[i], "--repeats"))
+        } else if (valued && !std::strcmp(argv[i], "--repeats")) {
             repeats = std::max(1, std::atoi(argv[++i]));
-        else if (!std::strcmp(argv[i], "--max-spheres"))
+        } else if (valued && !std::strcmp(argv[i], "--max-spheres")) {
             max_spheres = static_cast<std::size_t>(std::atoll(argv[++i]));
-        else if (!std::strcmp(argv[i], "--packing"))
+        } else if (valued && !std::strcmp(argv[i], "--packing")) {
             packing_file = argv[++i];
+        } else {
+            // --help, a typo or a missing value: say how, rather than run for minutes.
+            std::fputs(usage_text, std::strcmp(argv[i], "--help") ? stderr : stdout);
+            return std::strcmp(argv[i], "--help") ? 2 : 0;
+        }
     }
     const auto pk = packing_file.empty() ? packing_of(10000) : packing::read_packing(packing_file);
     const auto mortar = test::illustrative_mortar();
