@@ -47,9 +47,10 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(cli::positive());
     app.add_flag("--remove-rings", remove_rings,
-                 "Take ring artefacts out: each slice's median gray level per one-voxel ring "
-                 "about the axis of rotation, taken over --ring-slab slices, minus its running "
-                 "median over --ring-window rings, is subtracted (docs/own-scan.md)");
+                 "Take ring artefacts out: each slice's median gray level per quarter-voxel "
+                 "radial bin about the axis of rotation, taken over --ring-slab slices, minus "
+                 "its running median over --ring-window voxels of radius, is subtracted "
+                 "(docs/own-scan.md)");
     app.add_option("--ring-centre", ring_centre,
                    "Axis of rotation: x y in voxels of the source scan's slice (voxel i spans "
                    "[i, i+1)); default its centre")
