@@ -2,11 +2,11 @@
 #include "calibrate/friction.hpp"
 
 #include "calibrate/measure.hpp"
+#include "calibrate/search.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
 
 #include <algorithm>
-#include <boost/math/tools/roots.hpp>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -96,47 +96,57 @@ FrictionCalibration calibrate_friction(const dem::Scene& scene, const packing::P
         return evaluate(t);
     };
     // One angle's bracketed search on its tangent: q_lim rises with it.
-    struct OutOfRange {};
     auto match = [&](double dem::model::InteractionMaterial::*angle, const TriaxialTarget& t,
                      double q_now) {
         if (within(q_now, t))
             return;
-        std::vector<double> seen{q_now};
-        auto error = [&](double tangent) {
-            const double a = std::atan(tangent);
-            if (a < smallest_angle || a > largest_angle)
-                throw OutOfRange{};
-            material.*angle = a;
-            const double q = latest(t);
-            seen.push_back(q);
-            if (stalled_on_one_side(seen, t.limit_deviator, targets.tolerance))
-                throw OutOfRange{};
-            return within(q, t) ? 0.0 : std::log(q / t.limit_deviator);
-        };
-        const double start_angle = material.*angle;
-        std::uintmax_t iterations = static_cast<std::uintmax_t>(targets.max_runs);
-        try {
-            const auto bracket = boost::math::tools::bracket_and_solve_root(
-                error, std::tan(material.*angle), 1.3, true,
-                [&](double a, double b) { return b - a < 0.1 * targets.tolerance * a; },
-                iterations);
-            // The search ends on a root evaluation, or on a bracket narrower than a tenth of the
-            // tolerance across which q_lim jumps: its middle is then the answer.
-            if (!within(out.evaluations.back().limit_deviator, t))
-                error(0.5 * (bracket.first + bracket.second));
-        } catch (const OutOfRange&) {
-            const auto [lo, hi] = std::minmax_element(seen.begin(), seen.end());
+        const bool link = angle == &dem::model::InteractionMaterial::link_friction_angle;
+        const char* name = link ? "phi_i" : "phi_c";
+        const auto run_angle = link ? &TriaxialEvaluation::link_friction_angle
+                                    : &TriaxialEvaluation::contact_friction_angle;
+        const auto search = bracketed_match(
+            [&](double tangent) {
+                material.*angle = std::atan(tangent);
+                return latest(t);
+            },
+            std::tan(material.*angle), {std::tan(smallest_angle), std::tan(largest_angle)},
+            t.limit_deviator, targets.tolerance, targets.max_runs);
+        material.*angle = std::atan(search.x);
+        using Outcome = BracketedMatch::Outcome;
+        if (search.outcome == Outcome::matched)
+            return;
+        if (search.outcome == Outcome::too_many_runs)
+            throw std::runtime_error(fmt::format(
+                "the friction calibration did not match its targets in {} runs", targets.max_runs));
+        if (search.outcome == Outcome::jump) {
+            // The limit kinds on each side, from the runs at those angles.
+            auto kind = [&](double tangent) {
+                for (const auto& e : out.evaluations)
+                    if (e.confining_pressure == t.confining_pressure &&
+                        same(e.*run_angle, std::atan(tangent)))
+                        return e.limit_kind;
+                return std::string("?");
+            };
             throw InputError(fmt::format(
-                "the target limit deviator {:.5g} MPa at {:.4g} MPa confinement is beyond what "
-                "{} gives on this packing with its other micro-parameters: the runs gave {:.5g} "
-                "to {:.5g} MPa for {} from {:.3g} to {:.3g} degrees",
-                t.limit_deviator / 1e6, t.confining_pressure / 1e6,
-                angle == &dem::model::InteractionMaterial::link_friction_angle ? "phi_i" : "phi_c",
-                *lo / 1e6, *hi / 1e6,
-                angle == &dem::model::InteractionMaterial::link_friction_angle ? "phi_i" : "phi_c",
-                radians_to_degrees(std::min(material.*angle, start_angle)),
-                radians_to_degrees(std::max(material.*angle, start_angle))));
+                "the target limit deviator {:.5g} MPa at {:.4g} MPa confinement lies where q_lim "
+                "jumps: {} {:.3f} deg gives {:.5g} MPa ({}) and {:.3f} deg {:.5g} MPa ({}), so no "
+                "angle gives it within {:.3g} % (docs/calibration.md, Step 4)",
+                t.limit_deviator / 1e6, t.confining_pressure / 1e6, name,
+                radians_to_degrees(std::atan(search.below_x)), search.below_measure / 1e6,
+                kind(search.below_x), radians_to_degrees(std::atan(search.above_x)),
+                search.above_measure / 1e6, kind(search.above_x), 100 * targets.tolerance));
         }
+        double q_lo = q_now, q_hi = q_now, a_lo = material.*angle, a_hi = material.*angle;
+        for (const auto& [tangent, q] : search.runs) {
+            q_lo = std::min(q_lo, q), q_hi = std::max(q_hi, q);
+            a_lo = std::min(a_lo, std::atan(tangent)), a_hi = std::max(a_hi, std::atan(tangent));
+        }
+        throw InputError(fmt::format(
+            "the target limit deviator {:.5g} MPa at {:.4g} MPa confinement is beyond what "
+            "{} gives on this packing with its other micro-parameters: the runs gave {:.5g} "
+            "to {:.5g} MPa for {} from {:.3g} to {:.3g} degrees",
+            t.limit_deviator / 1e6, t.confining_pressure / 1e6, name, q_lo / 1e6, q_hi / 1e6, name,
+            radians_to_degrees(a_lo), radians_to_degrees(a_hi)));
     };
 
     for (;;) {

@@ -2,11 +2,11 @@
 #include "calibrate/interface.hpp"
 
 #include "calibrate/measure.hpp"
+#include "calibrate/search.hpp"
 #include "core/error.hpp"
 #include "core/phase.hpp"
 
 #include <algorithm>
-#include <boost/math/tools/roots.hpp>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -40,19 +40,7 @@ InterfaceCalibration calibrate_interface(const dem::Scene& scene, const packing:
                          "the mortar's are not finite: the degradation factor does not set them");
 
     InterfaceCalibration out;
-    std::vector<double> seen;
-    struct OutOfRange {};
-    auto error_of = [&](const InterfaceEvaluation& e) {
-        const double error = e.compressive_strength / target - 1;
-        return std::abs(error) <= targets.tolerance ? 0.0 : std::log1p(error);
-    };
-    auto evaluate = [&](double f) {
-        if (f < smallest_factor || f > largest_factor)
-            throw OutOfRange{};
-        // The search starts where the first run was made.
-        for (const auto& e : out.evaluations)
-            if (e.degradation_factor == f)
-                return error_of(e);
+    auto run = [&](double f) {
         const auto run_start = std::chrono::steady_clock::now();
         if (static_cast<int>(out.evaluations.size()) >= targets.max_runs)
             throw std::runtime_error(fmt::format(
@@ -67,7 +55,6 @@ InterfaceCalibration calibrate_interface(const dem::Scene& scene, const packing:
         e.wall_time_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
         out.evaluations.push_back(e);
-        seen.push_back(e.compressive_strength);
         if (log)
             log(fmt::format("run {}: ITZ factor {:.4g}: sigma_c {:.4g} MPa ({:+.2f} %{}), {:.1f} s",
                             out.evaluations.size(), f, e.compressive_strength / 1e6,
@@ -78,32 +65,40 @@ InterfaceCalibration calibrate_interface(const dem::Scene& scene, const packing:
                 "the concrete's compression run at ITZ factor {:.4g} reached no peak within {:.3g} "
                 "axial strain, below the target",
                 f, 3 * target / young_modulus));
-        // The mortar or the aggregates set σ_c, no longer the interface.
-        if (stalled_on_one_side(seen, target, targets.tolerance))
-            throw OutOfRange{};
-        return error_of(e);
+        return e.compressive_strength;
     };
-    try {
-        const double f0 = std::clamp(f_t, smallest_factor, largest_factor);
-        if (evaluate(f0) != 0) {
-            std::uintmax_t iterations = static_cast<std::uintmax_t>(targets.max_runs);
-            const auto bracket = boost::math::tools::bracket_and_solve_root(
-                evaluate, f0, 1.5, false,
-                [&](double a, double b) { return b - a < 0.1 * targets.tolerance * a; },
-                iterations);
-            if (std::abs(out.evaluations.back().compressive_strength / target - 1) >
-                targets.tolerance)
-                evaluate(0.5 * (bracket.first + bracket.second));
-        }
-    } catch (const OutOfRange&) {
-        const auto [lo, hi] = std::minmax_element(seen.begin(), seen.end());
+    // σ_c falls as the factor rises; when it stalls, the mortar or the aggregates set it, no
+    // longer the interface.
+    const auto search = bracketed_match(run, std::clamp(f_t, smallest_factor, largest_factor),
+                                        {smallest_factor, largest_factor, false, 1.5}, target,
+                                        targets.tolerance, targets.max_runs);
+    using Outcome = BracketedMatch::Outcome;
+    if (search.outcome == Outcome::too_many_runs)
+        throw std::runtime_error(
+            fmt::format("the ITZ factor did not match its target in {} runs", targets.max_runs));
+    if (search.outcome == Outcome::jump)
+        throw InputError(fmt::format(
+            "the concrete's target compressive strength {:.4g} MPa lies where sigma_c jumps: an "
+            "ITZ factor of {:.4g} gives {:.4g} MPa and {:.4g} gives {:.4g} MPa, so no factor gives "
+            "it within {:.3g} %",
+            target / 1e6, search.above_x, search.above_measure / 1e6, search.below_x,
+            search.below_measure / 1e6, 100 * targets.tolerance));
+    if (search.outcome == Outcome::out_of_reach) {
+        const auto [lo, hi] = std::minmax_element(
+            out.evaluations.begin(), out.evaluations.end(), [](const auto& a, const auto& b) {
+                return a.compressive_strength < b.compressive_strength;
+            });
         throw InputError(fmt::format(
             "the concrete's target compressive strength {:.4g} MPa is beyond what an ITZ factor "
             "from {} to {} gives on this specimen: the runs gave {:.4g} to {:.4g} MPa",
-            target / 1e6, smallest_factor, largest_factor, *lo / 1e6, *hi / 1e6));
+            target / 1e6, smallest_factor, largest_factor, lo->compressive_strength / 1e6,
+            hi->compressive_strength / 1e6));
     }
-    out.degradation_factor = out.evaluations.back().degradation_factor;
-    out.compressive_strength = out.evaluations.back().compressive_strength;
+    const auto found =
+        std::find_if(out.evaluations.begin(), out.evaluations.end(),
+                     [&](const auto& e) { return e.degradation_factor == search.x; });
+    out.degradation_factor = found->degradation_factor;
+    out.compressive_strength = found->compressive_strength;
     out.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;

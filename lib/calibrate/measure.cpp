@@ -135,11 +135,4 @@ Measurement measure_triaxial(dem::Scene scene, const packing::Packing& packing,
         1000);
 }
 
-bool stalled_on_one_side(const std::vector<double>& measured, double target, double tolerance) {
-    if (measured.size() < 3)
-        return false;
-    const auto [lo, hi] = std::minmax_element(measured.end() - 3, measured.end());
-    return (*lo - target) * (*hi - target) > 0 && *hi - *lo < tolerance * target;
-}
-
 } // namespace tomodem::calibrate

@@ -57,9 +57,4 @@ Measurement measure_triaxial(dem::Scene scene, const packing::Packing& packing,
                              std::int64_t ramp_steps, double steps_per_strain, double strain_cap,
                              const curves::LimitStateOptions& options);
 
-/// Whether the last three of a search's measured values lie on one side of `target` within
-/// `tolerance` (a fraction of the target) of each other: the measure no longer follows the
-/// parameter searched (another mechanism sets it), so no value of it reaches the target.
-bool stalled_on_one_side(const std::vector<double>& measured, double target, double tolerance);
-
 } // namespace tomodem::calibrate
