@@ -116,8 +116,12 @@ int main(int argc, char** argv) {
         if (to_mhd)
             raw_out.emplace(fs::path(output).parent_path() / raw_name);
 
-        if (!roi_mm.empty()) {
-            // The voxel size first: from a slice directory or multipage TIFF, one slice is read.
+        // A box in mm needs the voxel size first. A slice directory or multipage TIFF reads
+        // one slice for it, then the box's slices; other forms are read whole, then cut.
+        const std::string input_ext = to_lower(fs::path(input).extension().string());
+        const bool reads_slices =
+            fs::is_directory(input) || input_ext == ".tif" || input_ext == ".tiff";
+        if (!roi_mm.empty() && reads_slices) {
             volume::ScanReadOptions first = options;
             first.roi = volume::parse_roi(":,:,0:1");
             options.roi =
@@ -125,6 +129,8 @@ int main(int argc, char** argv) {
         }
         run.add_input(input);
         auto scan = volume::read_scan(input, options);
+        if (!roi_mm.empty() && !reads_slices)
+            volume::cut_to_roi(scan, volume::parse_roi_mm(roi_mm, scan.gray.voxel_size_m));
         for (const auto& note : scan.notes)
             run.warn(note);
         const auto source_voxel_size = scan.gray.voxel_size_m;

@@ -734,6 +734,19 @@ Scan read_vdb_scan(const fs::path& file, const std::string& grid) {
 
 } // namespace
 
+void cut_to_roi(Scan& scan, const RoiSpec& roi) {
+    // The slice readers read the box's slices only: the rest of the box is cut here.
+    const Box box = resolve_roi(roi, scan.source_dims);
+    Box read = box;
+    for (std::size_t a = 0; a < 3; ++a) {
+        read.begin[a] -= scan.box.begin[a];
+        read.end[a] -= scan.box.begin[a];
+    }
+    if (read.dims() != scan.gray.dims)
+        scan.gray = crop(scan.gray, read);
+    scan.box = box;
+}
+
 Scan read_scan(const fs::path& path, const ScanReadOptions& options) {
     std::error_code ec;
     if (!fs::exists(path, ec))
@@ -755,18 +768,8 @@ Scan read_scan(const fs::path& path, const ScanReadOptions& options) {
         scan.source_dims = scan.gray.dims;
         scan.box = whole(scan.gray.dims);
     }
-    if (options.roi) {
-        // The slice readers read the box's slices only: the rest of the box is cut here.
-        const Box box = resolve_roi(*options.roi, scan.source_dims);
-        Box read = box;
-        for (std::size_t a = 0; a < 3; ++a) {
-            read.begin[a] -= scan.box.begin[a];
-            read.end[a] -= scan.box.begin[a];
-        }
-        if (read.dims() != scan.gray.dims)
-            scan.gray = crop(scan.gray, read);
-        scan.box = box;
-    }
+    if (options.roi)
+        cut_to_roi(scan, *options.roi);
     if (options.voxel_size_m) {
         for (double v : *options.voxel_size_m)
             if (!(v > 0) || !std::isfinite(v))

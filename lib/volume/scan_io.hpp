@@ -58,6 +58,10 @@ struct ScanReadOptions {
 /// scan, throws InputError with a one-line message that names the offending file.
 Scan read_scan(const std::filesystem::path& path, const ScanReadOptions& options = {});
 
+/// Cuts `scan` (read whole, or as a box holding `roi`) to `roi`, a box of its source; an ROI
+/// outside the source throws InputError.
+void cut_to_roi(Scan& scan, const RoiSpec& roi);
+
 /// Writes slice_0000.tif ... into an existing (empty) directory, plus scan.json with the voxel
 /// size, the dimensions (which read_scan checks the slices against) and provenance. bit_depth 8
 /// requires values <= 255.

@@ -141,6 +141,13 @@ TEST(ConvertScanTool, ABoxInMillimetresCutsAsItsVoxels) {
     const auto report = nlohmann::json::parse(test::read_file(dir / "r.json"));
     EXPECT_EQ(report.at("roi_voxels"), "2:8,1:9,2:6");
     EXPECT_EQ(report.at("roi_mm"), "0.2:0.8,0.1:,0.4:1.2");
+    // A MetaImage is read whole once, then cut to the same box.
+    volume::write_mhd(dir / "scan.mhd", dir / "scan.raw", "scan.raw", v, 16);
+    const auto m =
+        test::run_tool("convert-scan", {(dir / "scan.mhd").string(), (dir / "mm2.mhd").string(),
+                                        "--roi-mm", "0.2:0.8,0.1:,0.4:1.2", "-q"});
+    ASSERT_EQ(m.exit_code, 0) << m.err;
+    EXPECT_EQ(volume::read_scan(dir / "mm2.mhd").gray.values, out.gray.values);
     const auto both =
         test::run_tool("convert-scan", {(dir / "scan.tif").string(), (dir / "no.mhd").string(),
                                         "--roi-mm", "0:1,:,:", "--roi", "0:5,:,:"});
