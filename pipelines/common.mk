@@ -72,7 +72,7 @@ check_path = $(call check_words,$(1),$(rule_specials))$(if $(findstring $(space)
 check_paths = $(call check_words,$(1),$(rule_specials))$(if $(filter -% ~%,$(value $(1))),\
   $(call refuse,$(1),$(value $(1)),a path with a leading - or ~ would be read as an option or \
   a home folder $(open)write ./<path>$(close)))
-path_variables := OUT SCAN LABELS BIN RESULTS_DIR TESTS_DIR CURVES_DIR FIGURES_DIR REPORT_OUT \
+path_variables := OUT SCAN LABELS AGGREGATE_IDS BIN RESULTS_DIR TESTS_DIR CURVES_DIR FIGURES_DIR REPORT_OUT \
   MATERIALS_MODEL MATERIALS_MORTAR MATERIALS_AGGREGATE MATERIALS_INTERFACE TARGETS_MORTAR TARGETS_ROCK
 # Regular expressions, which reach the shell single-quoted ($(call shell_quote,...)).
 pattern_variables := DEMO_EXPECTED_WARNINGS

@@ -26,6 +26,10 @@ OUT  ?= out/concrete
 ##                      .vdb (e.g. sample_data/truth.vdb, the phantom's ground truth) or an
 ##                      8-bit .tif/.tiff or .mhd of codes 0-3 (a segmentation from Fiji)
 LABELS ?=
+##   AGGREGATE_IDS=<file> the aggregates' ids beside a .tif/.mhd LABELS, one integer per grain
+##                      (segment-aggregates --aggregate-ids, a porespy or MorphoLibJ watershed);
+##                      without them each connected cluster of aggregate voxels is one aggregate
+AGGREGATE_IDS ?=
 ##   CONFINEMENTS="..." triaxial confining pressures, MPa          [50 100 200 400 650]
 CONFINEMENTS ?= 50 100 200 400 650
 ##   TESTS="..."        the tests to run                           [uc ut hydro tx<each>]
@@ -132,9 +136,10 @@ TAG_ARGS = --rule $(TAG_RULE) $(if $(CUBE_CENTRE),--centre $(CUBE_CENTRE))
 $(SPECIMEN_DIR)/params: FORCE
 	$(call write_params,$(TAG_ARGS))
 $(SPECIMEN): $(PACKING) $(LABELS_FILE) $(if $(LABELS),$(wildcard $(basename $(LABELS)).raw)) \
+    $(AGGREGATE_IDS) $(if $(AGGREGATE_IDS),$(wildcard $(basename $(AGGREGATE_IDS)).raw)) \
     $(SPECIMEN_DIR)/params $(BIN)/tag-phases
 	$(BIN)/tag-phases -p $< -l $(LABELS_FILE) -o $@ $(TAG_ARGS) --vtu $(@D)/cells.vtu \
-	  --report $(@D)/report.json -q
+	  $(if $(AGGREGATE_IDS),--aggregate-ids $(AGGREGATE_IDS)) --report $(@D)/report.json -q
 ##   specimen    the numerical concrete specimen (05-specimen/specimen.h5)
 specimen: $(SPECIMEN)
 

@@ -12,7 +12,9 @@
 #include "volume/scan_io.hpp"
 #include "volume/vdb_io.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
+#include <optional>
 
 using namespace tomodem;
 namespace fs = std::filesystem;
@@ -22,7 +24,8 @@ int main(int argc, char** argv) {
                    "Convert a CT scan between a slice directory, a multipage TIFF, a MetaImage "
                    ".mhd + .raw and a VDB FloatGrid 'gray'. The output form follows the output "
                    "name: .tif/.tiff, .mhd, .vdb, anything else is a slice directory. A VDB mask "
-                   "or label grid (--grid) converts to an 8-bit .tif/.tiff or .mhd. --roi (or "
+                   "or label grid (--grid) converts to an 8-bit .tif/.tiff or .mhd, an id grid "
+                   "(codes beyond 255, such as 'aggregate_ids') to 16- or 32-bit. --roi (or "
                    "--roi-mm) and --bin cut "
                    "and bin the scan on the way, and --remove-rings takes ring artefacts out of it "
                    "(before binning); the report gives the box's corner in the source's frame "
@@ -94,16 +97,33 @@ int main(int argc, char** argv) {
                 if (out.form() == segment::LabelOutput::Form::vdb)
                     throw InputError("a mask or label grid converts to .tif/.tiff or .mhd");
                 run.add_input(input);
-                const auto labels = type == "bool" ? volume::read_vdb_mask(input, grid)
-                                                   : volume::read_vdb_labels(input, grid);
-                out.write(labels, run.provenance().to_json_string());
+                // An Int32Grid of codes up to 255 is labels (8-bit); one beyond is ids, such as
+                // 'aggregate_ids' (16-bit, or 32-bit when they need it).
+                std::optional<volume::Volume<std::int32_t>> ids;
+                if (type == "int32") {
+                    ids = volume::read_vdb_ids(input, grid);
+                    if (std::all_of(ids->values.begin(), ids->values.end(),
+                                    [](std::int32_t v) { return v >= 0 && v <= 255; }))
+                        ids.reset();
+                }
+                const std::string provenance = run.provenance().to_json_string();
+                volume::Dims d;
+                std::array<double, 3> voxel_size_m{};
+                if (ids) {
+                    out.write(*ids, provenance);
+                    d = ids->dims, voxel_size_m = ids->voxel_size_m;
+                } else {
+                    const auto labels = type == "bool" ? volume::read_vdb_mask(input, grid)
+                                                       : volume::read_vdb_labels(input, grid);
+                    out.write(labels, provenance);
+                    d = labels.dims, voxel_size_m = labels.voxel_size_m;
+                }
                 out.commit();
-                const auto& d = labels.dims;
                 run.report()["dims"] = {d.nx, d.ny, d.nz};
-                run.report()["voxel_size_m"] = labels.voxel_size_m;
+                run.report()["voxel_size_m"] = voxel_size_m;
                 run.report()["grid_type"] = type;
-                run.info(fmt::format("wrote {} ({}x{}x{} voxels, {} grid '{}' as 8-bit)", output,
-                                     d.nx, d.ny, d.nz, type, grid));
+                run.info(fmt::format("wrote {} ({}x{}x{} voxels, {} grid '{}' as {})", output, d.nx,
+                                     d.ny, d.nz, type, grid, ids ? "integer ids" : "8-bit"));
                 return;
             }
         }

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
                    "Segment the large aggregates of a CT scan of concrete with a cubic "
                    "standard-deviation filter, and combine them with the pores of segment-pores "
                    "into the three-phase volume (0 background, 1 mortar, 2 aggregate, 3 pore).");
-    std::string input, pores_path, output, slice_png, histogram_png, histogram_svg;
+    std::string input, pores_path, output, slice_png, histogram_png, histogram_svg, ids_output;
     int window = 5;
     std::optional<double> threshold;
     std::string boundary = "restore";
@@ -58,6 +58,11 @@ int main(int argc, char** argv) {
                    "'aggregate_ids'), or the 8-bit phases alone as .tif/.tiff (multipage) or .mhd "
                    "(+ .raw)")
         ->required();
+    app.add_option("--aggregate-ids", ids_output,
+                   "Also write the aggregate ids (1..N, one per grain, 0 elsewhere) as a "
+                   ".tif/.tiff or .mhd label image of 16-bit integers (32-bit beyond 65535 "
+                   "grains), for Fiji or porespy and for tag-phases --aggregate-ids beside a "
+                   "TIFF or MetaImage -o");
     app.add_option("--window", window,
                    "Side of the cubic standard-deviation window, voxels along x (odd; cubic in "
                    "mm for non-cubic voxels)")
@@ -107,6 +112,17 @@ int main(int argc, char** argv) {
         volume::ScanReadOptions read = segment::scan_read_options(voxel_size);
         read.require_voxel_size = false; // the pores file states it otherwise
         segment::LabelOutput out(output);
+        std::optional<segment::LabelOutput> ids_out;
+        if (!ids_output.empty()) {
+            if (std::filesystem::weakly_canonical(ids_output) ==
+                std::filesystem::weakly_canonical(output))
+                throw InputError("--aggregate-ids and -o name the same file");
+            ids_out.emplace(ids_output);
+            if (ids_out->form() == segment::LabelOutput::Form::vdb)
+                throw InputError("--aggregate-ids writes .tif/.tiff or .mhd (a .vdb -o holds "
+                                 "the ids already), not '" +
+                                 ids_output + "'");
+        }
         std::optional<cli::AtomicOutput> slice_out, histogram_out, histogram_svg_out;
         if (!slice_png.empty())
             slice_out.emplace(slice_png);
@@ -238,7 +254,11 @@ int main(int argc, char** argv) {
         } else {
             out.write(phases, provenance);
         }
+        if (ids_out)
+            ids_out->write(a.aggregate_ids, provenance);
         out.commit();
+        if (ids_out)
+            ids_out->commit();
         if (slice_out)
             slice_out->commit();
         if (histogram_out)

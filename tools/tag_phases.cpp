@@ -6,13 +6,16 @@
 #include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "packing/packing.hpp"
 #include "segment/label_output.hpp"
 #include "tag/laguerre.hpp"
 #include "tag/overlay.hpp"
+#include "volume/scan_io.hpp"
 #include "volume/vdb_io.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <fmt/format.h>
 #include <numeric>
 #include <optional>
@@ -49,7 +52,7 @@ int main(int argc, char** argv) {
                    "sphere a phase (--rule), remove the spheres in pores and number the "
                    "aggregates; report the phase fractions of the segmented cube and of the "
                    "assembly (Laguerre-cell weighted), and the pores kept as holes.");
-    std::string packing_path, labels_path, grid = "phases", output, vtu, rule = "centre";
+    std::string packing_path, labels_path, ids_path, grid = "phases", output, vtu, rule = "centre";
     std::vector<double> centre;
     int threads = 0;
     auto& app = tool.app();
@@ -63,6 +66,11 @@ int main(int argc, char** argv) {
                    "(segment-aggregates), numbers the aggregates, else each connected component "
                    "of aggregate voxels is one")
         ->required();
+    app.add_option("--aggregate-ids", ids_path,
+                   "Aggregate ids (a positive integer per grain on every aggregate voxel), for "
+                   "labels without them: an 8/16/32-bit integer slice directory, .tif/.tiff or "
+                   ".mhd (segment-aggregates --aggregate-ids, or a watershed's regions from "
+                   "porespy or MorphoLibJ), or a .vdb's Int32Grid 'aggregate_ids'");
     app.add_option("--grid", grid, "Name of the label grid of a .vdb")->capture_default_str();
     app.add_option("-o,--output", output, "Tagged packing to write (.h5, scan frame)")->required();
     app.add_option("--centre", centre,
@@ -92,11 +100,18 @@ int main(int argc, char** argv) {
         tag::validate_labels(labels, labels_path);
         tag::TagOptions o;
         std::optional<volume::Volume<std::int32_t>> aggregate_ids;
-        if (volume::has_vdb_grid(labels_path, "aggregate_ids")) {
+        if (!ids_path.empty()) {
+            run.add_input(ids_path);
+            aggregate_ids = to_lower(std::filesystem::path(ids_path).extension().string()) == ".vdb"
+                                ? volume::read_vdb_ids(ids_path, "aggregate_ids")
+                                : volume::read_id_volume(ids_path);
+            o.aggregate_ids_source = ids_path;
+        } else if (volume::has_vdb_grid(labels_path, "aggregate_ids")) {
             aggregate_ids = volume::read_vdb_ids(labels_path, "aggregate_ids");
-            o.aggregate_ids = &*aggregate_ids;
             o.aggregate_ids_source = labels_path;
         }
+        if (aggregate_ids)
+            o.aggregate_ids = &*aggregate_ids;
         o.rule = rule == "volume"     ? tag::Rule::volume
                  : rule == "balanced" ? tag::Rule::balanced
                                       : tag::Rule::centre;
@@ -185,7 +200,9 @@ int main(int argc, char** argv) {
         r["pores_surviving_as_holes"] = surviving;
         r["assembly_holes"] = holes;
         r["aggregate_ids"] = t.aggregates;
-        r["aggregate_id_source"] = aggregate_ids ? "aggregate_ids grid" : "connected components";
+        r["aggregate_id_source"] = !ids_path.empty() ? ids_path
+                                   : aggregate_ids   ? "aggregate_ids grid"
+                                                     : "connected components";
         run.info(fmt::format("wrote {}: {} of {} spheres kept ({} in pores removed), {} aggregates",
                              output, t.tagged.size(), n, n - t.tagged.size(), t.aggregates));
         run.info(fmt::format("              segmented cube   assembly (cells)"));

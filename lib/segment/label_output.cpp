@@ -44,6 +44,16 @@ void LabelOutput::write(const volume::Volume<std::uint8_t>& labels,
         throw std::logic_error("LabelOutput::write is for TIFF and MetaImage outputs");
 }
 
+void LabelOutput::write(const volume::Volume<std::int32_t>& ids,
+                        const std::string& provenance_json) {
+    if (form_ == Form::tiff)
+        volume::write_multipage_tiff(out_.temp_path(), ids, provenance_json);
+    else if (form_ == Form::mhd)
+        volume::write_mhd(out_.temp_path(), raw_->temp_path(), raw_name_, ids);
+    else
+        throw std::logic_error("LabelOutput::write is for TIFF and MetaImage outputs");
+}
+
 volume::Volume<std::uint8_t> read_labels(const fs::path& path, const std::string& vdb_grid) {
     if (to_lower(path.extension().string()) == ".vdb")
         return volume::read_vdb_labels(path, vdb_grid);

@@ -26,6 +26,8 @@ public:
     const std::filesystem::path& temp_path() const { return out_.temp_path(); }
     /// Writes `labels` with its voxel size (and, in a TIFF, the provenance) (Form::tiff, mhd).
     void write(const volume::Volume<std::uint8_t>& labels, const std::string& provenance_json);
+    /// Writes an id volume as 16-bit samples, or 32-bit when an id needs them (Form::tiff, mhd).
+    void write(const volume::Volume<std::int32_t>& ids, const std::string& provenance_json);
     void commit();
 
 private:

@@ -24,6 +24,7 @@
 #include <sstream>
 #include <string_view>
 #include <tiffio.h>
+#include <type_traits>
 #include <unistd.h>
 
 namespace tomodem::volume {
@@ -407,13 +408,16 @@ std::array<std::int64_t, 2> slices_to_read(const std::optional<RoiSpec>& roi, st
 }
 
 /// What a reader of slices read: slices [z0, z1) of a volume of nz.
-void set_slices_read(Scan& scan, std::int64_t nz, std::array<std::int64_t, 2> z) {
-    const auto& d = scan.gray.dims;
+void set_slices_read(Scan& scan, const RawVolume& raw, std::int64_t nz,
+                     std::array<std::int64_t, 2> z) {
+    const auto& d = raw.dims;
     scan.source_dims = {d.nx, d.ny, nz};
     scan.box = {{0, 0, z[0]}, {d.nx, d.ny, z[1]}};
 }
 
-Scan read_slices(const fs::path& dir, const std::optional<RoiSpec>& roi) {
+// The readers of the three forms fill `raw` with the voxels as stored and return the scan's
+// metadata; read_scan makes gray levels of them, read_id_volume ids.
+Scan read_slices(const fs::path& dir, const std::optional<RoiSpec>& roi, RawVolume& raw) {
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(dir))
         if (e.is_regular_file() && is_slice_file(e.path()))
@@ -425,7 +429,6 @@ Scan read_slices(const fs::path& dir, const std::optional<RoiSpec>& roi) {
     });
     Scan scan;
     scan.format = "slices";
-    RawVolume raw;
     std::optional<std::array<double, 3>> tagged;
     const auto nz = static_cast<std::int64_t>(files.size());
     const auto range = slices_to_read(roi, nz);
@@ -441,8 +444,7 @@ Scan read_slices(const fs::path& dir, const std::optional<RoiSpec>& roi) {
             tagged = tiff_voxel_size(t.get(), f.string(), scan.notes);
         read_tiff_page(t.get(), f.string(), z, reading, raw);
     }
-    raw_to_gray(raw, dir.string(), scan);
-    set_slices_read(scan, nz, range);
+    set_slices_read(scan, raw, nz, range);
     const fs::path sidecar = dir / slice_sidecar_name;
     if (fs::exists(sidecar)) {
         try {
@@ -457,7 +459,7 @@ Scan read_slices(const fs::path& dir, const std::optional<RoiSpec>& roi) {
             // A lost, extra or stale slice would shift every slice after it.
             if (j.contains("dims")) {
                 const auto n = j.at("dims").get<std::vector<std::int64_t>>();
-                const auto& d = scan.gray.dims;
+                const auto& d = raw.dims;
                 if (n.size() != 3 || n[0] != d.nx || n[1] != d.ny || n[2] != nz)
                     bad(fmt::format("'{}' holds {} slices of {}x{} pixels but its {} says {}: a "
                                     "slice is missing, or a file there is not one of its slices",
@@ -474,7 +476,7 @@ Scan read_slices(const fs::path& dir, const std::optional<RoiSpec>& roi) {
     return scan;
 }
 
-Scan read_multipage(const fs::path& file, const std::optional<RoiSpec>& roi) {
+Scan read_multipage(const fs::path& file, const std::optional<RoiSpec>& roi, RawVolume& raw) {
     const std::string name = file.string();
     const auto t = open_tiff(file, "r");
     const auto pages = static_cast<std::int64_t>(TIFFNumberOfDirectories(t.get()));
@@ -492,7 +494,6 @@ Scan read_multipage(const fs::path& file, const std::optional<RoiSpec>& roi) {
     }
     Scan scan;
     scan.format = "multipage-tiff";
-    RawVolume raw;
     const auto tagged = tiff_voxel_size(t.get(), name, scan.notes);
     const auto range = slices_to_read(roi, pages);
     for (std::int64_t z = range[0]; z < range[1]; ++z) {
@@ -501,8 +502,7 @@ Scan read_multipage(const fs::path& file, const std::optional<RoiSpec>& roi) {
         read_tiff_page(t.get(), fmt::format("{} page {}", name, z), z - range[0],
                        range[1] - range[0], raw);
     }
-    raw_to_gray(raw, name, scan);
-    set_slices_read(scan, pages, range);
+    set_slices_read(scan, raw, pages, range);
     if (tagged) {
         scan.gray.voxel_size_m = *tagged;
         scan.voxel_size_known = true;
@@ -555,7 +555,7 @@ bool truthy(const std::string& v) {
     return l == "true" || l == "1";
 }
 
-Scan read_mhd(const fs::path& header_path) {
+Scan read_mhd(const fs::path& header_path, RawVolume& raw) {
     std::ifstream in(header_path);
     if (!in)
         bad("cannot read '" + header_path.string() + "'");
@@ -598,7 +598,6 @@ Scan read_mhd(const fs::path& header_path) {
     for (double d : dim)
         if (d < 1 || d != std::floor(d) || d > 1e6)
             bad("'" + h + "': DimSize must be positive integers");
-    RawVolume raw;
     raw.dims = {static_cast<std::int64_t>(dim[0]), static_cast<std::int64_t>(dim[1]),
                 static_cast<std::int64_t>(dim[2])};
     static const std::map<std::string, Element> types = {
@@ -707,7 +706,8 @@ Scan read_mhd(const fs::path& header_path) {
         for (std::size_t i = 0; i < expected; i += bytes)
             std::reverse(raw.bytes.begin() + static_cast<std::ptrdiff_t>(i),
                          raw.bytes.begin() + static_cast<std::ptrdiff_t>(i + bytes));
-    raw_to_gray(raw, data_path.string(), scan);
+    scan.source_dims = raw.dims;
+    scan.box = whole(raw.dims);
     return scan;
 }
 
@@ -734,6 +734,78 @@ Scan read_vdb_scan(const fs::path& file, const std::string& grid) {
 
 } // namespace
 
+namespace {
+
+/// A slice directory, multipage TIFF or MetaImage, as stored.
+Scan read_raw(const fs::path& path, const std::optional<RoiSpec>& roi, RawVolume& raw) {
+    std::error_code ec;
+    const std::string ext = to_lower(path.extension().string());
+    if (fs::is_directory(path, ec))
+        return read_slices(path, roi, raw);
+    if (ext == ".tif" || ext == ".tiff")
+        return read_multipage(path, roi, raw);
+    if (ext == ".mhd" || ext == ".mha")
+        return read_mhd(path, raw);
+    bad("'" + path.string() +
+        "' is not a scan: expected a slice directory, .tif/.tiff, .mhd or .vdb");
+}
+
+template <class T>
+void to_ids(const RawVolume& raw, const std::string& name, Volume<std::int32_t>& ids) {
+    for (std::size_t i = 0; i < ids.values.size(); ++i) {
+        T x;
+        std::memcpy(&x, raw.bytes.data() + i * sizeof(T), sizeof(T));
+        if constexpr (std::is_signed_v<T>) {
+            if (x < 0)
+                bad(fmt::format("'{}' is no id volume: it holds the negative value {}", name, x));
+        }
+        if constexpr (sizeof(T) == 4 && !std::is_signed_v<T>) {
+            if (x > static_cast<T>(std::numeric_limits<std::int32_t>::max()))
+                bad(fmt::format("'{}' holds the id {}, beyond 2^31 - 1", name, x));
+        }
+        ids.values[i] = static_cast<std::int32_t>(x);
+    }
+}
+
+} // namespace
+
+Volume<std::int32_t> read_id_volume(const fs::path& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec))
+        bad("id volume '" + path.string() + "' does not exist");
+    RawVolume raw;
+    const Scan scan = read_raw(path, std::nullopt, raw);
+    if (!scan.voxel_size_known)
+        bad("'" + path.string() +
+            "' does not state its voxel size (no scan.json, TIFF resolution or MetaImage "
+            "ElementSpacing)");
+    Volume<std::int32_t> ids(raw.dims, scan.gray.voxel_size_m);
+    const std::string name = path.string();
+    switch (raw.type) {
+    case Element::u8:
+        to_ids<std::uint8_t>(raw, name, ids);
+        break;
+    case Element::i8:
+        to_ids<std::int8_t>(raw, name, ids);
+        break;
+    case Element::u16:
+        to_ids<std::uint16_t>(raw, name, ids);
+        break;
+    case Element::i16:
+        to_ids<std::int16_t>(raw, name, ids);
+        break;
+    case Element::u32:
+        to_ids<std::uint32_t>(raw, name, ids);
+        break;
+    case Element::i32:
+        to_ids<std::int32_t>(raw, name, ids);
+        break;
+    case Element::f32:
+        bad("'" + name + "' is no id volume: its values are 32-bit floats, not integers");
+    }
+    return ids;
+}
+
 void cut_to_roi(Scan& scan, const RoiSpec& roi) {
     // The slice readers read the box's slices only: the rest of the box is cut here.
     const Box box = resolve_roi(roi, scan.source_dims);
@@ -752,21 +824,14 @@ Scan read_scan(const fs::path& path, const ScanReadOptions& options) {
     if (!fs::exists(path, ec))
         bad("scan '" + path.string() + "' does not exist");
     Scan scan;
-    const std::string ext = to_lower(path.extension().string());
-    if (fs::is_directory(path, ec)) {
-        scan = read_slices(path, options.roi);
-    } else if (ext == ".tif" || ext == ".tiff") {
-        scan = read_multipage(path, options.roi);
-    } else {
-        if (ext == ".mhd" || ext == ".mha")
-            scan = read_mhd(path);
-        else if (ext == ".vdb")
-            scan = read_vdb_scan(path, options.vdb_grid);
-        else
-            bad("'" + path.string() +
-                "' is not a scan: expected a slice directory, .tif/.tiff, .mhd or .vdb");
+    if (to_lower(path.extension().string()) == ".vdb") {
+        scan = read_vdb_scan(path, options.vdb_grid);
         scan.source_dims = scan.gray.dims;
         scan.box = whole(scan.gray.dims);
+    } else {
+        RawVolume raw;
+        scan = read_raw(path, options.roi, raw);
+        raw_to_gray(raw, path.string(), scan);
     }
     if (options.roi)
         cut_to_roi(scan, *options.roi);
@@ -794,19 +859,19 @@ void check_bit_depth(const Volume<std::uint16_t>& gray, int bit_depth) {
         throw std::invalid_argument("8-bit output needs gray levels <= 255");
 }
 
-Volume<std::uint16_t> widen(const Volume<std::uint8_t>& v) {
-    Volume<std::uint16_t> w;
-    w.dims = v.dims;
-    w.voxel_size_m = v.voxel_size_m;
-    w.values.assign(v.values.begin(), v.values.end());
-    return w;
+/// 16 when every id fits in 16 bits (Fiji's native integer depth), else 32; a negative id is
+/// refused.
+int id_bits(const Volume<std::int32_t>& ids) {
+    const auto [lo, hi] = std::minmax_element(ids.values.begin(), ids.values.end());
+    if (lo != ids.values.end() && *lo < 0)
+        throw std::invalid_argument("ids must not be negative");
+    return hi == ids.values.end() || *hi <= 65535 ? 16 : 32;
 }
 
 /// The description Fiji reads (unit, z spacing, stack size) plus our exact voxel size and the
 /// provenance, one key=value per line.
-std::string tiff_description(const Volume<std::uint16_t>& gray, std::int64_t pages,
+std::string tiff_description(const std::array<double, 3>& vs, std::int64_t pages,
                              const std::string& provenance_json) {
-    const auto& vs = gray.voxel_size_m;
     std::string d = "ImageJ=1.11a\n";
     if (pages > 1)
         d += fmt::format("images={}\nslices={}\n", pages, pages);
@@ -817,10 +882,12 @@ std::string tiff_description(const Volume<std::uint16_t>& gray, std::int64_t pag
     return d;
 }
 
-/// Writes slices [z0, z0 + count) of `gray` as the pages of one TIFF: deflate, the voxel size
-/// in XResolution/YResolution (pixels per cm) and in the description.
-void write_tiff_pages(const fs::path& file, const Volume<std::uint16_t>& gray, int bit_depth,
-                      std::int64_t z0, std::int64_t count, const std::string& description) {
+/// Writes slices [z0, z0 + count) of `v` as the pages of one TIFF of unsigned `Stored`
+/// samples: deflate, the voxel size in XResolution/YResolution (pixels per cm) and in the
+/// description.
+template <class Stored, class T>
+void write_tiff_pages(const fs::path& file, const Volume<T>& v, std::int64_t z0, std::int64_t count,
+                      const std::string& description) {
     const auto fail = [&] {
         throw std::runtime_error("cannot write '" + file.string() + "'" +
                                  (tiff_message.empty() ? "" : ": " + tiff_message));
@@ -830,14 +897,14 @@ void write_tiff_pages(const fs::path& file, const Volume<std::uint16_t>& gray, i
     TiffPtr t(TIFFOpen(file.string().c_str(), "w"));
     if (!t)
         fail();
-    const auto w = static_cast<std::uint32_t>(gray.dims.nx);
-    const auto h = static_cast<std::uint32_t>(gray.dims.ny);
-    std::vector<std::uint8_t> row8(w);
+    const auto w = static_cast<std::uint32_t>(v.dims.nx);
+    const auto h = static_cast<std::uint32_t>(v.dims.ny);
+    std::vector<Stored> converted(w);
     for (std::int64_t k = 0; k < count; ++k) {
         TIFF* tp = t.get();
         TIFFSetField(tp, TIFFTAG_IMAGEWIDTH, w);
         TIFFSetField(tp, TIFFTAG_IMAGELENGTH, h);
-        TIFFSetField(tp, TIFFTAG_BITSPERSAMPLE, static_cast<std::uint16_t>(bit_depth));
+        TIFFSetField(tp, TIFFTAG_BITSPERSAMPLE, static_cast<std::uint16_t>(8 * sizeof(Stored)));
         TIFFSetField(tp, TIFFTAG_SAMPLESPERPIXEL, std::uint16_t{1});
         TIFFSetField(tp, TIFFTAG_SAMPLEFORMAT, std::uint16_t{SAMPLEFORMAT_UINT});
         TIFFSetField(tp, TIFFTAG_PHOTOMETRIC, std::uint16_t{PHOTOMETRIC_MINISBLACK});
@@ -846,8 +913,8 @@ void write_tiff_pages(const fs::path& file, const Volume<std::uint16_t>& gray, i
         TIFFSetField(tp, TIFFTAG_COMPRESSION, std::uint16_t{COMPRESSION_ADOBE_DEFLATE});
         TIFFSetField(tp, TIFFTAG_ROWSPERSTRIP, TIFFDefaultStripSize(tp, 0));
         TIFFSetField(tp, TIFFTAG_RESOLUTIONUNIT, std::uint16_t{RESUNIT_CENTIMETER});
-        TIFFSetField(tp, TIFFTAG_XRESOLUTION, 1e-2 / gray.voxel_size_m[0]);
-        TIFFSetField(tp, TIFFTAG_YRESOLUTION, 1e-2 / gray.voxel_size_m[1]);
+        TIFFSetField(tp, TIFFTAG_XRESOLUTION, 1e-2 / v.voxel_size_m[0]);
+        TIFFSetField(tp, TIFFTAG_YRESOLUTION, 1e-2 / v.voxel_size_m[1]);
         if (count > 1) {
             TIFFSetField(tp, TIFFTAG_SUBFILETYPE, std::uint32_t{FILETYPE_PAGE});
             TIFFSetField(tp, TIFFTAG_PAGENUMBER, static_cast<std::uint16_t>(k),
@@ -855,13 +922,14 @@ void write_tiff_pages(const fs::path& file, const Volume<std::uint16_t>& gray, i
         }
         if (k == 0)
             TIFFSetField(tp, TIFFTAG_IMAGEDESCRIPTION, description.c_str());
-        const std::uint16_t* src = gray.values.data() + (z0 + k) * gray.slice_size();
+        const T* src = v.values.data() + (z0 + k) * v.slice_size();
         for (std::uint32_t y = 0; y < h; ++y) {
-            const std::uint16_t* row = src + std::size_t{y} * w;
-            void* data = const_cast<std::uint16_t*>(row);
-            if (bit_depth == 8) {
-                std::copy(row, row + w, row8.begin());
-                data = row8.data();
+            const T* row = src + std::size_t{y} * w;
+            void* data = const_cast<T*>(row);
+            if constexpr (!std::is_same_v<Stored, T>) {
+                std::transform(row, row + w, converted.begin(),
+                               [](T x) { return static_cast<Stored>(x); });
+                data = converted.data();
             }
             if (TIFFWriteScanline(tp, data, y, 0) < 0)
                 fail();
@@ -876,17 +944,41 @@ void write_tiff_pages(const fs::path& file, const Volume<std::uint16_t>& gray, i
         fail();
 }
 
+/// `gray` as 8- or 16-bit pages.
+void write_gray_pages(const fs::path& file, const Volume<std::uint16_t>& gray, int bit_depth,
+                      std::int64_t z0, std::int64_t count, const std::string& description) {
+    if (bit_depth == 8)
+        write_tiff_pages<std::uint8_t>(file, gray, z0, count, description);
+    else
+        write_tiff_pages<std::uint16_t>(file, gray, z0, count, description);
+}
+
+/// Writes `v`'s values as unsigned `Stored` to `raw_file`.
+template <class Stored, class T> void write_raw(const fs::path& raw_file, const Volume<T>& v) {
+    std::ofstream raw(raw_file, std::ios::binary);
+    if constexpr (std::is_same_v<Stored, T>) {
+        raw.write(reinterpret_cast<const char*>(v.values.data()),
+                  static_cast<std::streamsize>(v.values.size() * sizeof(T)));
+    } else {
+        const std::vector<Stored> stored(v.values.begin(), v.values.end());
+        raw.write(reinterpret_cast<const char*>(stored.data()),
+                  static_cast<std::streamsize>(stored.size() * sizeof(Stored)));
+    }
+    finish_output(raw, raw_file);
+}
+
 void write_mhd_header(const fs::path& header, const std::string& element_data_file,
-                      const Volume<std::uint16_t>& gray, int bit_depth) {
+                      const Dims& dims, const std::array<double, 3>& voxel_size_m,
+                      const char* element_type) {
     std::ofstream h(header);
     h << "ObjectType = Image\nNDims = 3\n"
-      << fmt::format("DimSize = {} {} {}\n", gray.dims.nx, gray.dims.ny, gray.dims.nz)
-      << fmt::format("ElementSpacing = {} {} {}\n", gray.voxel_size_m[0] * 1e3,
-                     gray.voxel_size_m[1] * 1e3, gray.voxel_size_m[2] * 1e3)
+      << fmt::format("DimSize = {} {} {}\n", dims.nx, dims.ny, dims.nz)
+      << fmt::format("ElementSpacing = {} {} {}\n", voxel_size_m[0] * 1e3, voxel_size_m[1] * 1e3,
+                     voxel_size_m[2] * 1e3)
       // MetaImage's Offset is the first voxel's centre; tomodem's frame has its corner at 0.
-      << fmt::format("Offset = {} {} {}\n", gray.voxel_size_m[0] * 0.5e3,
-                     gray.voxel_size_m[1] * 0.5e3, gray.voxel_size_m[2] * 0.5e3)
-      << "ElementType = " << (bit_depth == 16 ? "MET_USHORT" : "MET_UCHAR") << '\n'
+      << fmt::format("Offset = {} {} {}\n", voxel_size_m[0] * 0.5e3, voxel_size_m[1] * 0.5e3,
+                     voxel_size_m[2] * 0.5e3)
+      << "ElementType = " << element_type << '\n'
       << "BinaryData = True\nBinaryDataByteOrderMSB = False\nCompressedData = False\n"
       << "ElementDataFile = " << element_data_file << '\n';
     finish_output(h, header);
@@ -908,9 +1000,9 @@ void write_tiff_slices(const fs::path& dir, const Volume<std::uint16_t>& gray, i
                        const std::string& provenance_json) {
     check_bit_depth(gray, bit_depth);
     const int digits = std::max<int>(4, static_cast<int>(std::to_string(gray.dims.nz - 1).size()));
-    const std::string description = tiff_description(gray, 1, "");
+    const std::string description = tiff_description(gray.voxel_size_m, 1, "");
     for (std::int64_t z = 0; z < gray.dims.nz; ++z)
-        write_tiff_pages(dir / fmt::format("slice_{:0{}}.tif", z, digits), gray, bit_depth, z, 1,
+        write_gray_pages(dir / fmt::format("slice_{:0{}}.tif", z, digits), gray, bit_depth, z, 1,
                          description);
     nlohmann::json sidecar = {{"voxel_size_m", gray.voxel_size_m},
                               {"dims", {gray.dims.nx, gray.dims.ny, gray.dims.nz}},
@@ -925,46 +1017,54 @@ void write_tiff_slices(const fs::path& dir, const Volume<std::uint16_t>& gray, i
 void write_multipage_tiff(const fs::path& file, const Volume<std::uint16_t>& gray, int bit_depth,
                           const std::string& provenance_json) {
     check_bit_depth(gray, bit_depth);
-    write_tiff_pages(file, gray, bit_depth, 0, gray.dims.nz,
-                     tiff_description(gray, gray.dims.nz, provenance_json));
+    write_gray_pages(file, gray, bit_depth, 0, gray.dims.nz,
+                     tiff_description(gray.voxel_size_m, gray.dims.nz, provenance_json));
 }
 
 void write_multipage_tiff(const fs::path& file, const Volume<std::uint8_t>& labels,
                           const std::string& provenance_json) {
-    write_multipage_tiff(file, widen(labels), 8, provenance_json);
+    write_tiff_pages<std::uint8_t>(
+        file, labels, 0, labels.dims.nz,
+        tiff_description(labels.voxel_size_m, labels.dims.nz, provenance_json));
+}
+
+void write_multipage_tiff(const fs::path& file, const Volume<std::int32_t>& ids,
+                          const std::string& provenance_json) {
+    const std::string description =
+        tiff_description(ids.voxel_size_m, ids.dims.nz, provenance_json);
+    if (id_bits(ids) == 16)
+        write_tiff_pages<std::uint16_t>(file, ids, 0, ids.dims.nz, description);
+    else
+        write_tiff_pages<std::uint32_t>(file, ids, 0, ids.dims.nz, description);
 }
 
 void write_mhd(const fs::path& header, const fs::path& raw_file,
                const std::string& element_data_file, const Volume<std::uint16_t>& gray,
                int bit_depth) {
     check_bit_depth(gray, bit_depth);
-    {
-        std::ofstream raw(raw_file, std::ios::binary);
-        if (bit_depth == 16) {
-            raw.write(reinterpret_cast<const char*>(gray.values.data()),
-                      static_cast<std::streamsize>(gray.values.size() * 2));
-        } else {
-            std::vector<std::uint8_t> bytes(gray.values.begin(), gray.values.end());
-            raw.write(reinterpret_cast<const char*>(bytes.data()),
-                      static_cast<std::streamsize>(bytes.size()));
-        }
-        finish_output(raw, raw_file);
-    }
-    write_mhd_header(header, element_data_file, gray, bit_depth);
+    if (bit_depth == 16)
+        write_raw<std::uint16_t>(raw_file, gray);
+    else
+        write_raw<std::uint8_t>(raw_file, gray);
+    write_mhd_header(header, element_data_file, gray.dims, gray.voxel_size_m,
+                     bit_depth == 16 ? "MET_USHORT" : "MET_UCHAR");
 }
 
 void write_mhd(const fs::path& header, const fs::path& raw_file,
                const std::string& element_data_file, const Volume<std::uint8_t>& labels) {
-    {
-        std::ofstream raw(raw_file, std::ios::binary);
-        raw.write(reinterpret_cast<const char*>(labels.values.data()),
-                  static_cast<std::streamsize>(labels.values.size()));
-        finish_output(raw, raw_file);
-    }
-    Volume<std::uint16_t> shape;
-    shape.dims = labels.dims;
-    shape.voxel_size_m = labels.voxel_size_m;
-    write_mhd_header(header, element_data_file, shape, 8);
+    write_raw<std::uint8_t>(raw_file, labels);
+    write_mhd_header(header, element_data_file, labels.dims, labels.voxel_size_m, "MET_UCHAR");
+}
+
+void write_mhd(const fs::path& header, const fs::path& raw_file,
+               const std::string& element_data_file, const Volume<std::int32_t>& ids) {
+    const bool narrow = id_bits(ids) == 16;
+    if (narrow)
+        write_raw<std::uint16_t>(raw_file, ids);
+    else
+        write_raw<std::uint32_t>(raw_file, ids);
+    write_mhd_header(header, element_data_file, ids.dims, ids.voxel_size_m,
+                     narrow ? "MET_USHORT" : "MET_UINT");
 }
 
 } // namespace tomodem::volume

@@ -58,6 +58,12 @@ struct ScanReadOptions {
 /// scan, throws InputError with a one-line message that names the offending file.
 Scan read_scan(const std::filesystem::path& path, const ScanReadOptions& options = {});
 
+/// An id volume (one non-negative integer per voxel, such as aggregate ids: segment-aggregates
+/// --aggregate-ids, or a watershed's regions from porespy or MorphoLibJ) from a slice directory,
+/// multipage TIFF or MetaImage of 8-, 16- or 32-bit integers, read as stored, with its voxel
+/// size. Throws InputError naming the file for floats, negative values or a missing voxel size.
+Volume<std::int32_t> read_id_volume(const std::filesystem::path& path);
+
 /// Cuts `scan` (read whole, or as a box holding `roi`) to `roi`, a box of its source; an ROI
 /// outside the source throws InputError.
 void cut_to_roi(Scan& scan, const RoiSpec& roi);
@@ -79,6 +85,11 @@ void write_multipage_tiff(const std::filesystem::path& file, const Volume<std::u
 void write_multipage_tiff(const std::filesystem::path& file, const Volume<std::uint8_t>& labels,
                           const std::string& provenance_json);
 
+/// An id volume, the same way, as 16-bit samples when every id fits, else 32-bit. Throws
+/// std::invalid_argument for a negative id.
+void write_multipage_tiff(const std::filesystem::path& file, const Volume<std::int32_t>& ids,
+                          const std::string& provenance_json);
+
 /// Writes the raw data to `raw_file`, then the .mhd `header` whose ElementDataFile is
 /// `element_data_file` (the raw file's final name relative to the header).
 void write_mhd(const std::filesystem::path& header, const std::filesystem::path& raw_file,
@@ -87,6 +98,10 @@ void write_mhd(const std::filesystem::path& header, const std::filesystem::path&
 /// An 8-bit mask or label volume (MET_UCHAR), the same way.
 void write_mhd(const std::filesystem::path& header, const std::filesystem::path& raw_file,
                const std::string& element_data_file, const Volume<std::uint8_t>& labels);
+
+/// An id volume (MET_USHORT when every id fits in 16 bits, else MET_UINT), the same way.
+void write_mhd(const std::filesystem::path& header, const std::filesystem::path& raw_file,
+               const std::string& element_data_file, const Volume<std::int32_t>& ids);
 
 /// Name of the sidecar written beside slices: {"voxel_size_m": [...], "provenance": {...}}.
 inline constexpr const char* slice_sidecar_name = "scan.json";

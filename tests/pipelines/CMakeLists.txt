@@ -5,7 +5,7 @@ set_target_properties(synthetic-result PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMA
 target_compile_options(synthetic-result PRIVATE ${TOMODEM_WARNINGS})
 target_link_libraries(synthetic-result PRIVATE tomodem_curves_test_support tomodem::cli)
 
-tomodem_test(test_pipelines SOURCES test_pipelines.cpp DEPS tomodem::packing nlohmann_json::nlohmann_json
+tomodem_test(test_pipelines SOURCES test_pipelines.cpp DEPS tomodem::packing tomodem::volume nlohmann_json::nlohmann_json
   LABELS pipelines)
 add_dependencies(test_pipelines synthetic-result make-phantom convert-scan segment-pores segment-aggregates mesh-cube
   pack-spheres import-packing tag-phases extract-curves)

@@ -4,6 +4,8 @@
 // by synthetic-result, so these run in seconds.
 #include "packing/packing.hpp"
 #include "test_support.hpp"
+#include "volume/scan_io.hpp"
+#include "volume/vdb_io.hpp"
 
 #include <array>
 #include <cmath>
@@ -993,6 +995,34 @@ TEST(ConcretePipeline, SliceNamesMakeCannotReadAreRefused) {
         EXPECT_FALSE(fs::exists(dir / "out")) << name;
     }
     EXPECT_EQ(bin.take(), "");
+}
+
+// Labels made elsewhere, as a TIFF with the aggregates' ids beside it (AGGREGATE_IDS): the
+// specimen's aggregates are the ids', not the clusters of aggregate voxels. Here every aggregate
+// voxel has id 1, so the specimen has one aggregate where the clusters give several.
+TEST(ConcretePipeline, AggregateIdsBesideTiffLabelsNumberTheAggregates) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    const auto labels =
+        volume::read_vdb_labels(test::source_dir() / "sample_data" / "truth.vdb", "phases");
+    volume::write_multipage_tiff(dir / "labels.tif", labels, "");
+    volume::Volume<std::int32_t> ids(labels.dims, labels.voxel_size_m);
+    for (std::size_t i = 0; i < ids.size(); ++i)
+        ids.values[i] = labels.values[i] == 2;
+    volume::write_multipage_tiff(dir / "ids.tif", ids, "");
+    auto specimen = [&](const fs::path& out, const std::string& ids_arg) {
+        const auto r =
+            sh(bin.make(out, "specimen LABELS=" + (dir / "labels.tif").string() + ids_arg));
+        EXPECT_EQ(r.exit_code, 0) << r.out;
+        return nlohmann::json::parse(test::read_file(out / "05-specimen" / "report.json"));
+    };
+    const auto with_ids = specimen(dir / "with", " AGGREGATE_IDS=" + (dir / "ids.tif").string());
+    EXPECT_NE(bin.take().find("--aggregate-ids " + (dir / "ids.tif").string()), std::string::npos);
+    EXPECT_EQ(with_ids.at("aggregate_ids").get<int>(), 1);
+    EXPECT_EQ(with_ids.at("aggregate_id_source"), (dir / "ids.tif").string());
+    const auto clusters = specimen(dir / "without", "");
+    EXPECT_GT(clusters.at("aggregate_ids").get<int>(), 1);
+    EXPECT_EQ(clusters.at("aggregate_id_source"), "connected components");
 }
 
 TEST(ConcretePipeline, FolderNamesInAnyScriptWork) {

@@ -427,6 +427,50 @@ TEST(ScanIo, MaskWrittenAsTiffAndMetaImageReadsBackEqual) {
     TIFFClose(t);
 }
 
+// Ids are written as 16-bit integers while they fit and 32-bit beyond, and read back as stored,
+// never mapped onto gray levels; every integer type a watershed writes reads as ids.
+TEST(ScanIo, IdVolumesRoundTripAsStoredAt16And32Bits) {
+    const auto dir = test::scratch_dir();
+    for (const std::int32_t top : {2177, 70000}) {
+        SCOPED_TRACE(top);
+        Volume<std::int32_t> ids({9, 6, 5}, {2e-5, 2e-5, 3e-5});
+        for (std::size_t i = 0; i < ids.size(); ++i)
+            ids.values[i] = static_cast<std::int32_t>((i * 7919) % static_cast<std::size_t>(top));
+        ids.values[3] = top;
+        const std::string tag = std::to_string(top);
+        write_multipage_tiff(dir / (tag + ".tif"), ids, "");
+        write_mhd(dir / (tag + ".mhd"), dir / (tag + ".raw"), tag + ".raw", ids);
+        for (const auto& path : {dir / (tag + ".tif"), dir / (tag + ".mhd")}) {
+            SCOPED_TRACE(path.string());
+            EXPECT_EQ(read_scan(path).element_type, top > 65535 ? "uint32" : "uint16");
+            const auto back = read_id_volume(path);
+            ASSERT_EQ(back.dims, ids.dims);
+            EXPECT_EQ(back.values, ids.values);
+            for (int a = 0; a < 3; ++a)
+                EXPECT_NEAR(back.voxel_size_m[a], ids.voxel_size_m[a], 1e-12);
+        }
+    }
+    Volume<std::int32_t> negative({2, 2, 2}, {1e-3, 1e-3, 1e-3}, -1);
+    EXPECT_THROW(write_multipage_tiff(dir / "neg.tif", negative, ""), std::invalid_argument);
+    const auto i16 = ramp<std::int16_t>(0, 300), n16 = ramp<std::int16_t>(-30, 1);
+    write_typed_mhd(dir / "i16.mhd", i16);
+    const auto from_i16 = read_id_volume(dir / "i16.mhd");
+    EXPECT_TRUE(std::equal(i16.begin(), i16.end(), from_i16.values.begin()));
+    write_typed_mhd(dir / "n16.mhd", n16);
+    write_typed_mhd(dir / "f32.mhd", ramp<float>(0, 1));
+    for (const auto& [file, message] :
+         std::vector<std::pair<std::string, std::string>>{{"n16.mhd", "negative value -30"},
+                                                          {"f32.mhd", "32-bit floats"},
+                                                          {"none.tif", "does not exist"}}) {
+        try {
+            read_id_volume(dir / file);
+            ADD_FAILURE() << file << " was read";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+        }
+    }
+}
+
 TEST(ScanIoErrors, ATruncatedMultipageTiffIsRefusedWhereverItIsCut) {
     const auto dir = test::scratch_dir();
     const auto v = random_volume({16, 12, 10}, 16);

@@ -72,7 +72,19 @@ TEST(ConvertScanTool, MaskAndLabelGridsToTiffAndMetaImage) {
     volume::VdbWriter w(R"({"tool":"test"})");
     w.add_labels("phases", labels);
     w.add_mask("pores", mask);
+    volume::Volume<std::int32_t> ids(labels.dims, labels.voxel_size_m);
+    for (std::size_t i = 0; i < ids.size(); ++i)
+        ids.values[i] = static_cast<std::int32_t>((i * 7919) % 1000);
+    w.add_ids("aggregate_ids", ids);
     w.write(dir / "in.vdb");
+    // Ids beyond 255 leave as integers, not 8-bit codes.
+    for (const char* ext : {".tif", ".mhd"}) {
+        const auto out = dir / (std::string("ids") + ext);
+        const auto r = test::run_tool(
+            "convert-scan", {(dir / "in.vdb").string(), out.string(), "--grid", "aggregate_ids"});
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_EQ(volume::read_id_volume(out).values, ids.values) << ext;
+    }
     for (const auto& [grid, expected] : {std::pair{"phases", &labels}, std::pair{"pores", &mask}})
         for (const char* ext : {".tif", ".mhd"}) {
             const auto out = dir / (std::string(grid) + ext);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 using namespace tomodem;
@@ -188,4 +189,57 @@ TEST(TagPhasesTool, LabelsAsTiffOrMetaImageTagAsTheVdb) {
     EXPECT_NE(r.err.find("is no label volume"), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(dir / "no.h5"));
+}
+
+// segment-aggregates writes its grains' ids beside TIFF or MetaImage phases (--aggregate-ids),
+// as the .vdb's; tag-phases given them numbers the aggregate spheres as from the .vdb, where
+// from the phases alone touching grains become one aggregate.
+TEST(TagPhasesTool, AggregateIdsBesideTiffOrMetaImagePhasesTagAsTheVdb) {
+    const auto dir = test::scratch_dir();
+    const std::string scan = (dir / "scan").string(), pores = (dir / "pores.vdb").string();
+    test::run_ok("make-phantom", {"-q", "--size", "64", "--seed", "5108", "--touching-aggregates",
+                                  "-o", scan, "-t", (dir / "truth.vdb").string()});
+    test::run_ok("segment-pores", {"-q", scan, "-o", pores});
+    test::run_ok("segment-aggregates",
+                 {"-q", scan, "--pores", pores, "-o", (dir / "phases.vdb").string()});
+    const auto vdb_ids = volume::read_vdb_ids(dir / "phases.vdb", "aggregate_ids");
+    for (const std::string form : {".tif", ".mhd"})
+        test::run_ok("segment-aggregates",
+                     {"-q", scan, "--pores", pores, "-o", (dir / ("phases" + form)).string(),
+                      "--aggregate-ids", (dir / ("ids" + form)).string()});
+    test::run_ok("mesh-cube",
+                 {"-q", "-o", (dir / "m.h5").string(), "--cube", "0.008", "--spheres", "2000"});
+    test::run_ok("pack-spheres", {"-q", "-m", (dir / "m.h5").string(), "-o",
+                                  (dir / "p.h5").string(), "--spheres", "2000"});
+    auto tag = [&](std::vector<std::string> labels, const std::string& out) {
+        std::vector<std::string> args = {"-q", "-p", (dir / "p.h5").string(), "-o",
+                                         (dir / out).string()};
+        args.insert(args.end(), labels.begin(), labels.end());
+        test::run_ok("tag-phases", args);
+        return packing::read_packing(dir / out);
+    };
+    auto aggregates = [](const packing::Packing& p) {
+        std::set<std::int32_t> ids(p.aggregate_id.begin(), p.aggregate_id.end());
+        ids.erase(-1);
+        return ids.size();
+    };
+    const auto from_vdb = tag({"-l", (dir / "phases.vdb").string()}, "vdb.h5");
+    for (const std::string form : {".tif", ".mhd"}) {
+        SCOPED_TRACE(form);
+        const auto ids = volume::read_id_volume(dir / ("ids" + form));
+        EXPECT_EQ(ids.values, vdb_ids.values);
+        const auto with_ids = tag({"-l", (dir / ("phases" + form)).string(), "--aggregate-ids",
+                                   (dir / ("ids" + form)).string()},
+                                  "ids" + form + ".h5");
+        EXPECT_EQ(with_ids.phase, from_vdb.phase);
+        EXPECT_EQ(with_ids.aggregate_id, from_vdb.aggregate_id);
+        const auto without = tag({"-l", (dir / ("phases" + form)).string()}, form + ".h5");
+        std::printf("%s: %zu aggregates with the ids, %zu from the phases alone\n", form.c_str(),
+                    aggregates(with_ids), aggregates(without));
+        EXPECT_LT(aggregates(without), aggregates(with_ids));
+    }
+    test::expect_rejected("segment-aggregates",
+                          {scan, "--pores", pores, "-o", (dir / "x.tif").string(),
+                           "--aggregate-ids", (dir / "x.vdb").string()},
+                          dir / "x.tif", "--aggregate-ids writes .tif/.tiff or .mhd");
 }
