@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> triaxial_limits;
     std::string targets_path;
     double friction_tolerance = 0.03, triaxial_steps_per_strain = 4e6, triaxial_strain_cap = 0.05;
-    int friction_runs = 16;
+    int friction_runs = 24;
     int max_runs = 5, threads = -1;
     auto& app = tool.app();
     app.add_option("scene", scene_path, "Scene file (TOML) of the specimen")->required();

@@ -28,7 +28,7 @@ struct TriaxialTarget {
 struct FrictionTargets {
     std::vector<TriaxialTarget> tests; // one: φ_i only; two or more: the lowest and highest
     double tolerance = 0.03;           // relative, on each matched q_lim
-    int max_runs = 16;                 // triaxial runs before giving up
+    int max_runs = 24;                 // triaxial runs before giving up, both angles together
     // Each run: its hydrostatic ramp lasts ramp_steps time steps, its axial loading runs at
     // steps_per_strain time steps per unit axial strain, up to strain_cap.
     std::int64_t ramp_steps = 5000;
