@@ -1047,9 +1047,10 @@ TEST(SegmentationReportPipeline, ScoresEveryRunAndDrawsItsFigureAsPngAndSvg) {
     const auto r = sh("make --no-print-directory -f " +
                       (test::source_dir() / "pipelines" / "segmentation-report.mk").string() +
                       " BIN=" + TOMODEM_BIN_DIR + " OUT=" + out.string() +
-                      " SIZE=48 CASES=n600-s6101 WINDOWS='3 5'");
+                      " SIZE=48 CASES='n600-s6101 n600-s6104-r2500' WINDOWS='3 5'");
     ASSERT_EQ(r.exit_code, 0) << r.out;
-    // Two windows with either boundary rule, and the default window in volume mode; every line
+    // Per case two windows with either boundary rule and the default window in volume mode, and
+    // for the case with rings the default window on the scan with its rings removed; every line
     // a comment, the header or a row of as many fields.
     const std::string csv = test::read_file(out / "runs.csv");
     std::istringstream runs(csv);
@@ -1064,8 +1065,26 @@ TEST(SegmentationReportPipeline, ScoresEveryRunAndDrawsItsFigureAsPngAndSvg) {
         EXPECT_EQ(count(line, ","), fields) << line;
     }
     EXPECT_GT(fields, 10u) << csv;
-    EXPECT_EQ(rows, 5u) << csv;
-    EXPECT_NE(test::read_file(out / "summary.txt").find("n600-s6101"), std::string::npos);
+    EXPECT_EQ(rows, 11u) << csv;
+    const std::string summary = test::read_file(out / "summary.txt");
+    EXPECT_NE(summary.find("n600-s6101 "), std::string::npos) << summary;
+    // Measured: aggregate Dice 0.63 with the rings, 0.89 with them removed.
+    auto dice = [&](const std::string& mode) {
+        std::istringstream in(csv);
+        for (std::string line; std::getline(in, line);)
+            if (line.rfind("n600-s6104-r2500,", 0) == 0 &&
+                line.find("," + mode + ",5,restore,") != std::string::npos) {
+                std::vector<std::string> f;
+                std::istringstream cells(line);
+                for (std::string c; std::getline(cells, c, ',');)
+                    f.push_back(c);
+                return std::stod(f.at(7));
+            }
+        ADD_FAILURE() << "no " << mode << " row\n" << csv;
+        return 0.0;
+    };
+    EXPECT_GT(dice("rings"), dice("slice") + 0.1);
+    EXPECT_NE(summary.find("n600-s6104-r2500 rings out"), std::string::npos) << summary;
     const std::string png = test::read_file(out / "accuracy-vs-time.png");
     EXPECT_EQ(png.substr(1, 3), "PNG");
     const std::string svg = test::read_file(out / "accuracy-vs-time.svg");
