@@ -131,23 +131,28 @@ template <class T> void to_gray(const RawVolume& raw, const std::string& name, S
         scan.element_type, lo, hi, lo, scale));
 }
 
-void raw_to_gray(const RawVolume& raw, const std::string& name, Scan& scan) {
-    switch (raw.type) {
+/// Calls `f` with a value of the C++ type of `e`.
+template <class F> void with_element_type(Element e, F&& f) {
+    switch (e) {
     case Element::u8:
-        return to_gray<std::uint8_t>(raw, name, scan);
+        return f(std::uint8_t{});
     case Element::i8:
-        return to_gray<std::int8_t>(raw, name, scan);
+        return f(std::int8_t{});
     case Element::u16:
-        return to_gray<std::uint16_t>(raw, name, scan);
+        return f(std::uint16_t{});
     case Element::i16:
-        return to_gray<std::int16_t>(raw, name, scan);
+        return f(std::int16_t{});
     case Element::u32:
-        return to_gray<std::uint32_t>(raw, name, scan);
+        return f(std::uint32_t{});
     case Element::i32:
-        return to_gray<std::int32_t>(raw, name, scan);
+        return f(std::int32_t{});
     case Element::f32:
-        return to_gray<float>(raw, name, scan);
+        return f(float{});
     }
+}
+
+void raw_to_gray(const RawVolume& raw, const std::string& name, Scan& scan) {
+    with_element_type(raw.type, [&](auto x) { to_gray<decltype(x)>(raw, name, scan); });
 }
 
 // libtiff reports through global handlers; keep its last message for our one-line errors.
@@ -781,28 +786,13 @@ Volume<std::int32_t> read_id_volume(const fs::path& path) {
             "ElementSpacing)");
     Volume<std::int32_t> ids(raw.dims, scan.gray.voxel_size_m);
     const std::string name = path.string();
-    switch (raw.type) {
-    case Element::u8:
-        to_ids<std::uint8_t>(raw, name, ids);
-        break;
-    case Element::i8:
-        to_ids<std::int8_t>(raw, name, ids);
-        break;
-    case Element::u16:
-        to_ids<std::uint16_t>(raw, name, ids);
-        break;
-    case Element::i16:
-        to_ids<std::int16_t>(raw, name, ids);
-        break;
-    case Element::u32:
-        to_ids<std::uint32_t>(raw, name, ids);
-        break;
-    case Element::i32:
-        to_ids<std::int32_t>(raw, name, ids);
-        break;
-    case Element::f32:
-        bad("'" + name + "' is no id volume: its values are 32-bit floats, not integers");
-    }
+    with_element_type(raw.type, [&](auto x) {
+        using T = decltype(x);
+        if constexpr (std::is_floating_point_v<T>)
+            bad("'" + name + "' is no id volume: its values are 32-bit floats, not integers");
+        else
+            to_ids<T>(raw, name, ids);
+    });
     return ids;
 }
 
