@@ -47,6 +47,14 @@ MATERIALS_MORTAR    := $(CALIBRATION_DIR)/mortar.toml
 MATERIALS_AGGREGATE := $(CALIBRATION_DIR)/rock.toml
 MATERIALS_INTERFACE := $(CALIBRATION_DIR)/interface.toml
 CALIBRATE := $(BIN)/calibrate
+# The figures say how much of what the materials were calibrated on is assumed.
+count_in = $(shell grep -c $(call shell_quote,$(1)) $(2) 2>/dev/null || echo 0)
+FIGURE_CAPTION ?= micro-parameters calibrated (05-calibration) on targets of which \
+  $(call count_in,^source = "assumption,$(TARGETS_MORTAR)) of \
+  $(call count_in,^source =,$(TARGETS_MORTAR)) (mortar) and \
+  $(call count_in,^source = "assumption,$(TARGETS_ROCK)) of \
+  $(call count_in,^source =,$(TARGETS_ROCK)) (rock) are assumptions: pipelines/targets and \
+  docs/calibration.md
 include $(PIPELINES)/concrete.mk
 
 # A calibration scene: the model, the materials as the step starts from them, and a loading

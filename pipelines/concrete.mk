@@ -150,6 +150,10 @@ MATERIALS_AGGREGATE ?= $(PIPELINES)/materials/rock.toml
 MATERIALS_INTERFACE ?= $(PIPELINES)/materials/interface.toml
 include $(PIPELINES)/tests.mk
 RESULTS_DIR := $(TESTS_DIR)
+# Every figure says where its micro-parameters come from (curves.mk FIGURE_CAPTION).
+FIGURE_CAPTION ?= $(if $(filter $(PIPELINES)/materials/%,$(MATERIALS_MORTAR)),illustrative \
+  micro-parameters (pipelines/materials) not calibrated: the model behaviour and not R30A7,\
+  micro-parameters: $(notdir $(MATERIALS_MORTAR) $(MATERIALS_AGGREGATE) $(MATERIALS_INTERFACE)))
 include $(PIPELINES)/curves.mk
 
 ## Targets:

@@ -52,6 +52,17 @@ EXPERIMENTAL_hydrostatic ?=
 EXPERIMENTAL_triaxial ?=
 
 EXTRACT_CURVES := $(BIN)/extract-curves
+##   FIGURE_CAPTION="..."     a line under every figure's title (concrete.mk: where the
+##                            micro-parameters come from)                       [none]
+FIGURE_CAPTION ?=
+# The caption reaches the tools through a file of its own, rewritten only when it changes, with
+# every character the shell or gnuplot would read inside quotes taken out.
+CAPTION_FILE := $(FIGURES_DIR)/caption.txt
+$(CAPTION_FILE): FORCE
+	@mkdir -p $(@D)
+	@printf '%s\n' $(call shell_quote,$(FIGURE_CAPTION)) | tr -d "'\"\\\\\`\$$" > $@.new
+	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
+caption_args = $(if $(strip $(FIGURE_CAPTION)),--caption "$$(cat $(CAPTION_FILE))")
 
 curves_args_of = $(if $(filter hydrostatic,$(call test_type,$(1))),\
   --hydrostatic-fit-range $(CURVES_HYDRO_FIT_RANGE),--fit-range $(CURVES_FIT_RANGE)) \
@@ -84,9 +95,9 @@ figure_args_of = $(if $(filter limit-states,$(1)),--fit-range $(CURVES_FIT_RANGE
 define figure_rule
 $(FIGURES_DIR)/$(1).png $(FIGURES_DIR)/$(1).svg $(FIGURES_DIR)/$(1).gnu &: \
     $(foreach t,$(call tests_of_type,$(1)),$(call result_of,$(t))) \
-    $(FIGURES_DIR)/$(1).params $(EXTRACT_CURVES) $(EXPERIMENTAL_$(1))
+    $(FIGURES_DIR)/$(1).params $(EXTRACT_CURVES) $(EXPERIMENTAL_$(1)) $(CAPTION_FILE)
 	$(EXTRACT_CURVES) $(foreach t,$(call tests_of_type,$(1)),$(call result_of,$(t))) \
-	  --plot $(FIGURES_DIR)/$(1) $(call figure_args_of,$(1)) -q $$(keep_warnings)
+	  --plot $(FIGURES_DIR)/$(1) $(call figure_args_of,$(1)) $$(caption_args) -q $$(keep_warnings)
 endef
 $(foreach type,$(FIGURE_TYPES),$(eval $(call figure_rule,$(type))))
 
@@ -100,16 +111,17 @@ PATH_TESTS = $(filter-out $(SUMMARY_TESTS),$(TESTS))
 # With the weakened-mortar tests of tests.mk (WEAKENED_MORTAR), their finding too.
 $(FIGURES_DIR)/limit-states.csv $(FIGURES_DIR)/limit-states.json $(STRESS_PATHS) &: \
     $(foreach t,$(SUMMARY_TESTS),$(call result_of,$(t))) $(FIGURES_DIR)/limit-states.params \
-    $(EXTRACT_CURVES) $(WEAKENED_RESULTS)
+    $(EXTRACT_CURVES) $(WEAKENED_RESULTS) $(CAPTION_FILE)
 	$(EXTRACT_CURVES) $(foreach t,$(SUMMARY_TESTS),$(call result_of,$(t))) \
 	  --summary $(FIGURES_DIR)/limit-states.csv --limits $(FIGURES_DIR)/limit-states.json \
-	  --stress-paths $(FIGURES_DIR)/stress-paths $(call figure_args_of,limit-states) \
+	  --stress-paths $(FIGURES_DIR)/stress-paths $(call figure_args_of,limit-states) $(caption_args) \
 	  $(if $(WEAKENED_RESULTS),--weakened-mortar $(WEAKENED_RESULTS)) -q $(keep_warnings)
 
 $(FIGURES_DIR)/limit-states.png $(FIGURES_DIR)/limit-states.svg &: \
-    $(FIGURES_DIR)/limit-states.csv $(PIPELINES)/limit-states.gnu
+    $(FIGURES_DIR)/limit-states.csv $(PIPELINES)/limit-states.gnu $(CAPTION_FILE)
 	gnuplot -e "summary='$<'; png_out='$(FIGURES_DIR)/limit-states.tmp.png'; \
-	  svg_out='$(FIGURES_DIR)/limit-states.tmp.svg'" $(PIPELINES)/limit-states.gnu
+	  svg_out='$(FIGURES_DIR)/limit-states.tmp.svg'; caption='$$(cat $(CAPTION_FILE))'" \
+	  $(PIPELINES)/limit-states.gnu
 	mv $(FIGURES_DIR)/limit-states.tmp.png $(FIGURES_DIR)/limit-states.png
 	mv $(FIGURES_DIR)/limit-states.tmp.svg $(FIGURES_DIR)/limit-states.svg
 

@@ -4,6 +4,8 @@
 if (!exists("summary")) summary = "limit-states.csv"
 if (!exists("png_out")) png_out = "limit-states.png"
 if (!exists("svg_out")) svg_out = "limit-states.svg"
+# A line under the title (where the micro-parameters come from), or none.
+if (!exists("caption")) caption = ""
 set encoding utf8
 set datafile separator comma
 set datafile columnheaders
@@ -26,7 +28,14 @@ do for [term = 1:2] {
   set grid
   set xlabel "confining pressure σ_c (MPa)"
   set ylabel "deviatoric stress q (MPa)"
-  set title "Limit states against confinement (uniaxial and triaxial compression)"
+  title = "Limit states against confinement (uniaxial and triaxial compression)"
+  if (caption eq "") {
+    set title title
+  } else {
+    set label 98 title at screen 0.5, screen 0.975 center font ",14"
+    set label 99 caption at screen 0.5, screen 0.935 center noenhanced font ",9"
+    set tmargin 5
+  }
   plot summary using (confinement(0)):"q_limit_MPa" smooth unique with lines lw 2 \
          lc rgb "#0072B2" notitle, \
        summary using (confinement(0)):(reached(0)) with points pt 7 ps 1.5 lc rgb "#0072B2" \

@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
                    "path stage by stage) and figures (PNG + SVG in the paper's layout) from "
                    "dem-run result files.");
     std::vector<std::string> inputs, experimental, labels, weakened_mortar;
-    std::string output, limits, summary, stages, plot, stress_paths, title,
+    std::string output, limits, summary, stages, plot, stress_paths, title, caption,
         stress = "walls", strain = "gauges", fit_range = "0.1:0.4", stage_fit_range = "0.1:0.4";
     // Concrete, mortar and rock stay linear under hydrostatic pressure up to about 50 MPa; past
     // that pores collapse, so a range relative to a 650 MPa maximum would miss the slope.
@@ -85,6 +85,9 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     app.add_option("--label", labels, "Legend label of each input, in order");
     app.add_option("--title", title, "Figure title (default: from the loading)");
+    app.add_option("--caption", caption,
+                   "One line under the title of --plot and --stress-paths figures, e.g. where "
+                   "the parameters come from");
     app.add_option("--stress", stress,
                    "walls: force over face area (what a press measures); internal: contact "
                    "average")
@@ -290,20 +293,23 @@ int main(int argc, char** argv) {
             }
             // The script names its outputs by their final names beside it, so it redraws them
             // in its folder.
-            draw_figure(gnuplot_script(build_figure(tests, measured, title),
-                                       png_out->final_path().filename().string(),
+            auto figure = build_figure(tests, measured, title);
+            figure.caption = caption;
+            draw_figure(gnuplot_script(figure, png_out->final_path().filename().string(),
                                        svg_out->final_path().filename().string()),
                         gnu_out->temp_path(), png_out->temp_path(), svg_out->temp_path());
         } else if (!experimental.empty()) {
             throw InputError("--experimental curves are drawn on a figure: give --plot too");
         }
 
-        if (paths_gnu_out)
-            draw_figure(gnuplot_script(build_stress_paths(tests),
-                                       paths_png_out->final_path().filename().string(),
+        if (paths_gnu_out) {
+            auto figure = build_stress_paths(tests);
+            figure.caption = caption;
+            draw_figure(gnuplot_script(figure, paths_png_out->final_path().filename().string(),
                                        paths_svg_out->final_path().filename().string()),
                         paths_gnu_out->temp_path(), paths_png_out->temp_path(),
                         paths_svg_out->temp_path());
+        }
 
         for (auto* out : {&csv_out, &limits_out, &summary_out, &stages_out, &png_out, &svg_out,
                           &gnu_out, &paths_png_out, &paths_svg_out, &paths_gnu_out})

@@ -69,6 +69,14 @@ std::string terminals_begin(int width, int height) {
                        width, height);
 }
 
+/// The caption as label 99, in small type under the title (at the figure's top, where the key
+/// below the plots cannot cover it); nothing when there is none.
+std::string caption_label(const std::string& caption) {
+    return caption.empty() ? std::string()
+                           : "  set label 99 " + gnuplot_string(caption) +
+                                 " at screen 0.5, screen 0.935 center noenhanced font \",9\"\n";
+}
+
 void add_item(std::string& plot, const std::string& item) {
     plot += (plot.empty() ? "plot " : ", \\\n     ") + item;
 }
@@ -201,15 +209,19 @@ std::string gnuplot_script(const Figure& fig, const std::string& png_name,
       << " title " << gnuplot_string(fig.title) << " noenhanced font \",14\"\n"
       << "  set grid\n  set xzeroaxis lt -1\n  set yzeroaxis lt -1\n"
       << "  set key below maxrows 3\n"
-      << "  set ylabel \"" << y_label << "\"\n";
+      << "  set ylabel \"" << y_label << "\"\n"
+      << (fig.caption.empty() ? "" : "  set tmargin 5\n") << caption_label(fig.caption);
     for (std::size_t k = 0; k < panels.size(); ++k) {
         g << "  set xlabel \"" << panels[k].x_label << "\"\n";
         if (several)
             g << "  set label 1 \"(" << static_cast<char>('a' + k)
               << ")\" at graph 0.02, graph 0.95 font \",13\"\n";
         g << "  " << (panels[k].plot.empty() ? "set multiplot next" : panels[k].plot) << "\n";
+        // Drawn once, not by every panel.
+        if (k == 0 && !fig.caption.empty())
+            g << "  unset label 99\n";
     }
-    g << "  unset multiplot\n  unset label 1\n  set output\n"
+    g << "  unset multiplot\n  unset label 1\n  unset tmargin\n  set output\n"
       << "}\n";
     return g.str();
 }
@@ -251,13 +263,19 @@ std::string gnuplot_script(const StressPathFigure& fig, const std::string& png_n
         add_item(plot, "$lower_bounds using 1:2 with points pt 6 ps 1.6 lw 2 lc rgb \"black\" "
                        "title \"lower bound (test ended before its limit state)\"");
     }
-    g << terminals_begin(900, 700) << "  set title " << gnuplot_string(fig.title)
-      << " noenhanced font \",14\"\n"
-      << "  set grid\n  set xzeroaxis lt -1\n  set yzeroaxis lt -1\n"
+    // With a caption, the title is a label at the top as a multiplot's is, the caption under it.
+    if (fig.caption.empty())
+        g << terminals_begin(900, 700) << "  set title " << gnuplot_string(fig.title)
+          << " noenhanced font \",14\"\n";
+    else
+        g << terminals_begin(900, 700) << "  set label 98 " << gnuplot_string(fig.title)
+          << " at screen 0.5, screen 0.975 center noenhanced font \",14\"\n";
+    g << "  set grid\n  set xzeroaxis lt -1\n  set yzeroaxis lt -1\n"
       << "  set key below maxrows 4\n"
       << "  set xlabel \"mean stress p = (σ_a + 2σ_l)/3 (MPa)\"\n"
       << "  set ylabel \"deviatoric stress q = σ_a − σ_l (MPa)\"\n"
-      << "  " << plot << "\n"
+      << (fig.caption.empty() ? "" : "  set tmargin 5\n") << caption_label(fig.caption) << "  "
+      << plot << "\n"
       << "  set output\n"
       << "}\n";
     return g.str();

@@ -31,6 +31,7 @@ enum class FigureAxes { deviatoric, tension, hydrostatic };
 
 struct Figure {
     std::string title;
+    std::string caption; // one line under the title, e.g. where the parameters come from
     FigureAxes axes = FigureAxes::deviatoric;
     std::vector<PlotSeries> series;
 };
@@ -49,6 +50,7 @@ struct StressPath {
 
 struct StressPathFigure {
     std::string title;
+    std::string caption;
     std::vector<StressPath> paths;
 };
 

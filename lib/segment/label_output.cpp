@@ -62,6 +62,21 @@ void LabelOutput::write(const volume::Volume<std::int32_t>& ids,
                provenance_json);
 }
 
+volume::Volume<std::uint8_t> read_labels(const fs::path& path, const std::string& vdb_grid) {
+    if (to_lower(path.extension().string()) == ".vdb")
+        return volume::read_vdb_labels(path, vdb_grid);
+    const auto scan = volume::read_scan(path);
+    const auto top = std::max_element(scan.gray.values.begin(), scan.gray.values.end());
+    if (scan.rescaled() || (top != scan.gray.values.end() && *top > 255))
+        throw InputError(fmt::format("'{}' is no label volume: its values are not whole codes "
+                                     "from 0 to 255",
+                                     path.string()));
+    volume::Volume<std::uint8_t> labels(scan.gray.dims, scan.gray.voxel_size_m);
+    std::transform(scan.gray.values.begin(), scan.gray.values.end(), labels.values.begin(),
+                   [](std::uint16_t v) { return static_cast<std::uint8_t>(v); });
+    return labels;
+}
+
 void LabelOutput::commit() {
     if (raw_)
         raw_->commit();

@@ -1025,6 +1025,34 @@ TEST(ConcretePipeline, AggregateIdsBesideTiffLabelsNumberTheAggregates) {
     EXPECT_EQ(clusters.at("aggregate_id_source"), "connected components");
 }
 
+// Every figure says under its title where its micro-parameters come from, and a caption given
+// by hand reaches gnuplot and the tools as text, whatever quotes or substitutions it holds.
+TEST(ConcretePipeline, EveryFigureSaysWhereItsParametersComeFrom) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    const auto out = dir / "out";
+    auto r = sh(bin.make(out, "-j2 TESTS='uc tx50'"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    for (const char* f :
+         {"triaxial.svg", "uniaxial_compression.svg", "limit-states.svg", "stress-paths.svg"})
+        EXPECT_NE(test::read_file(out / "08-figures" / f).find("illustrative micro-parameters"),
+                  std::string::npos)
+            << f;
+    const std::string caption = "calibrated by hand, run 3: see notes";
+    r = sh(bin.make(out, "-j2 TESTS='uc tx50' FIGURE_CAPTION=" + test::shell_quote(caption)));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    for (const char* f : {"triaxial.svg", "limit-states.svg", "stress-paths.svg"})
+        EXPECT_NE(test::read_file(out / "08-figures" / f).find(caption), std::string::npos) << f;
+    // One with quotes or substitutions is refused before anything runs.
+    r = sh("cd " + test::shell_quote(dir.string()) + " && " +
+           bin.make(out, "TESTS='uc tx50' FIGURE_CAPTION=" +
+                             test::shell_quote("by `touch PWNED1` $(touch PWNED2) 'a'")));
+    EXPECT_NE(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("FIGURE_CAPTION="), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(dir / "PWNED1"));
+    EXPECT_FALSE(fs::exists(dir / "PWNED2"));
+}
+
 TEST(ConcretePipeline, FolderNamesInAnyScriptWork) {
     const auto dir = test::scratch_dir() / "béton-Бетон-混凝土";
     fs::create_directories(dir);
