@@ -145,7 +145,8 @@ LimitStates find_limit_states(const TestHistory& h, const Curve& c, const LimitS
                         h.source, hydrostatic ? "mean stress p" : "deviatoric stress q",
                         sign > 0 ? "compression" : "tension", ymax / 1e6, loading_name(h.loading)));
     const bool has_peak =
-        !hydrostatic && imax + 1 < n && ymax - sign * ys[n - 1] >= o.peak_drop * ymax;
+        !hydrostatic && imax + 1 < n &&
+        ymax - sign * ys[n - 1] >= o.peak_drop * std::max(ymax, std::abs(h.confining_pressure_pa));
 
     // Elastic constants over the fitting range of the loading branch (up to the maximum).
     const double lo = o.fit_range.absolute ? o.fit_range.from : o.fit_range.from * ymax;

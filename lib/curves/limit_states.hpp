@@ -36,7 +36,9 @@ struct LimitStateOptions {
     FitRange fit_range;
     /// Smoothing window in samples (odd); 0 chooses it from the noise level of q.
     std::size_t smoothing_window = 0;
-    /// A curve has a peak if it falls by at least this fraction of the peak after it.
+    /// A curve has a peak if it falls by at least this fraction of the peak after it, or of the
+    /// confining pressure where that is larger: the servo holds the lateral stress to a fraction
+    /// of it, so a smaller drop at high confinement is the servo's, not the specimen's.
     double peak_drop = 0.03;
     /// A curve without a peak has a plateau if its slope over the last tenth of the loading is
     /// below this fraction of E; the plateau starts where q is within plateau_level of its

@@ -267,3 +267,20 @@ TEST(LimitStates, AHistoryWhoseStressNeverGrowsIsAClearError) {
         EXPECT_NE(std::string(e.what()).find("never grows"), std::string::npos) << e.what();
     }
 }
+
+// At high confinement the servo holds the lateral stress only to a fraction of it, so a drop of
+// q smaller than that fraction of the confinement is no peak: at 650 MPa a 2.2 MPa fall from 22
+// MPa (what stopped a campaign's test at 0.1 % axial strain) is not one, an 80 MPa fall from 800
+// MPa is, and at 50 MPa a 15 MPa fall from 150 MPa still is.
+TEST(LimitStates, APeakFallsByMoreThanTheServoHoldsTheConfinementTo) {
+    SyntheticTest spec;
+    spec.residual_fraction = 0.9;
+    spec.confining_pressure_pa = 650e6;
+    spec.peak_q_pa = 22e6;
+    EXPECT_NE(analyse(spec).states.limit_kind, LimitKind::peak);
+    spec.peak_q_pa = 800e6;
+    EXPECT_EQ(analyse(spec).states.limit_kind, LimitKind::peak);
+    spec.confining_pressure_pa = 50e6;
+    spec.peak_q_pa = 150e6;
+    EXPECT_EQ(analyse(spec).states.limit_kind, LimitKind::peak);
+}
