@@ -114,7 +114,8 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(cli::non_negative());
     app.add_option("--peak-drop", o.peak_drop,
-                   "A peak is a maximum followed by a drop of at least this fraction of it")
+                   "A peak is a maximum followed by a drop of at least this fraction of it, or "
+                   "of the confining pressure where that is larger")
         ->capture_default_str()
         ->check(cli::in_range(0, 1));
     app.add_option("--plateau-slope", o.plateau_slope,
