@@ -5,7 +5,8 @@
 #      packing with every sphere mortar;
 #   2. the rock's, the same way from TARGETS_ROCK;
 #   3. the interface's ITZ degradation factor, by calibrate on the tagged specimen with those
-#      two materials, so the concrete's uniaxial strength is CONCRETE_STRENGTH;
+#      two materials, so the concrete's uniaxial strength is CONCRETE_STRENGTH, and its friction
+#      angles so that its triaxial limits are CONCRETE_TRIAXIAL's;
 #   4. the concrete tests (concrete.mk) with the three calibrated fragments, then the curves,
 #      the figures, the limit states against confinement and the paper's findings (with uc and
 #      the highest-confinement test run again on a weakened mortar, for the one on the mortar).
@@ -27,6 +28,11 @@ TARGETS_ROCK ?= $(PIPELINES)/targets/r30a7-rock.toml
 ##   CONCRETE_STRENGTH=<Pa> the concrete's uniaxial compressive strength, the interface's target
 ##                      (R30A7: 29 MPa, Malecot, Vu and Daudeville, DYMAT 2009)     [29e6]
 CONCRETE_STRENGTH ?= 29e6
+##   CONCRETE_TRIAXIAL="..." the concrete's triaxial limit deviators, CONFINEMENT:DEVIATOR, on
+##                      which the interface's friction angles are found (paper §5.1); empty: the
+##                      interface keeps the mortar's angles. R30A7: assumptions, the middles of
+##                      unconfirmed readings of published curves    [50MPa:175MPa 650MPa:1000MPa]
+CONCRETE_TRIAXIAL ?= 50MPa:175MPa 650MPa:1000MPa
 ##   CONFINEMENTS="..." triaxial confining pressures, MPa    [50 100 200 400 500 650]
 CONFINEMENTS ?= 50 100 200 400 500 650
 ##   TESTS="..."        the tests to run: R30A7's campaign  [uc ut hydrocycle oedo tx<each>]
@@ -53,8 +59,8 @@ FIGURE_CAPTION ?= micro-parameters calibrated (05-calibration) on targets of whi
   $(call count_in,^source = "assumption,$(TARGETS_MORTAR)) of \
   $(call count_in,^source =,$(TARGETS_MORTAR)) (mortar) and \
   $(call count_in,^source = "assumption,$(TARGETS_ROCK)) of \
-  $(call count_in,^source =,$(TARGETS_ROCK)) (rock) are assumptions: pipelines/targets and \
-  docs/calibration.md
+  $(call count_in,^source =,$(TARGETS_ROCK)) (rock) are assumptions$(if $(CONCRETE_TRIAXIAL),$(comma) \
+  as are the concrete triaxial limits): pipelines/targets and docs/calibration.md
 include $(PIPELINES)/concrete.mk
 
 # A calibration scene: the model, the materials as the step starts from them, and a loading
@@ -81,6 +87,8 @@ $(CALIBRATION_DIR)/interface-scene.toml: FORCE $(MATERIALS_MODEL) $(CALIBRATION_
 	  $(START_INTERFACE))
 $(CALIBRATION_DIR)/params: FORCE
 	$(call write_params,$(CALIBRATE_FLAGS))
+$(CALIBRATION_DIR)/interface-params: FORCE
+	$(call write_params,$(CONCRETE_STRENGTH) $(CONCRETE_TRIAXIAL))
 
 # Steps 1 and 2 on the packing before tagging: the specimen's own spheres, all of one material.
 # Calibrations go through DEM_LAUNCH as the tests do: their runs are dem-run's.
@@ -94,8 +102,9 @@ $(CALIBRATION_DIR)/%.toml: $(CALIBRATION_DIR)/%-scene.toml $(PACKING) $(CALIBRAT
 	  --threads $(dem_threads) --report $(@D)/$*-report.json -q $(CALIBRATE_FLAGS) $(keep_warnings)
 
 $(CALIBRATION_DIR)/interface.toml: $(CALIBRATION_DIR)/interface-scene.toml $(SPECIMEN) \
-    $(CALIBRATION_DIR)/params $(CALIBRATE)
+    $(CALIBRATION_DIR)/params $(CALIBRATION_DIR)/interface-params $(CALIBRATE)
 	$(DEM_LAUNCH) $(CALIBRATE) $< --packing $(SPECIMEN) --concrete-compressive-strength $(CONCRETE_STRENGTH) \
+	  $(foreach t,$(CONCRETE_TRIAXIAL),--triaxial-limit $(t)) \
 	  -o $@ --threads $(dem_threads) --report $(@D)/interface-report.json -q $(CALIBRATE_FLAGS) \
 	  $(keep_warnings)
 

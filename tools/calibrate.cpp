@@ -89,7 +89,9 @@ int main(int argc, char** argv) {
         app.add_option("--concrete-compressive-strength", concrete_strength,
                        "Target uniaxial compressive strength of the concrete, Pa: find the ITZ "
                        "degradation factor on the scene's tagged specimen, its materials as they "
-                       "are, and write the body of an [interface] table (no other target)")
+                       "are, and write the body of an [interface] table; with --triaxial-limit "
+                       "also the interface's phi_i and phi_c on the concrete's limit deviators "
+                       "(no other target)")
             ->check(cli::positive());
     app.add_option("--targets", targets_path,
                    "Targets file (TOML, docs/calibration.md): each target with its source; "
@@ -181,44 +183,6 @@ int main(int argc, char** argv) {
         if (n_threads > 0)
             omp_set_num_threads(n_threads);
         auto& r = run.report();
-        if (concrete_opt->count() > 0) {
-            if (young_opt->count() > 0 || compressive_opt->count() > 0 ||
-                hydrostatic_opt->count() > 0 || !triaxial_limits.empty() || !targets_path.empty())
-                throw InputError("--concrete-compressive-strength runs alone: the ITZ factor is "
-                                 "found on the concrete, its materials calibrated before");
-            if (!sf.has_aggregate_material)
-                throw InputError(scene_path + ": the ITZ factor needs the scene's "
-                                              "[materials.aggregate] (a concrete scene)");
-            calibrate::InterfaceTargets targets;
-            targets.compressive_strength = concrete_strength;
-            targets.tolerance = strength_tolerance;
-            targets.steps_per_strain = steps_per_strain;
-            const double specimen_young =
-                calibrate::static_elastic_constants(sf.scene, packing).young_modulus;
-            const auto c = calibrate::calibrate_interface(
-                sf.scene, packing, specimen_young, targets, [&](const auto& l) { run.info(l); });
-            r["interface"] = calibrate::report(targets, c);
-            run.info(fmt::format("ITZ factor {:.5g} in {} runs ({:.1f} s): sigma_c {:.4g} MPa",
-                                 c.degradation_factor, c.evaluations.size(), c.wall_time_s,
-                                 c.compressive_strength / 1e6));
-            std::ofstream f(out.temp_path());
-            f << fmt::format(
-                "# ITZ degradation factor found by calibrate (docs/calibration.md) on {} spheres:\n"
-                "# the body of the scene's [interface] table, with its materials as they are.\n"
-                "# Measured: sigma_c {} Pa ({:+.2f} %) against the concrete's {} Pa\n"
-                "# provenance: {}\n"
-                "degradation_factor = {:<24} # the interface's T and C0: the mortar's over it\n",
-                packing.size(), c.compressive_strength,
-                100 * (c.compressive_strength / concrete_strength - 1), concrete_strength,
-                run.provenance().to_json_string(), c.degradation_factor);
-            finish_output(f, out.temp_path());
-            out.commit();
-            r["calibrated"] = {"degradation_factor"};
-            return;
-        }
-
-        bool have_elastic = young_opt->count() > 0, have_strength = compressive_opt->count() > 0,
-             have_hydrostatic = hydrostatic_opt->count() > 0;
         std::vector<calibrate::TriaxialTarget> triaxial_targets;
         for (const auto& text : triaxial_limits) {
             const auto colon = text.find(':');
@@ -232,6 +196,99 @@ int main(int argc, char** argv) {
                                  "' is not CONFINEMENT:DEVIATOR (Pa, or 50MPa:170MPa)");
             triaxial_targets.push_back({conf->value, q->value});
         }
+        auto friction_targets = [&](dem::model::PairType pair) {
+            calibrate::FrictionTargets t;
+            t.tests = triaxial_targets;
+            t.tolerance = friction_tolerance;
+            t.steps_per_strain = triaxial_steps_per_strain;
+            t.strain_cap = triaxial_strain_cap;
+            t.max_runs = friction_runs;
+            t.pair = pair;
+            return t;
+        };
+        if (concrete_opt->count() > 0) {
+            if (young_opt->count() > 0 || compressive_opt->count() > 0 ||
+                hydrostatic_opt->count() > 0 || !targets_path.empty())
+                throw InputError("--concrete-compressive-strength takes --triaxial-limit only: "
+                                 "the interface is found on the concrete, its materials "
+                                 "calibrated before");
+            if (!sf.has_aggregate_material)
+                throw InputError(scene_path + ": the ITZ factor needs the scene's "
+                                              "[materials.aggregate] (a concrete scene)");
+            calibrate::InterfaceTargets targets;
+            targets.compressive_strength = concrete_strength;
+            targets.tolerance = strength_tolerance;
+            targets.steps_per_strain = steps_per_strain;
+            const double specimen_young =
+                calibrate::static_elastic_constants(sf.scene, packing).young_modulus;
+            // The ITZ factor on the uniaxial strength, then (paper §5.1: "the other parameters
+            // ... chosen to obtain the best reproduction of the triaxial behavior") the
+            // interface's friction angles on the concrete's triaxial limits, until the factor
+            // still holds after them.
+            dem::Scene scene = sf.scene;
+            auto& itz = scene.parameters.pair[dem::model::interface];
+            const auto& mortar = scene.parameters.pair[dem::model::mortar_mortar];
+            const auto say = [&](const auto& l) { run.info(l); };
+            calibrate::InterfaceCalibration c;
+            std::optional<calibrate::FrictionCalibration> fc;
+            const auto ft = friction_targets(dem::model::interface);
+            constexpr int rounds = 3;
+            for (int round = 1;; ++round) {
+                c = calibrate::calibrate_interface(scene, packing, specimen_young, targets, say);
+                itz.tensile_strength = mortar.tensile_strength / c.degradation_factor;
+                itz.cohesion = mortar.cohesion / c.degradation_factor;
+                if (triaxial_targets.empty() || (fc && c.evaluations.size() == 1))
+                    break;
+                if (round == rounds) {
+                    run.warn(fmt::format("the ITZ factor moved after the interface's friction "
+                                         "angles in each of {} rounds: the triaxial limits were "
+                                         "matched with the factor before the last",
+                                         rounds));
+                    break;
+                }
+                fc = calibrate::calibrate_friction(scene, packing, ft, say);
+                itz.link_friction_angle = fc->link_friction_angle;
+                itz.contact_friction_angle = fc->contact_friction_angle;
+            }
+            r["interface"] = calibrate::report(targets, c);
+            run.info(fmt::format("ITZ factor {:.5g} in {} runs ({:.1f} s): sigma_c {:.4g} MPa",
+                                 c.degradation_factor, c.evaluations.size(), c.wall_time_s,
+                                 c.compressive_strength / 1e6));
+            std::ofstream f(out.temp_path());
+            f << fmt::format(
+                "# The interface found by calibrate (docs/calibration.md) on {} spheres: the\n"
+                "# body of the scene's [interface] table, with its materials as they are.\n"
+                "# Measured: sigma_c {} Pa ({:+.2f} %) against the concrete's {} Pa\n",
+                packing.size(), c.compressive_strength,
+                100 * (c.compressive_strength / concrete_strength - 1), concrete_strength);
+            if (fc) {
+                r["friction"] = calibrate::report(ft, *fc);
+                for (std::size_t i = 0; i < ft.tests.size(); ++i)
+                    f << fmt::format("# Measured: q_lim {} Pa at {} Pa confinement ({:+.2f} %)\n",
+                                     fc->limit_deviators[i], ft.tests[i].confining_pressure,
+                                     100 *
+                                         (fc->limit_deviators[i] / ft.tests[i].limit_deviator - 1));
+            }
+            f << fmt::format("# provenance: {}\n"
+                             "degradation_factor = {:<24} # the interface's T and C0: the "
+                             "mortar's over it\n",
+                             run.provenance().to_json_string(), c.degradation_factor);
+            r["calibrated"] = {"degradation_factor"};
+            if (fc) {
+                f << fmt::format("link_friction_angle = {:<23.12g} # φ_i, degrees\n"
+                                 "contact_friction_angle = {:<20.12g} # φ_c, degrees\n",
+                                 radians_to_degrees(itz.link_friction_angle),
+                                 radians_to_degrees(itz.contact_friction_angle));
+                r["calibrated"].push_back("link_friction_angle");
+                r["calibrated"].push_back("contact_friction_angle");
+            }
+            finish_output(f, out.temp_path());
+            out.commit();
+            return;
+        }
+
+        bool have_elastic = young_opt->count() > 0, have_strength = compressive_opt->count() > 0,
+             have_hydrostatic = hydrostatic_opt->count() > 0;
         std::string targets_header;
         if (!targets_path.empty()) {
             run.add_input(targets_path);
@@ -408,12 +465,7 @@ int main(int argc, char** argv) {
         }
 
         if (!triaxial_targets.empty()) {
-            calibrate::FrictionTargets targets;
-            targets.tests = triaxial_targets;
-            targets.tolerance = friction_tolerance;
-            targets.steps_per_strain = triaxial_steps_per_strain;
-            targets.strain_cap = triaxial_strain_cap;
-            targets.max_runs = friction_runs;
+            const auto targets = friction_targets(dem::model::mortar_mortar);
             const auto c = calibrate::calibrate_friction(scene, packing, targets, say);
             material.link_friction_angle = c.link_friction_angle;
             calibrated.push_back("link_friction_angle");

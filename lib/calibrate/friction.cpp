@@ -44,13 +44,20 @@ FrictionCalibration calibrate_friction(const dem::Scene& scene, const packing::P
     const TriaxialTarget low = by_confinement.front(), high = by_confinement.back();
     const bool two_angles = high.confining_pressure > low.confining_pressure;
 
-    auto material = scene.parameters.pair[dem::model::mortar_mortar];
+    const bool interface = targets.pair == dem::model::interface;
+    if (targets.pair == dem::model::aggregate_aggregate)
+        throw InputError("the friction step fits the mortar's angles or the interface's");
+    auto material = scene.parameters.pair[targets.pair];
     FrictionCalibration out;
     auto evaluate = [&](const TriaxialTarget& t) {
         if (static_cast<int>(out.evaluations.size()) >= targets.max_runs)
             throw std::runtime_error(fmt::format(
                 "the friction calibration did not match its targets in {} runs", targets.max_runs));
-        dem::Scene s = homogeneous(scene, material);
+        dem::Scene s = scene;
+        if (interface)
+            s.parameters.pair[dem::model::interface] = material;
+        else
+            s = homogeneous(scene, material);
         s.loading.type = dem::loading::LoadingType::triaxial;
         s.loading.confining_pressure = t.confining_pressure;
         const auto m = measure_triaxial(s, packing, targets.ramp_steps, targets.steps_per_strain,

@@ -34,6 +34,9 @@ struct FrictionTargets {
     std::int64_t ramp_steps = 5000;
     double steps_per_strain = 4e6;
     double strain_cap = 0.05;
+    // Whose angles: the mortar's, on the scene made homogeneous, or the interface's, on the
+    // concrete specimen as it is (paper §5.1).
+    dem::model::PairType pair = dem::model::mortar_mortar;
 };
 
 struct TriaxialEvaluation {
@@ -51,10 +54,11 @@ struct FrictionCalibration {
     double wall_time_s = 0;
 };
 
-/// `scene`'s mortar material, made homogeneous: φ_i (and φ_c with two targets or more) searched
-/// from the scene's. Throws InputError for targets that are not positive or whose limit deviator
-/// no angle in [1°, 75°] gives, and std::runtime_error if a run reaches its cap below the
-/// target or the search does not match within max_runs.
+/// `scene`'s mortar material, made homogeneous, or its interface on the concrete specimen
+/// (targets.pair): φ_i (and φ_c with two targets or more) searched from the scene's. Throws
+/// InputError for targets that are not positive or whose limit deviator no angle in [1°, 75°]
+/// gives, and std::runtime_error if a run reaches its cap below the target or the search does not
+/// match within max_runs.
 FrictionCalibration calibrate_friction(const dem::Scene& scene, const packing::Packing& packing,
                                        const FrictionTargets& targets,
                                        const std::function<void(const std::string&)>& log = {});

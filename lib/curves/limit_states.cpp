@@ -190,17 +190,30 @@ LimitStates find_limit_states(const TestHistory& h, const Curve& c, const LimitS
     // Stiffness the end-of-history slope is compared with: E, or the secant to the maximum.
     const double stiffness =
         r.elastic ? r.elastic->young_modulus_pa : ys[imax] / std::max(std::abs(x[imax]), 1e-300);
-    const LinearFit tail = fit_line(x, y, tail_rows(n));
+    // Whether q has stopped changing is judged against what drives the loading, its time,
+    // where the history has it: once the specimen localises, the gauges in its middle may
+    // unload while the platens advance, and q against their strain then looks flat or turns
+    // back. The end's rate of q is compared with its rate on the elastic rows (there the time
+    // and the gauges' strain are proportional), in the units of E.
+    std::vector<double> t;
+    if (h.time_s.size() >= r.loading_start_row + n)
+        t.assign(h.time_s.begin() + static_cast<std::ptrdiff_t>(r.loading_start_row),
+                 h.time_s.begin() + static_cast<std::ptrdiff_t>(r.loading_start_row + n));
+    const bool timed = !t.empty() && rows.size() >= 3 && t.back() > t.front();
+    const double elastic_rate = timed ? fit_line(t, y, rows).slope : 0;
+    const double tail_slope = timed && elastic_rate != 0
+                                  ? fit_line(t, y, tail_rows(n)).slope / elastic_rate * stiffness
+                                  : fit_line(x, y, tail_rows(n)).slope;
     if (has_peak) {
         r.limit_kind = LimitKind::peak;
         r.limit = st.point(imax);
         r.residual = st.point(n - 1);
-        r.residual_stabilised = std::abs(tail.slope) <= o.plateau_slope * std::abs(stiffness);
+        r.residual_stabilised = std::abs(tail_slope) <= o.plateau_slope * std::abs(stiffness);
         if (!r.residual_stabilised)
             warn(fmt::format("the residual strength is not reached: q still changes by {:.3g} % "
                              "of E at the end of the history",
-                             100 * tail.slope / stiffness));
-    } else if (sign * tail.slope <= o.plateau_slope * std::abs(stiffness)) {
+                             100 * tail_slope / stiffness));
+    } else if (sign * tail_slope <= o.plateau_slope * std::abs(stiffness)) {
         r.limit_kind = LimitKind::plateau;
         std::size_t onset = 0;
         while (sign * ys[onset] < (1 - o.plateau_level) * ymax)
@@ -212,7 +225,7 @@ LimitStates find_limit_states(const TestHistory& h, const Curve& c, const LimitS
         warn(fmt::format("no peak or plateau: q still rises at the end of the history (slope "
                          "{:.3g} % of E); the limit state is the last sample, so the strength "
                          "is at least {:.4g} MPa",
-                         100 * tail.slope / stiffness, ys[n - 1] / 1e6));
+                         100 * tail_slope / stiffness, ys[n - 1] / 1e6));
     }
 
     if (h.loading != Loading::uniaxial_tension) {

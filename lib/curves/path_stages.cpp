@@ -116,6 +116,9 @@ std::optional<LimitStates> stage_limit_states(const TestHistory& h, const Curve&
                         : Loading::uniaxial_compression;
     stage.confining_pressure_pa = stage.loading == Loading::triaxial ? s.start.sigma_l : 0;
     stage.phase.assign(n, 1); // the axial loading starts on the stage's first row
+    if (h.time_s.size() > s.last_row)
+        stage.time_s.assign(h.time_s.begin() + static_cast<std::ptrdiff_t>(start),
+                            h.time_s.begin() + static_cast<std::ptrdiff_t>(s.last_row + 1));
     try {
         LimitStates r = find_limit_states(stage, slice_from(c, start, s.last_row + 1), o);
         if (!limit_reached(r.limit_kind) && !post_peak)

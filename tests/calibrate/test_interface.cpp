@@ -3,8 +3,10 @@
 // the model made with a known ITZ factor is matched from another start, with the factor found
 // again; a packing without aggregates and a scene that sets the interface's strengths itself
 // are refused.
+#include "calibrate/friction.hpp"
 #include "calibrate/interface.hpp"
 #include "calibrate/measure.hpp"
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/phase.hpp"
 #include "test_materials.hpp"
@@ -76,4 +78,34 @@ TEST(CalibrateInterface, NoAggregatesOrAnInterfaceWithItsOwnStrengthsAreRefused)
     auto own = concrete_scene(1.5);
     own.parameters.pair[model::interface].cohesion *= 2;
     EXPECT_THROW(calibrate::calibrate_interface(own, concrete(), 30e9, t), InputError);
+}
+
+// The interface's friction angles are searched on the concrete as it is (paper §5.1), not on a
+// homogeneous specimen: a 30 MPa triaxial limit the model made with a weak interface (ITZ
+// factor 4) whose φ_i is 50°, run the calibration's way, is met by the interface search's first
+// run to the last bit, where the mortar's search runs a homogeneous mortar, another limit. (The
+// angle itself is weakly identified on this small concrete: from 15° to 50° the limit moved by 3 %,
+// measured.)
+TEST(CalibrateInterface, TheInterfaceAnglesAreSearchedOnTheConcreteAsItIs) {
+    omp_set_num_threads(1);
+    Scene made = concrete_scene(4);
+    made.parameters.pair[model::interface].link_friction_angle = 50 * pi / 180;
+    calibrate::FrictionTargets t;
+    Scene loaded = made;
+    loaded.loading.type = loading::LoadingType::triaxial;
+    loaded.loading.confining_pressure = 30e6;
+    const auto target = calibrate::measure_triaxial(loaded, concrete(), t.ramp_steps,
+                                                    t.steps_per_strain, t.strain_cap, {});
+    t.tests = {{30e6, target.states.limit.q}};
+    t.pair = model::interface;
+    const auto c = calibrate::calibrate_friction(made, concrete(), t);
+    ASSERT_EQ(c.evaluations.size(), 1u);
+    EXPECT_EQ(c.evaluations[0].limit_deviator, target.states.limit.q);
+    EXPECT_EQ(c.link_friction_angle, 50 * pi / 180);
+    t.pair = model::mortar_mortar;
+    t.tolerance = 1; // one run: its limit is the homogeneous mortar's
+    const auto m = calibrate::calibrate_friction(made, concrete(), t);
+    std::printf("concrete %.6g MPa, homogeneous mortar %.6g MPa\n", target.states.limit.q / 1e6,
+                m.evaluations.at(0).limit_deviator / 1e6);
+    EXPECT_NE(m.evaluations.at(0).limit_deviator, target.states.limit.q);
 }

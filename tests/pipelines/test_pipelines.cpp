@@ -568,7 +568,8 @@ TEST(CampaignPipeline, CalibratesTheConstituentsThenLoadsTheConcreteWithThem) {
               std::string::npos)
         << calls;
     EXPECT_NE(calls.find("calibrate " + (cal / "interface-scene.toml").string() +
-                         " --targets  --concrete-compressive-strength 29e6"),
+                         " --targets  --concrete-compressive-strength 29e6 --triaxial-limit "
+                         "50MPa:175MPa --triaxial-limit 650MPa:1000MPa"),
               std::string::npos)
         << calls;
     // The mortar and the rock are calibrated before the interface, which starts from them, and

@@ -284,6 +284,23 @@ TEST(CalibrateTool, TheConcreteStrengthSetsTheItzFactorOfAnInterfaceTable) {
     EXPECT_NEAR(sf.scene.parameters.pair[2].tensile_strength, 3.5e6 / f, 1e-6);
     EXPECT_NE(f, 1.5);
 
+    // With a triaxial limit, the interface's angles too, as lines of the body (a tolerance that
+    // any limit meets: the search's first run at the mortar's angles matches).
+    const auto angles = dir / "angles.toml";
+    const auto fit = test::run_tool(
+        "calibrate",
+        {(dir / "concrete.toml").string(), "-o", angles.string(), "--concrete-compressive-strength",
+         "22e6", "--strength-tolerance", "0.05", "--triaxial-limit", "10MPa:90MPa",
+         "--friction-tolerance", "0.5", "--triaxial-strain-cap", "0.01", "--threads", "1", "-q"});
+    ASSERT_EQ(fit.exit_code, 0) << fit.err;
+    const std::string body = test::read_file(angles);
+    EXPECT_NE(body.find("link_friction_angle = 30 "), std::string::npos) << body;
+    EXPECT_NE(body.find("# Measured: q_lim "), std::string::npos) << body;
+    std::string with_angles = text;
+    with_angles.replace(with_angles.find("degradation_factor = 1.5\n"), 25, body);
+    const auto sa = dem::io::parse_scene(with_angles, "pasted.toml", dir);
+    EXPECT_NEAR(sa.scene.parameters.pair[2].link_friction_angle, 30 * 3.14159265358979 / 180, 1e-9);
+
     for (const auto& args : std::vector<std::vector<std::string>>{
              {(dir / "concrete.toml").string(), "--concrete-compressive-strength", "22e6",
               "--young-modulus", "25e9", "--poisson-ratio", "0.2"},
