@@ -284,3 +284,34 @@ TEST(LimitStates, APeakFallsByMoreThanTheServoHoldsTheConfinementTo) {
     spec.peak_q_pa = 150e6;
     EXPECT_EQ(analyse(spec).states.limit_kind, LimitKind::peak);
 }
+
+// Once a specimen localises, the gauges in its middle may unload while the platens advance: q
+// still rises in time while the gauges' axial strain turns back. That is no plateau (q against
+// the gauges' strain would call it one); the loading's time says q still rises.
+TEST(LimitStates, AHardeningCurveWhoseGaugesTurnBackIsNoPlateau) {
+    TestHistory h;
+    h.loading = Loading::triaxial;
+    h.confining_pressure_pa = 50e6;
+    Curve c;
+    const std::size_t ramp = 10, loading = 200, turn = 180;
+    for (std::size_t i = 0; i < ramp + loading; ++i) {
+        const double k = i < ramp ? 0.0 : static_cast<double>(i - ramp);
+        h.phase.push_back(i < ramp ? 0 : 1);
+        h.time_s.push_back(1e-5 * static_cast<double>(i));
+        // q rises steadily in time; the gauges follow it up to `turn`, then turn back.
+        const double q = 0.8e6 * k;
+        const double eps_a = k <= turn ? q / 30e9 : (0.8e6 * turn - 0.2e6 * (k - turn)) / 30e9;
+        c.eps_a.push_back(eps_a);
+        c.eps_t.push_back(-0.2 * eps_a);
+        c.eps_v.push_back(0.6 * eps_a);
+        c.sigma_l.push_back(i < ramp ? 5e6 * static_cast<double>(i + 1) : 50e6);
+        c.sigma_a.push_back(c.sigma_l.back() + q);
+        c.p.push_back(c.sigma_l.back() + q / 3);
+        c.q.push_back(q);
+    }
+    const auto s = find_limit_states(h, c, {});
+    EXPECT_EQ(s.limit_kind, LimitKind::end_of_history);
+    // Without the time, judged on the gauges: a plateau.
+    h.time_s.clear();
+    EXPECT_EQ(find_limit_states(h, c, {}).limit_kind, LimitKind::plateau);
+}
