@@ -41,8 +41,10 @@ TESTS ?= uc ut hydrocycle oedo $(addprefix tx,$(CONFINEMENTS))
 # uc and the highest-confinement test again with the calibrated mortar's T and C0 halved.
 WEAKENED_MORTAR ?= yes
 ##   CALIBRATE_FLAGS='...'  more calibrate options for every calibration (tolerances, run
-##                      counts, steps: calibrate --help)                            [none]
-CALIBRATE_FLAGS ?=
+##                      counts, steps, caps: calibrate --help)  [--triaxial-strain-cap 0.2]
+# R30A7's 650 MPa limits come at about 10 % axial strain (the mortar's peak at 9.8-10.9 % at
+# demo size), beyond calibrate's 5 % default cap.
+CALIBRATE_FLAGS ?= --triaxial-strain-cap 0.2
 
 CALIBRATION_DIR := $(OUT)/05-calibration
 # The starting values of the searches, and what calibrate leaves as it is.
