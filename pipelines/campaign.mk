@@ -47,6 +47,22 @@ WEAKENED_MORTAR ?= yes
 CALIBRATE_FLAGS ?= --triaxial-strain-cap 0.2
 
 CALIBRATION_DIR := $(OUT)/05-calibration
+##   SHEARED_LINK_REFERENCE=touching_distance|initial_distance  where the contact of a link
+##                      broken in shear starts (docs/model.md, "Links that break"): the campaign
+##                      rebases it to the touching distance, since with D_init no friction angle
+##                      brings R30A7's 50 MPa limit within reach (docs/calibration.md,
+##                      "Campaign")                                      [touching_distance]
+SHEARED_LINK_REFERENCE ?= touching_distance
+$(if $(filter-out touching_distance initial_distance,$(SHEARED_LINK_REFERENCE)),$(error \
+  SHEARED_LINK_REFERENCE='$(call printable,$(SHEARED_LINK_REFERENCE))': choose touching_distance \
+  or initial_distance))
+# The pipelines' [model] with that reference, rewritten only when it changes.
+MATERIALS_MODEL ?= $(CALIBRATION_DIR)/model.toml
+$(CALIBRATION_DIR)/model.toml: FORCE $(PIPELINES)/materials/model.toml
+	@mkdir -p $(@D)
+	@sed 's/^sheared_link_reference = .*/sheared_link_reference = "$(SHEARED_LINK_REFERENCE)"  # make campaign: SHEARED_LINK_REFERENCE/' \
+	  $(PIPELINES)/materials/model.toml > $@.new
+	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
 # The starting values of the searches, and what calibrate leaves as it is.
 START_MORTAR    ?= $(PIPELINES)/materials/mortar.toml
 START_ROCK      ?= $(PIPELINES)/materials/rock.toml

@@ -588,7 +588,12 @@ TEST(CampaignPipeline, CalibratesTheConstituentsThenLoadsTheConcreteWithThem) {
             << scene;
         EXPECT_NE(scene.find("[interface]\n# fake calibration of"), std::string::npos) << scene;
         EXPECT_NE(scene.find("degradation_factor = 2.5"), std::string::npos) << scene;
+        EXPECT_NE(scene.find("sheared_link_reference = \"touching_distance\""), std::string::npos)
+            << scene;
     }
+    EXPECT_NE(test::read_file(cal / "mortar-scene.toml")
+                  .find("sheared_link_reference = \"touching_distance\""),
+              std::string::npos);
     EXPECT_TRUE(fs::exists(out / "08-figures" / "limit-states.csv"));
 
     // Nothing reruns; a changed rock target recalibrates the rock, and since its material came
