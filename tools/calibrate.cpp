@@ -235,8 +235,7 @@ int main(int argc, char** argv) {
             constexpr int rounds = 3;
             for (int round = 1;; ++round) {
                 c = calibrate::calibrate_interface(scene, packing, specimen_young, targets, say);
-                itz.tensile_strength = mortar.tensile_strength / c.degradation_factor;
-                itz.cohesion = mortar.cohesion / c.degradation_factor;
+                dem::model::apply_degradation_factor(itz, mortar, c.degradation_factor);
                 if (triaxial_targets.empty() || (fc && c.evaluations.size() == 1))
                     break;
                 if (round == rounds) {

@@ -46,8 +46,7 @@ InterfaceCalibration calibrate_interface(const dem::Scene& scene, const packing:
             throw std::runtime_error(fmt::format(
                 "the ITZ factor did not match its target in {} runs", targets.max_runs));
         dem::Scene s = scene;
-        itz.tensile_strength = mortar.tensile_strength / f;
-        itz.cohesion = mortar.cohesion / f;
+        dem::model::apply_degradation_factor(itz, mortar, f);
         s.parameters.pair[dem::model::interface] = itz;
         const auto peak = uniaxial_peak(s, packing, dem::loading::LoadingType::uniaxial_compression,
                                         3 * target / young_modulus, targets.steps_per_strain);

@@ -28,6 +28,12 @@ double harmonic_mean(double a, double b) {
 
 } // namespace
 
+void apply_degradation_factor(InteractionMaterial& interface, const InteractionMaterial& mortar,
+                              double degradation_factor) {
+    interface.tensile_strength = mortar.tensile_strength / degradation_factor;
+    interface.cohesion = mortar.cohesion / degradation_factor;
+}
+
 InteractionMaterial interface_material(const InteractionMaterial& m, const InteractionMaterial& a,
                                        const InterfaceOverrides& o) {
     InteractionMaterial i = m;
@@ -37,8 +43,7 @@ InteractionMaterial interface_material(const InteractionMaterial& m, const Inter
     const double ks = harmonic_mean(m.shear_normal_stiffness_ratio * m.micro_young_modulus,
                                     a.shear_normal_stiffness_ratio * a.micro_young_modulus);
     i.shear_normal_stiffness_ratio = i.micro_young_modulus > 0 ? ks / i.micro_young_modulus : 0;
-    i.tensile_strength = m.tensile_strength / o.degradation_factor;
-    i.cohesion = m.cohesion / o.degradation_factor;
+    apply_degradation_factor(i, m, o.degradation_factor);
     for (std::size_t k = 0; k < material_keys.size(); ++k)
         if (o.value[k])
             i.*material_keys[k].member = *o.value[k];

@@ -60,6 +60,10 @@ inline PairType classify_pair(std::uint8_t phase_a, std::int32_t aggregate_a, st
     return interface;
 }
 
+/// Sets the interface's T and C0 to the mortar's divided by the ITZ degradation factor (§5.1).
+void apply_degradation_factor(InteractionMaterial& interface, const InteractionMaterial& mortar,
+                              double degradation_factor);
+
 /// The interface material of eq. 5 and §5.1 from the mortar and aggregate materials.
 InteractionMaterial interface_material(const InteractionMaterial& mortar,
                                        const InteractionMaterial& aggregate,
