@@ -15,6 +15,8 @@
 #
 # Every concrete.mk parameter applies (SCAN, SPHERES, CONFINEMENTS, ...). A calibration reruns
 # when its targets, start values, packing or CALIBRATE_FLAGS change, and the tests after it.
+# Calibrations take the longest and run quiet; each logs its runs as they end, to follow with
+# tail -f $(OUT)/05-calibration/{mortar,rock,interface}.log.
 
 ## The campaign (campaign.mk):
 include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
@@ -117,14 +119,15 @@ $(CALIBRATION_DIR)/rock.toml: $(TARGETS_ROCK)
 $(CALIBRATION_DIR)/%.toml: $(CALIBRATION_DIR)/%-scene.toml $(PACKING) $(CALIBRATION_DIR)/params \
     $(CALIBRATE)
 	$(DEM_LAUNCH) $(CALIBRATE) $< --packing $(PACKING) --targets $(targets_of.$*) -o $@ \
-	  --threads $(dem_threads) --report $(@D)/$*-report.json -q $(CALIBRATE_FLAGS) $(keep_warnings)
+	  --threads $(dem_threads) --report $(@D)/$*-report.json -q --log $(@D)/$*.log \
+	  $(CALIBRATE_FLAGS) $(keep_warnings)
 
 $(CALIBRATION_DIR)/interface.toml: $(CALIBRATION_DIR)/interface-scene.toml $(SPECIMEN) \
     $(CALIBRATION_DIR)/params $(CALIBRATION_DIR)/interface-params $(CALIBRATE)
 	$(DEM_LAUNCH) $(CALIBRATE) $< --packing $(SPECIMEN) --concrete-compressive-strength $(CONCRETE_STRENGTH) \
 	  $(foreach t,$(CONCRETE_TRIAXIAL),--triaxial-limit $(t)) \
-	  -o $@ --threads $(dem_threads) --report $(@D)/interface-report.json -q $(CALIBRATE_FLAGS) \
-	  $(keep_warnings)
+	  -o $@ --threads $(dem_threads) --report $(@D)/interface-report.json -q \
+	  --log $(@D)/interface.log $(CALIBRATE_FLAGS) $(keep_warnings)
 
 .PHONY: calibration campaign
 ##   calibration the three calibrated fragments (05-calibration/{mortar,rock,interface}.toml)

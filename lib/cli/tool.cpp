@@ -7,6 +7,7 @@
 #include "core/version.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <new>
@@ -19,13 +20,25 @@ void Run::add_input(const std::string& path) {
     provenance_.add_input(path);
 }
 
+void Run::log(const std::string& line) const {
+    if (!log_)
+        return;
+    // Flushed per line: the log is there to be followed (tail -f) while a long run goes on.
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    std::fprintf(log_.get(), "[%s] %s\n", format_duration(t).c_str(), line.c_str());
+    std::fflush(log_.get());
+}
+
 void Run::info(const std::string& message) const {
     if (!quiet_)
         std::fprintf(stderr, "%s: %s\n", tool_.c_str(), message.c_str());
+    log(message);
 }
 
 void Run::warn(const std::string& message) {
     std::fprintf(stderr, "%s: warning: %s\n", tool_.c_str(), message.c_str());
+    log("warning: " + message);
     report_["warnings"].push_back(message);
 }
 
@@ -40,6 +53,9 @@ Tool::Tool(std::string name, std::string summary) : name_(std::move(name)), app_
                               "the extent permitted by law.");
     app_.add_flag("-q,--quiet", quiet_, "No progress or information lines on stderr");
     app_.add_option("--report", report_path_, "Write the figures this run computed as JSON");
+    app_.add_option("--log", log_path_,
+                    "Also write the information lines (with --quiet too) and warnings to FILE, "
+                    "each with the time since the start, as they come");
     app_.get_formatter()->column_width(34);
 }
 
@@ -59,6 +75,30 @@ int fail(const std::string& tool, const std::string& message, int status) {
             c = ' ';
     std::fprintf(stderr, "%s: error: %s\n", tool.c_str(), line.c_str());
     return status;
+}
+
+constexpr const char* log_header = "# tomodem log of ";
+
+// The log is followed while the run goes on, so it is written in place, not renamed at the
+// end; it therefore replaces only an earlier log, never a file it did not make.
+std::shared_ptr<std::FILE> open_log(const std::string& path, const std::string& tool) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const auto status = fs::status(path, ec);
+    if (fs::exists(status)) {
+        std::ifstream in(path);
+        std::string first;
+        if (!fs::is_regular_file(status) || !std::getline(in, first) ||
+            first.rfind(log_header, 0) != 0)
+            throw InputError("--log '" + path +
+                             "' exists and is not a tomodem log; it is not overwritten");
+    }
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f)
+        throw InputError("--log '" + path + "' cannot be written");
+    std::shared_ptr<std::FILE> log(f, [](std::FILE* file) { std::fclose(file); });
+    std::fprintf(log.get(), "%s%s %s\n", log_header, tool.c_str(), git_describe());
+    return log;
 }
 
 } // namespace
@@ -83,7 +123,8 @@ int Tool::run(int argc, char** argv, const std::function<void(Run&)>& body) {
         std::optional<AtomicOutput> report_file;
         if (!report_path_.empty())
             report_file.emplace(report_path_);
-        Run run(name_, quiet_, provenance::Provenance::capture(name_, argc, argv));
+        Run run(name_, quiet_, provenance::Provenance::capture(name_, argc, argv),
+                log_path_.empty() ? nullptr : open_log(log_path_, name_));
         body(run);
         if (report_file) {
             nlohmann::json out = {{"tool", name_}, {"provenance", run.provenance().to_json()}};

@@ -1,14 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The conventions every tomodem executable shares:
-//   --help (stdout, exit 0), --version, --quiet, --report FILE (JSON of the figures computed);
+//   --help (stdout, exit 0), --version, --quiet, --report FILE (JSON of the figures computed),
+//   --log FILE (information lines and warnings, timed, also with --quiet);
 //   diagnostics on stderr as "<tool>: error: ..."; exit 0 ok, 1 failed run, 2 bad usage or input.
 // A tool's main declares its options on app() and hands its work to run().
 #include "cli/progress.hpp"
 #include "provenance/provenance.hpp"
 
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -19,8 +23,11 @@ enum ExitStatus : int { exit_ok = 0, exit_failed = 1, exit_bad_input = 2 };
 /// What a tool's body works with while it runs.
 class Run {
 public:
-    Run(std::string tool, bool quiet, provenance::Provenance provenance)
-        : tool_(std::move(tool)), quiet_(quiet), provenance_(std::move(provenance)) {}
+    /// `log`: where information lines and warnings also go, or null.
+    Run(std::string tool, bool quiet, provenance::Provenance provenance,
+        std::shared_ptr<std::FILE> log = nullptr)
+        : tool_(std::move(tool)), quiet_(quiet), provenance_(std::move(provenance)),
+          log_(std::move(log)) {}
 
     const std::string& tool() const { return tool_; }
     bool quiet() const { return quiet_; }
@@ -34,15 +41,19 @@ public:
     Progress progress(std::string label, std::uint64_t total) const {
         return Progress(tool_ + ": " + label, total, !quiet_);
     }
-    /// A line on stderr unless --quiet.
+    /// A line on stderr unless --quiet, and in the log.
     void info(const std::string& message) const;
-    /// Always printed, and kept in the report under "warnings".
+    /// Always printed, logged, and kept in the report under "warnings".
     void warn(const std::string& message);
 
 private:
+    void log(const std::string& line) const;
+
     std::string tool_;
     bool quiet_;
     provenance::Provenance provenance_;
+    std::shared_ptr<std::FILE> log_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
     nlohmann::json report_ = nlohmann::json::object();
 };
 
@@ -59,7 +70,7 @@ private:
     std::string name_;
     CLI::App app_;
     bool quiet_ = false;
-    std::string report_path_;
+    std::string report_path_, log_path_;
 };
 
 } // namespace tomodem::cli

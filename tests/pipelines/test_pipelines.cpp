@@ -595,6 +595,9 @@ TEST(CampaignPipeline, CalibratesTheConstituentsThenLoadsTheConcreteWithThem) {
                   .find("sheared_link_reference = \"touching_distance\""),
               std::string::npos);
     EXPECT_TRUE(fs::exists(out / "08-figures" / "limit-states.csv"));
+    // Quiet calibrations can be followed in their logs.
+    for (const char* c : {"mortar", "rock", "interface"})
+        EXPECT_TRUE(fs::exists(cal / (std::string(c) + ".log"))) << c;
 
     // Nothing reruns; a changed rock target recalibrates the rock, and since its material came
     // out the same, nothing after it.
