@@ -119,7 +119,8 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(cli::in_range(0, 1));
     app.add_option("--plateau-slope", o.plateau_slope,
-                   "Without a peak, a final slope below this fraction of E is a plateau")
+                   "Without a peak, a slope over the last quarter of the loading below this "
+                   "fraction of E is a plateau")
         ->capture_default_str()
         ->check(cli::non_negative());
     app.add_option("--confinement-tolerance", o.confinement_tolerance,

@@ -94,8 +94,10 @@ Curve smoothed(const Curve& c, std::size_t w) {
             savitzky_golay(c.q, w)};
 }
 
-std::vector<std::size_t> tail_rows(std::size_t n) {
-    const std::size_t count = std::min(n, std::max<std::size_t>(5, n / 10));
+// The last `fraction` of n rows, at least 5.
+std::vector<std::size_t> tail_rows(std::size_t n, double fraction) {
+    const auto part = static_cast<std::size_t>(fraction * static_cast<double>(n));
+    const std::size_t count = std::min(n, std::max<std::size_t>(5, part));
     std::vector<std::size_t> rows(count);
     for (std::size_t i = 0; i < count; ++i)
         rows[i] = n - count + i;
@@ -201,19 +203,23 @@ LimitStates find_limit_states(const TestHistory& h, const Curve& c, const LimitS
                  h.time_s.begin() + static_cast<std::ptrdiff_t>(r.loading_start_row + n));
     const bool timed = !t.empty() && rows.size() >= 3 && t.back() > t.front();
     const double elastic_rate = timed ? fit_line(t, y, rows).slope : 0;
-    const double tail_slope = timed && elastic_rate != 0
-                                  ? fit_line(t, y, tail_rows(n)).slope / elastic_rate * stiffness
-                                  : fit_line(x, y, tail_rows(n)).slope;
+    const auto tail_slope = [&](double fraction) {
+        const auto tail = tail_rows(n, fraction);
+        return timed && elastic_rate != 0 ? fit_line(t, y, tail).slope / elastic_rate * stiffness
+                                          : fit_line(x, y, tail).slope;
+    };
     if (has_peak) {
         r.limit_kind = LimitKind::peak;
         r.limit = st.point(imax);
         r.residual = st.point(n - 1);
-        r.residual_stabilised = std::abs(tail_slope) <= o.plateau_slope * std::abs(stiffness);
+        const double residual_slope = tail_slope(0.1);
+        r.residual_stabilised = std::abs(residual_slope) <= o.plateau_slope * std::abs(stiffness);
         if (!r.residual_stabilised)
             warn(fmt::format("the residual strength is not reached: q still changes by {:.3g} % "
                              "of E at the end of the history",
-                             100 * tail_slope / stiffness));
-    } else if (sign * tail_slope <= o.plateau_slope * std::abs(stiffness)) {
+                             100 * residual_slope / stiffness));
+    } else if (const double end_slope = tail_slope(o.plateau_tail);
+               sign * end_slope <= o.plateau_slope * std::abs(stiffness)) {
         r.limit_kind = LimitKind::plateau;
         std::size_t onset = 0;
         while (sign * ys[onset] < (1 - o.plateau_level) * ymax)
@@ -225,7 +231,7 @@ LimitStates find_limit_states(const TestHistory& h, const Curve& c, const LimitS
         warn(fmt::format("no peak or plateau: q still rises at the end of the history (slope "
                          "{:.3g} % of E); the limit state is the last sample, so the strength "
                          "is at least {:.4g} MPa",
-                         100 * tail_slope / stiffness, ys[n - 1] / 1e6));
+                         100 * end_slope / stiffness, ys[n - 1] / 1e6));
     }
 
     if (h.loading != Loading::uniaxial_tension) {

@@ -40,11 +40,15 @@ struct LimitStateOptions {
     /// confining pressure where that is larger: the servo holds the lateral stress to a fraction
     /// of it, so a smaller drop at high confinement is the servo's, not the specimen's.
     double peak_drop = 0.03;
-    /// A curve without a peak has a plateau if its slope over the last tenth of the loading is
-    /// below this fraction of E; the plateau starts where q is within plateau_level of its
-    /// maximum.
+    /// A curve without a peak has a plateau if its slope over the last plateau_tail of the
+    /// loading is below this fraction of E; the plateau starts where q is within plateau_level
+    /// of its maximum. The tail is a quarter, not the tenth a residual strength is judged on:
+    /// a hardening curve has flat stretches of a tenth of its strain between bursts of link
+    /// failures (a 50 MPa concrete test stopped on one at 2.1 % and 131 MPa; run on, it
+    /// peaked at 3.7 % and 176 MPa).
     double plateau_slope = 0.05;
     double plateau_level = 0.02;
+    double plateau_tail = 0.25;
     /// The volumetric strain must fall back by this fraction of its rise for a transition.
     double transition_drop = 0.02;
     /// A triaxial test's axial loading starts when the stresses reach (1 - this) x sigma_c.

@@ -6,7 +6,9 @@
 #include "synthetic_result.hpp"
 #include "test_support.hpp"
 
+#include <algorithm>
 #include <gtest/gtest.h>
+#include <tuple>
 
 using namespace tomodem;
 using namespace tomodem::curves;
@@ -293,7 +295,7 @@ TEST(LimitStates, AHardeningCurveWhoseGaugesTurnBackIsNoPlateau) {
     h.loading = Loading::triaxial;
     h.confining_pressure_pa = 50e6;
     Curve c;
-    const std::size_t ramp = 10, loading = 200, turn = 180;
+    const std::size_t ramp = 10, loading = 200, turn = 140;
     for (std::size_t i = 0; i < ramp + loading; ++i) {
         const double k = i < ramp ? 0.0 : static_cast<double>(i - ramp);
         h.phase.push_back(i < ramp ? 0 : 1);
@@ -314,4 +316,46 @@ TEST(LimitStates, AHardeningCurveWhoseGaugesTurnBackIsNoPlateau) {
     // Without the time, judged on the gauges: a plateau.
     h.time_s.clear();
     EXPECT_EQ(find_limit_states(h, c, {}).limit_kind, LimitKind::plateau);
+}
+
+namespace {
+
+/// A triaxial test at 50 MPa: elastic (E 30 GPa) for 40 rows, then hardening at E/5, and flat
+/// from row `flat_from` of `loading`, the strain and the time proportional to the rows.
+std::pair<TestHistory, Curve> hardening_then_flat(std::size_t loading, std::size_t flat_from) {
+    TestHistory h;
+    h.loading = Loading::triaxial;
+    h.confining_pressure_pa = 50e6;
+    Curve c;
+    const std::size_t ramp = 10;
+    const double row_strain = 1e-4, e = 30e9;
+    for (std::size_t i = 0; i < ramp + loading; ++i) {
+        const double k = i < ramp ? 0.0 : static_cast<double>(i - ramp);
+        const double hardening = std::min(k, static_cast<double>(flat_from)) - 40;
+        const double q = k <= 40 ? e * row_strain * k : e * row_strain * (40 + 0.2 * hardening);
+        h.phase.push_back(i < ramp ? 0 : 1);
+        h.time_s.push_back(1e-5 * static_cast<double>(i));
+        c.eps_a.push_back(row_strain * k);
+        c.eps_t.push_back(-0.2 * row_strain * k);
+        c.eps_v.push_back(0.6 * row_strain * k);
+        c.sigma_l.push_back(i < ramp ? 5e6 * static_cast<double>(i + 1) : 50e6);
+        c.sigma_a.push_back(c.sigma_l.back() + q);
+        c.p.push_back(c.sigma_l.back() + q / 3);
+        c.q.push_back(q);
+    }
+    return {h, c};
+}
+
+} // namespace
+
+TEST(LimitStates, AFlatStretchAtTheEndOfAHardeningCurveIsNoPlateauUntilItLasts) {
+    // Flat over the last tenth only, as a concrete's hardening curve is between bursts of link
+    // failures: the test goes on.
+    auto [h, c] = hardening_then_flat(200, 180);
+    EXPECT_EQ(find_limit_states(h, c, {}).limit_kind, LimitKind::end_of_history);
+    // Flat over the last quarter and more: a plateau, from where the hardening ended.
+    std::tie(h, c) = hardening_then_flat(200, 140);
+    const auto s = find_limit_states(h, c, {});
+    EXPECT_EQ(s.limit_kind, LimitKind::plateau);
+    EXPECT_NEAR(s.limit.eps_a, 1e-4 * 134, 1e-4 * 2); // q within 2 % of its maximum
 }
