@@ -8,6 +8,7 @@
 #include "calibrate/elastic.hpp"
 #include "calibrate/friction.hpp"
 #include "calibrate/interface.hpp"
+#include "calibrate/measure.hpp"
 #include "calibrate/report.hpp"
 #include "calibrate/strength.hpp"
 #include "calibrate/targets_file.hpp"
@@ -170,6 +171,10 @@ int main(int argc, char** argv) {
         ->check(cli::non_negative());
 
     return tool.run(argc, argv, [&](cli::Run& run) {
+        const auto warn_of_guards = [&](const std::optional<std::string>& warning) {
+            if (warning)
+                run.warn(*warning);
+        };
         run.add_input(scene_path);
         const auto sf = dem::io::read_scene(scene_path);
         const std::filesystem::path packing_path =
@@ -246,9 +251,14 @@ int main(int argc, char** argv) {
                     break;
                 }
                 fc = calibrate::calibrate_friction(scene, packing, ft, say);
+                warn_of_guards(calibrate::guards_warning("the interface's friction angles",
+                                                         fc->evaluations,
+                                                         "--triaxial-steps-per-strain"));
                 itz.link_friction_angle = fc->link_friction_angle;
                 itz.contact_friction_angle = fc->contact_friction_angle;
             }
+            warn_of_guards(calibrate::guards_warning("the ITZ factor's last round", c.evaluations,
+                                                     "--strength-steps-per-strain"));
             r["interface"] = calibrate::report(targets, c);
             run.info(fmt::format("ITZ factor {:.5g} in {} runs ({:.1f} s): sigma_c {:.4g} MPa",
                                  c.degradation_factor, c.evaluations.size(), c.wall_time_s,
@@ -401,6 +411,8 @@ int main(int argc, char** argv) {
             targets.max_runs = compaction_runs;
             targets.ramp_steps = hydrostatic_steps;
             const auto c = calibrate::calibrate_compaction(scene, packing, targets, say);
+            warn_of_guards(calibrate::guards_warning("the compaction branch", c.evaluations,
+                                                     "--hydrostatic-steps"));
             material.compaction_onset_strain = c.result.compaction_onset_strain;
             material.compaction_stiffness_ratio = c.result.compaction_stiffness_ratio;
             material.consolidation_strain = c.result.consolidation_strain;
@@ -441,6 +453,8 @@ int main(int argc, char** argv) {
                         : calibrate::static_elastic_constants(scene, packing).young_modulus;
             const auto c =
                 calibrate::calibrate_strength(scene, packing, specimen_young, targets, say);
+            warn_of_guards(calibrate::guards_warning("the strengths", c.evaluations,
+                                                     "--strength-steps-per-strain"));
             material.tensile_strength = c.tensile_link_strength;
             material.cohesion = c.cohesion;
             calibrated.insert(calibrated.end(), {"tensile_strength", "cohesion"});
@@ -466,6 +480,8 @@ int main(int argc, char** argv) {
         if (!triaxial_targets.empty()) {
             const auto targets = friction_targets(dem::model::mortar_mortar);
             const auto c = calibrate::calibrate_friction(scene, packing, targets, say);
+            warn_of_guards(calibrate::guards_warning("the friction angles", c.evaluations,
+                                                     "--triaxial-steps-per-strain"));
             material.link_friction_angle = c.link_friction_angle;
             calibrated.push_back("link_friction_angle");
             const bool both = std::any_of(targets.tests.begin(), targets.tests.end(), [&](auto& t) {

@@ -230,6 +230,7 @@ CompactionCalibration calibrate_compaction(const dem::Scene& scene, const packin
         e.curve_strain_error = curve_strain_error(ramp, targets);
         e.links_broken = m.summary.last.links_broken_tension + m.summary.last.links_broken_shear;
         e.wall_time_s = m.wall_time_s;
+        e.guards = m.summary.guards;
         out.evaluations.push_back(e);
         const auto err = compaction_feature_errors(t, e.fit);
         if (log)

@@ -12,6 +12,7 @@
 // each parameter by the ratio of its feature's target to the run's, one run per correction,
 // until every feature is within the tolerance. The elastic slope K1 is step 1's (E and ν); the
 // report gives its mismatch with the target's, which no compaction parameter can change.
+#include "dem/loading/protocol.hpp"
 #include "dem/scene.hpp"
 #include "packing/packing.hpp"
 
@@ -63,6 +64,7 @@ struct CompactionEvaluation {
     double curve_strain_error = 0; // RMS of ε_v at the target pressures, over the target's largest
     std::int64_t links_broken = 0;
     double wall_time_s = 0;
+    dem::loading::RunGuards guards;
 };
 
 struct CompactionCalibration {

@@ -70,6 +70,7 @@ FrictionCalibration calibrate_friction(const dem::Scene& scene, const packing::P
         e.limit_kind = curves::limit_kind_name(m.states.limit_kind);
         e.limit_axial_strain = m.states.limit.eps_a;
         e.wall_time_s = m.wall_time_s;
+        e.guards = m.summary.guards;
         out.evaluations.push_back(e);
         if (log)
             log(fmt::format(

@@ -10,6 +10,7 @@
 // (Boost.Math, TOMS 748) on its tangent, alternately until both hold. Each evaluation is a
 // triaxial test to its limit state (the limit-state stop rule, found as extract-curves finds it).
 // C1 is left as the scene gives it.
+#include "dem/loading/protocol.hpp"
 #include "dem/scene.hpp"
 #include "packing/packing.hpp"
 
@@ -45,6 +46,7 @@ struct TriaxialEvaluation {
     std::string limit_kind; // peak or plateau; end_of_history: a lower bound (the cap)
     double limit_axial_strain = 0;
     double wall_time_s = 0;
+    dem::loading::RunGuards guards;
 };
 
 struct FrictionCalibration {

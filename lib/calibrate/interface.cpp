@@ -50,7 +50,7 @@ InterfaceCalibration calibrate_interface(const dem::Scene& scene, const packing:
         s.parameters.pair[dem::model::interface] = itz;
         const auto peak = uniaxial_peak(s, packing, dem::loading::LoadingType::uniaxial_compression,
                                         3 * target / young_modulus, targets.steps_per_strain);
-        InterfaceEvaluation e{f, peak.stress, peak.found, 0};
+        InterfaceEvaluation e{f, peak.stress, peak.found, 0, peak.guards};
         e.wall_time_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
         out.evaluations.push_back(e);

@@ -6,6 +6,7 @@
 // stiffnesses by eq. 5 — has a target uniaxial compressive strength. σ_c falls as f rises, so
 // a bracketed root search on f (Boost.Math, TOMS 748) matches it, each evaluation a uniaxial
 // compression to its peak, as extract-curves finds it.
+#include "dem/loading/protocol.hpp"
 #include "dem/scene.hpp"
 #include "packing/packing.hpp"
 
@@ -26,6 +27,7 @@ struct InterfaceEvaluation {
     double degradation_factor = 0, compressive_strength = 0; // –, Pa
     bool peak_found = true; // else compressive_strength is a lower bound
     double wall_time_s = 0;
+    dem::loading::RunGuards guards;
 };
 
 struct InterfaceCalibration {

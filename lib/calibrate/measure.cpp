@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace tomodem::calibrate {
 
@@ -102,7 +104,8 @@ UniaxialPeak uniaxial_peak(dem::Scene s, const packing::Packing& packing,
     const auto steps = static_cast<std::int64_t>(std::ceil(steps_per_strain * stop_strain));
     const auto m = measure_uniaxial(s, packing, steps, curves::LimitStateOptions{});
     const bool peak = m.states.limit_kind == curves::LimitKind::peak;
-    return {peak ? std::abs(m.states.limit.sigma_a) : m.summary.peak_stress, peak};
+    return {peak ? std::abs(m.states.limit.sigma_a) : m.summary.peak_stress, peak,
+            m.summary.guards};
 }
 
 Measurement measure_hydrostatic(dem::Scene scene, const packing::Packing& packing,
@@ -133,6 +136,34 @@ Measurement measure_triaxial(dem::Scene scene, const packing::Packing& packing,
                 (duration * static_cast<double>(ramp_steps) / static_cast<double>(axial_steps));
         },
         1000);
+}
+
+dem::loading::RunGuards worst_guards(const dem::loading::RunGuards& a,
+                                     const dem::loading::RunGuards& b) {
+    dem::loading::RunGuards w;
+    w.confinement_error = std::max(a.confinement_error, b.confinement_error);
+    w.energy_balance_error = std::max(a.energy_balance_error, b.energy_balance_error);
+    w.unbalanced_force_ratio = std::max(a.unbalanced_force_ratio, b.unbalanced_force_ratio);
+    w.unbalanced_force_ratio_softening =
+        std::max(a.unbalanced_force_ratio_softening, b.unbalanced_force_ratio_softening);
+    return w;
+}
+
+std::optional<std::string> guards_warning(const std::string& step,
+                                          const std::vector<dem::loading::RunGuards>& runs,
+                                          const std::string& slower_option) {
+    dem::loading::RunGuards worst;
+    std::size_t broken = 0;
+    for (const auto& g : runs) {
+        broken += !dem::loading::guard_warnings(g).empty();
+        worst = worst_guards(worst, g);
+    }
+    if (broken == 0)
+        return std::nullopt;
+    return fmt::format("{} of the {} runs of {} broke a numerical guard, so what they matched may "
+                       "depend on the loading rate (slow them with {}); the worst: {}",
+                       broken, runs.size(), step, slower_option,
+                       fmt::join(dem::loading::guard_warnings(worst), "; "));
 }
 
 } // namespace tomodem::calibrate

@@ -9,6 +9,8 @@
 #include "packing/packing.hpp"
 
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace tomodem::calibrate {
@@ -33,6 +35,7 @@ Measurement measure_uniaxial(dem::Scene scene, const packing::Packing& packing,
 struct UniaxialPeak {
     double stress = 0; // Pa: the peak, or the largest stress of a run without one
     bool found = false;
+    dem::loading::RunGuards guards;
 };
 
 /// The strength of `scene` in a uniaxial loading of `type` to `stop_strain` at
@@ -56,5 +59,26 @@ Measurement measure_hydrostatic(dem::Scene scene, const packing::Packing& packin
 Measurement measure_triaxial(dem::Scene scene, const packing::Packing& packing,
                              std::int64_t ramp_steps, double steps_per_strain, double strain_cap,
                              const curves::LimitStateOptions& options);
+
+/// Each of dem-run's numerical guards at the worse of `a` and `b`.
+dem::loading::RunGuards worst_guards(const dem::loading::RunGuards& a,
+                                     const dem::loading::RunGuards& b);
+
+/// A warning if any of a step's runs broke one of dem-run's numerical guards (docs/model.md,
+/// "Numerical guards"): a figure the step matched may then depend on the loading rate. Says how
+/// many runs did, the worst of each guard, and the option that slows the runs down.
+std::optional<std::string> guards_warning(const std::string& step,
+                                          const std::vector<dem::loading::RunGuards>& runs,
+                                          const std::string& slower_option);
+
+template <class Evaluation>
+std::optional<std::string> guards_warning(const std::string& step,
+                                          const std::vector<Evaluation>& evaluations,
+                                          const std::string& slower_option) {
+    std::vector<dem::loading::RunGuards> runs;
+    for (const auto& e : evaluations)
+        runs.push_back(e.guards);
+    return guards_warning(step, runs, slower_option);
+}
 
 } // namespace tomodem::calibrate

@@ -25,6 +25,12 @@ nlohmann::json micro_json(const CompactionParameters& m) {
             {"consolidation_stiffness_ratio", m.consolidation_stiffness_ratio}};
 }
 
+nlohmann::json guards_json(const dem::loading::RunGuards& g) {
+    return {{"confinement_error", g.confinement_error},
+            {"energy_balance_error", g.energy_balance_error},
+            {"unbalanced_force_ratio", g.unbalanced_force_ratio}};
+}
+
 } // namespace
 
 nlohmann::json report(const ElasticTargets& targets, const ElasticCalibration& c) {
@@ -80,6 +86,7 @@ nlohmann::json report(const CompactionTargets& targets, const CompactionCalibrat
                                {"fit", fit_json(v.fit)},
                                {"curve_strain_error", v.curve_strain_error},
                                {"links_broken", v.links_broken},
+                               {"guards", guards_json(v.guards)},
                                {"wall_time_s", v.wall_time_s}});
     return e;
 }
@@ -108,6 +115,7 @@ nlohmann::json report(const StrengthTargets& targets, const StrengthCalibration&
                                {"compressive_strength_pa", v.compressive_strength},
                                {"compressive_peak_found", v.compressive_peak_found},
                                {"tensile_strength_pa", v.tensile_strength},
+                               {"guards", guards_json(v.guards)},
                                {"wall_time_s", v.wall_time_s}});
     return e;
 }
@@ -136,6 +144,7 @@ nlohmann::json report(const FrictionTargets& targets, const FrictionCalibration&
              {"limit_deviator_pa", v.limit_deviator},
              {"limit_kind", v.limit_kind},
              {"limit_axial_strain", v.limit_axial_strain},
+             {"guards", guards_json(v.guards)},
              {"wall_time_s", v.wall_time_s}});
     return e;
 }
@@ -154,6 +163,7 @@ nlohmann::json report(const InterfaceTargets& targets, const InterfaceCalibratio
         evaluations.push_back({{"degradation_factor", v.degradation_factor},
                                {"compressive_strength_pa", v.compressive_strength},
                                {"peak_found", v.peak_found},
+                               {"guards", guards_json(v.guards)},
                                {"wall_time_s", v.wall_time_s}});
     return e;
 }

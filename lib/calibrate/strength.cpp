@@ -83,7 +83,9 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
         base.tensile_strength = t;
         base.cohesion = c0;
         const dem::Scene s = homogeneous(scene, base);
-        StrengthEvaluation e{t, c0, 0, 0, 0};
+        StrengthEvaluation e;
+        e.tensile_link_strength = t;
+        e.cohesion = c0;
         const auto pair_start = std::chrono::steady_clock::now();
         const auto run = [&](LoadingType type, double strength, int threads) {
             omp_set_num_threads(threads);
@@ -138,6 +140,7 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
                                   base.compaction_onset_strain)
                     : ""));
         e.compressive_peak_found = compression.found;
+        e.guards = worst_guards(compression.guards, tension.guards);
         out.evaluations.push_back(e);
         if (log)
             log(fmt::format("evaluation {}: T {:.4g} MPa, C0 {:.4g} MPa: sigma_c {:.4g} MPa "

@@ -14,6 +14,7 @@
 // A ratio no C0/T gives is refused, unless the compressive strength has priority: then, as the
 // paper did for its rock (§4.2, a tensile strength of 40 MPa against the Brazilian test's 23),
 // C0/T stays the scene's and T and C0 are scaled together to σ_c alone, σ_t being what follows.
+#include "dem/loading/protocol.hpp"
 #include "dem/scene.hpp"
 #include "packing/packing.hpp"
 
@@ -42,6 +43,7 @@ struct StrengthEvaluation {
     double compressive_strength = 0, tensile_strength = 0;
     bool compressive_peak_found = true; // else compressive_strength is a lower bound
     double wall_time_s = 0;
+    dem::loading::RunGuards guards; // the worse of the pair's
 };
 
 struct StrengthCalibration {
