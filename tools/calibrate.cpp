@@ -441,33 +441,100 @@ int main(int argc, char** argv) {
             if (const auto note = calibrate::consolidation_below_elastic(c); !note.empty())
                 run.warn(note);
         }
-        if (have_strength) {
-            calibrate::StrengthTargets targets;
-            targets.compressive_strength = compressive;
-            targets.tensile_strength = tensile;
-            targets.tolerance = strength_tolerance;
-            targets.steps_per_strain = steps_per_strain;
-            targets.priority = calibrate::strength_priority_from_name(strength_priority);
-            const double specimen_young =
-                elastic ? elastic->young_modulus
-                        : calibrate::static_elastic_constants(scene, packing).young_modulus;
-            const auto c =
-                calibrate::calibrate_strength(scene, packing, specimen_young, targets, say);
-            warn_of_guards(calibrate::guards_warning("the strengths", c.evaluations,
+        // Step 2 runs with the start's friction angles, and φ_i moves σ_c (links fail in
+        // shear under uniaxial compression: the R30A7 mortar's σ_c fell 3.4 % when step 4
+        // took φ_i from 30° to 7.5°): after step 4 a pair of runs checks the strengths, and
+        // the two steps alternate until they still hold.
+        std::optional<calibrate::StrengthCalibration> strength;
+        std::optional<calibrate::FrictionCalibration> friction;
+        calibrate::StrengthTargets strength_targets;
+        strength_targets.compressive_strength = compressive;
+        strength_targets.tensile_strength = tensile;
+        strength_targets.tolerance = strength_tolerance;
+        strength_targets.steps_per_strain = steps_per_strain;
+        strength_targets.priority = calibrate::strength_priority_from_name(strength_priority);
+        const auto friction_step_targets = friction_targets(dem::model::mortar_mortar);
+        const bool both_angles = std::any_of(
+            friction_step_targets.tests.begin(), friction_step_targets.tests.end(), [&](auto& t) {
+                return t.confining_pressure != friction_step_targets.tests[0].confining_pressure;
+            });
+        const double specimen_young =
+            !have_strength ? 0
+            : elastic      ? elastic->young_modulus
+                           : calibrate::static_elastic_constants(scene, packing).young_modulus;
+        const auto calibrate_strength = [&] {
+            strength = calibrate::calibrate_strength(scene, packing, specimen_young,
+                                                     strength_targets, say);
+            warn_of_guards(calibrate::guards_warning("the strengths", strength->evaluations,
                                                      "--strength-steps-per-strain"));
-            material.tensile_strength = c.tensile_link_strength;
-            material.cohesion = c.cohesion;
+            material.tensile_strength = strength->tensile_link_strength;
+            material.cohesion = strength->cohesion;
+            run.info(fmt::format("T {:.5g} MPa, C0 {:.5g} MPa in {} pairs of runs ({:.1f} s): "
+                                 "sigma_c {:.4g} MPa, sigma_t {:.4g} MPa",
+                                 strength->tensile_link_strength / 1e6, strength->cohesion / 1e6,
+                                 strength->evaluations.size(), strength->wall_time_s,
+                                 strength->compressive_strength / 1e6,
+                                 strength->tensile_strength / 1e6));
+        };
+        const auto calibrate_angles = [&] {
+            friction = calibrate::calibrate_friction(scene, packing, friction_step_targets, say);
+            warn_of_guards(calibrate::guards_warning("the friction angles", friction->evaluations,
+                                                     "--triaxial-steps-per-strain"));
+            material.link_friction_angle = friction->link_friction_angle;
+            if (both_angles)
+                material.contact_friction_angle = friction->contact_friction_angle;
+            run.info(fmt::format("phi_i {:.3f} deg, phi_c {:.3f} deg in {} triaxial runs "
+                                 "({:.1f} s)",
+                                 radians_to_degrees(friction->link_friction_angle),
+                                 radians_to_degrees(friction->contact_friction_angle),
+                                 friction->evaluations.size(), friction->wall_time_s));
+        };
+        int strength_pairs = 0, triaxial_runs = 0;
+        if (have_strength) {
+            calibrate_strength();
+            strength_pairs += static_cast<int>(strength->evaluations.size());
+        }
+        constexpr int rounds = 3;
+        for (int round = 1; !triaxial_targets.empty(); ++round) {
+            calibrate_angles();
+            triaxial_runs += static_cast<int>(friction->evaluations.size());
+            if (!have_strength)
+                break;
+            const auto check = calibrate::measure_strengths(
+                scene, packing, specimen_young, strength_targets,
+                strength->tensile_left_over ? strength->tensile_strength : tensile);
+            ++strength_pairs;
+            run.info(fmt::format("the strengths at these angles: sigma_c {:.4g} MPa ({:+.2f} %), "
+                                 "sigma_t {:.4g} MPa ({:+.2f} %), {:.1f} s",
+                                 check.compressive_strength / 1e6,
+                                 100 * (check.compressive_strength / compressive - 1),
+                                 check.tensile_strength / 1e6,
+                                 100 * (check.tensile_strength / tensile - 1), check.wall_time_s));
+            if (calibrate::strengths_hold(check, strength_targets, strength->tensile_left_over)) {
+                strength->compressive_strength = check.compressive_strength;
+                strength->tensile_strength = check.tensile_strength;
+                strength->evaluations.push_back(check);
+                break;
+            }
+            calibrate_strength();
+            strength_pairs += static_cast<int>(strength->evaluations.size());
+            if (round == rounds) {
+                run.warn(fmt::format("the strengths moved after the friction angles in each of "
+                                     "{} rounds: the triaxial limits were matched with the "
+                                     "strengths before the last",
+                                     rounds));
+                break;
+            }
+        }
+        if (strength) {
+            const auto& c = *strength;
             calibrated.insert(calibrated.end(), {"tensile_strength", "cohesion"});
             achieved.push_back(fmt::format(
                 "sigma_c {} Pa ({:+.2f} %), sigma_t {} Pa ({:+.2f} %)", c.compressive_strength,
                 100 * (c.compressive_strength / compressive - 1), c.tensile_strength,
                 100 * (c.tensile_strength / tensile - 1)));
-            r["strength"] = calibrate::report(targets, c);
-            run.info(fmt::format("T {:.5g} MPa, C0 {:.5g} MPa in {} pairs of runs ({:.1f} s): "
-                                 "sigma_c {:.4g} MPa, sigma_t {:.4g} MPa",
-                                 c.tensile_link_strength / 1e6, c.cohesion / 1e6,
-                                 c.evaluations.size(), c.wall_time_s, c.compressive_strength / 1e6,
-                                 c.tensile_strength / 1e6));
+            r["strength"] = calibrate::report(strength_targets, c);
+            r["strength"]["run_pairs_in_all_rounds"] = strength_pairs;
             if (c.tensile_left_over)
                 run.warn(fmt::format(
                     "sigma_c/sigma_t = {:.3g} is beyond the {:.3g} to {:.3g} this packing gives: "
@@ -476,33 +543,20 @@ int main(int argc, char** argv) {
                     compressive / tensile, c.reachable_ratio_low, c.reachable_ratio_high,
                     c.tensile_strength / 1e6, 100 * (c.tensile_strength / tensile - 1)));
         }
-
-        if (!triaxial_targets.empty()) {
-            const auto targets = friction_targets(dem::model::mortar_mortar);
-            const auto c = calibrate::calibrate_friction(scene, packing, targets, say);
-            warn_of_guards(calibrate::guards_warning("the friction angles", c.evaluations,
-                                                     "--triaxial-steps-per-strain"));
-            material.link_friction_angle = c.link_friction_angle;
+        if (friction) {
+            const auto& c = *friction;
             calibrated.push_back("link_friction_angle");
-            const bool both = std::any_of(targets.tests.begin(), targets.tests.end(), [&](auto& t) {
-                return t.confining_pressure != targets.tests[0].confining_pressure;
-            });
-            if (both) {
-                material.contact_friction_angle = c.contact_friction_angle;
+            if (both_angles)
                 calibrated.push_back("contact_friction_angle");
-            }
-            r["friction"] = calibrate::report(targets, c);
-            for (std::size_t i = 0; i < targets.tests.size(); ++i) {
-                const auto& t = targets.tests[i];
+            r["friction"] = calibrate::report(friction_step_targets, c);
+            r["friction"]["runs_in_all_rounds"] = triaxial_runs;
+            for (std::size_t i = 0; i < friction_step_targets.tests.size(); ++i) {
+                const auto& t = friction_step_targets.tests[i];
                 const double q = c.limit_deviators[i];
                 achieved.push_back(fmt::format("q_lim {} Pa at {} Pa confinement ({:+.2f} %)", q,
                                                t.confining_pressure,
                                                100 * (q / t.limit_deviator - 1)));
             }
-            run.info(fmt::format(
-                "phi_i {:.3f} deg, phi_c {:.3f} deg in {} triaxial runs ({:.1f} s)",
-                radians_to_degrees(c.link_friction_angle),
-                radians_to_degrees(c.contact_friction_angle), c.evaluations.size(), c.wall_time_s));
         }
 
         // The links the calibration ran on: λ_coh as the scene gives it, or as "auto" found it.

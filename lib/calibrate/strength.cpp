@@ -61,6 +61,91 @@ const char* strength_priority_name(StrengthPriority priority) {
     return priority == StrengthPriority::both ? "both" : "compressive";
 }
 
+namespace {
+
+// The runs end at this multiple of the strain of the target strength at the specimen's E.
+constexpr double strain_cap = 3;
+
+} // namespace
+
+StrengthEvaluation measure_strengths(const dem::Scene& scene, const packing::Packing& packing,
+                                     double young_modulus, const StrengthTargets& targets,
+                                     double expected_tension) {
+    using dem::loading::LoadingType;
+    const auto& material = scene.parameters.pair[dem::model::mortar_mortar];
+    const double t = material.tensile_strength, c0 = material.cohesion;
+    const double sc = targets.compressive_strength, st = targets.tensile_strength;
+    const dem::Scene s = homogeneous(scene, material);
+    StrengthEvaluation e;
+    e.tensile_link_strength = t;
+    e.cohesion = c0;
+    const auto pair_start = std::chrono::steady_clock::now();
+    const auto run = [&](LoadingType type, double strength, int threads) {
+        omp_set_num_threads(threads);
+        try {
+            return uniaxial_peak(s, packing, type, strain_cap * strength / young_modulus,
+                                 targets.steps_per_strain);
+        } catch (const InputError&) {
+            throw;
+        } catch (const std::exception& x) {
+            throw std::runtime_error(
+                fmt::format("the {} run of T {:.4g} MPa, C0 {:.4g} MPa: {}",
+                            type == LoadingType::uniaxial_tension ? "tension" : "compression",
+                            t / 1e6, c0 / 1e6, x.what()));
+        }
+    };
+    // The two runs are independent: with two threads or more each takes half of them, so on two
+    // cores the pair costs one run and gives what the runs give one after the other on one
+    // thread.
+    const int threads = omp_get_max_threads();
+    struct RestoreThreads {
+        int count;
+        ~RestoreThreads() { omp_set_num_threads(count); }
+    } restore{threads};
+    UniaxialPeak compression, tension;
+    if (threads >= 2) {
+        auto pulled = std::async(std::launch::async, run, LoadingType::uniaxial_tension,
+                                 expected_tension, threads / 2);
+        compression = run(LoadingType::uniaxial_compression, sc, threads - threads / 2);
+        tension = pulled.get();
+    } else {
+        compression = run(LoadingType::uniaxial_compression, sc, threads);
+        tension = run(LoadingType::uniaxial_tension, expected_tension, threads);
+    }
+    e.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - pair_start).count();
+    if (!tension.found)
+        throw std::runtime_error(fmt::format("the tension run of T {:.4g} MPa, C0 {:.4g} MPa "
+                                             "reached no peak within {:.3g} axial strain",
+                                             t / 1e6, c0 / 1e6,
+                                             strain_cap * expected_tension / young_modulus));
+    e.compressive_strength = compression.stress;
+    e.tensile_strength = tension.stress;
+    // Without a peak the compressive strength is a lower bound: it still tells the search the
+    // ratio is too high once that bound is.
+    if (!compression.found && compression.stress / tension.stress < sc / st)
+        throw std::runtime_error(fmt::format(
+            "the compression run of T {:.4g} MPa, C0 {:.4g} MPa reached no peak within {:.3g} "
+            "axial strain, below the target ratio{}",
+            t / 1e6, c0 / 1e6, strain_cap * sc / young_modulus,
+            std::isfinite(material.compaction_onset_strain)
+                ? fmt::format(" (the compaction branch from {:.3g} strain may cap it)",
+                              material.compaction_onset_strain)
+                : ""));
+    e.compressive_peak_found = compression.found;
+    e.guards = worst_guards(compression.guards, tension.guards);
+    return e;
+}
+
+bool strengths_hold(const StrengthEvaluation& e, const StrengthTargets& targets,
+                    bool tensile_left_over) {
+    return e.compressive_peak_found &&
+           std::abs(e.compressive_strength / targets.compressive_strength - 1) <=
+               targets.tolerance &&
+           (tensile_left_over ||
+            std::abs(e.tensile_strength / targets.tensile_strength - 1) <= targets.tolerance);
+}
+
 StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::Packing& packing,
                                        double young_modulus, const StrengthTargets& targets,
                                        const std::function<void(const std::string&)>& log) {
@@ -70,77 +155,18 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
         throw InputError(fmt::format("the target compressive strength ({} Pa) must exceed the "
                                      "tensile strength ({} Pa), both positive",
                                      sc, st));
-    auto base = scene.parameters.pair[dem::model::mortar_mortar];
+    const auto& base = scene.parameters.pair[dem::model::mortar_mortar];
     if (!std::isfinite(base.tensile_strength) || !std::isfinite(base.cohesion))
         throw InputError("the scene's mortar needs finite tensile_strength and cohesion to start "
                          "the strength search from");
     StrengthCalibration out;
-    // The runs end at this multiple of the strain of the target strength at the specimen's E.
-    constexpr double strain_cap = 3;
     // The tensile strength the tension runs expect: the target's, or what σ_c leaves over.
     double expected_tension = st;
     auto evaluate = [&](double t, double c0) {
-        base.tensile_strength = t;
-        base.cohesion = c0;
-        const dem::Scene s = homogeneous(scene, base);
-        StrengthEvaluation e;
-        e.tensile_link_strength = t;
-        e.cohesion = c0;
-        const auto pair_start = std::chrono::steady_clock::now();
-        const auto run = [&](LoadingType type, double strength, int threads) {
-            omp_set_num_threads(threads);
-            try {
-                return uniaxial_peak(s, packing, type, strain_cap * strength / young_modulus,
-                                     targets.steps_per_strain);
-            } catch (const InputError&) {
-                throw;
-            } catch (const std::exception& x) {
-                throw std::runtime_error(
-                    fmt::format("the {} run of T {:.4g} MPa, C0 {:.4g} MPa: {}",
-                                type == LoadingType::uniaxial_tension ? "tension" : "compression",
-                                t / 1e6, c0 / 1e6, x.what()));
-            }
-        };
-        // The two runs are independent: with two threads or more each takes half of them, so
-        // on two cores the pair costs one run and gives what the runs give one after the other
-        // on one thread.
-        const int threads = omp_get_max_threads();
-        struct RestoreThreads {
-            int count;
-            ~RestoreThreads() { omp_set_num_threads(count); }
-        } restore{threads};
-        UniaxialPeak compression, tension;
-        if (threads >= 2) {
-            auto pulled = std::async(std::launch::async, run, LoadingType::uniaxial_tension,
-                                     expected_tension, threads / 2);
-            compression = run(LoadingType::uniaxial_compression, sc, threads - threads / 2);
-            tension = pulled.get();
-        } else {
-            compression = run(LoadingType::uniaxial_compression, sc, threads);
-            tension = run(LoadingType::uniaxial_tension, expected_tension, threads);
-        }
-        e.wall_time_s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - pair_start).count();
-        if (!tension.found)
-            throw std::runtime_error(fmt::format("the tension run of T {:.4g} MPa, C0 {:.4g} MPa "
-                                                 "reached no peak within {:.3g} axial strain",
-                                                 t / 1e6, c0 / 1e6,
-                                                 strain_cap * expected_tension / young_modulus));
-        e.compressive_strength = compression.stress;
-        e.tensile_strength = tension.stress;
-        // Without a peak the compressive strength is a lower bound: it still tells the search
-        // the ratio is too high once that bound is.
-        if (!compression.found && compression.stress / tension.stress < sc / st)
-            throw std::runtime_error(fmt::format(
-                "the compression run of T {:.4g} MPa, C0 {:.4g} MPa reached no peak within {:.3g} "
-                "axial strain, below the target ratio{}",
-                t / 1e6, c0 / 1e6, strain_cap * sc / young_modulus,
-                std::isfinite(base.compaction_onset_strain)
-                    ? fmt::format(" (the compaction branch from {:.3g} strain may cap it)",
-                                  base.compaction_onset_strain)
-                    : ""));
-        e.compressive_peak_found = compression.found;
-        e.guards = worst_guards(compression.guards, tension.guards);
+        dem::Scene s = scene;
+        s.parameters.pair[dem::model::mortar_mortar].tensile_strength = t;
+        s.parameters.pair[dem::model::mortar_mortar].cohesion = c0;
+        const auto e = measure_strengths(s, packing, young_modulus, targets, expected_tension);
         out.evaluations.push_back(e);
         if (log)
             log(fmt::format("evaluation {}: T {:.4g} MPa, C0 {:.4g} MPa: sigma_c {:.4g} MPa "
@@ -152,11 +178,7 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
             throw_not_converged(out.evaluations, targets);
         return e;
     };
-    auto within = [&](const StrengthEvaluation& e) {
-        return e.compressive_peak_found &&
-               std::abs(e.compressive_strength / sc - 1) <= targets.tolerance &&
-               std::abs(e.tensile_strength / st - 1) <= targets.tolerance;
-    };
+    auto within = [&](const StrengthEvaluation& e) { return strengths_hold(e, targets, false); };
 
     auto finish = [&](const StrengthEvaluation& last) {
         out.tensile_link_strength = last.tensile_link_strength;
@@ -211,8 +233,7 @@ StrengthCalibration calibrate_strength(const dem::Scene& scene, const packing::P
         // C0/T hardly moves the ratio here, so it stays the scene's rather than an end of the
         // range, which would make the links' shear strength extreme under confinement.
         auto matched = [&](const StrengthEvaluation& e) {
-            return e.compressive_peak_found &&
-                   std::abs(e.compressive_strength / sc - 1) <= targets.tolerance;
+            return strengths_hold(e, targets, true);
         };
         StrengthEvaluation last = out.evaluations.front();
         while (!matched(last)) {

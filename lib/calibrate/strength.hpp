@@ -61,6 +61,19 @@ struct StrengthCalibration {
 StrengthPriority strength_priority_from_name(const std::string& name);
 const char* strength_priority_name(StrengthPriority priority);
 
+/// One evaluation: a uniaxial compression and a uniaxial tension run to their peaks of `scene`'s
+/// mortar material, made homogeneous, as it is (the two runs in parallel with two threads or
+/// more). `young_modulus` (Pa) and the target strengths (the tension runs' `expected_tension`)
+/// set how far the runs go. Throws std::runtime_error if a run shows no peak.
+StrengthEvaluation measure_strengths(const dem::Scene& scene, const packing::Packing& packing,
+                                     double young_modulus, const StrengthTargets& targets,
+                                     double expected_tension);
+
+/// Whether `e` meets the targets within their tolerance: σ_c, with its peak found, and σ_t
+/// unless it is left over.
+bool strengths_hold(const StrengthEvaluation& e, const StrengthTargets& targets,
+                    bool tensile_left_over);
+
 /// `scene`'s mortar material, made homogeneous, with its stiffnesses as they are: T and C0 are
 /// searched, starting from the scene's. `young_modulus` (Pa), the specimen's, sets how far the
 /// runs go (three times the strain of the target strength). Throws InputError for inconsistent

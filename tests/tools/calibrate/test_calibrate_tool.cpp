@@ -220,6 +220,55 @@ TEST(CalibrateTool, ATriaxialLimitSetsTheLinkFrictionAngle) {
     EXPECT_FALSE(fs::exists(dir / "x.toml"));
 }
 
+TEST(CalibrateTool, TheStrengthsAreCheckedAgainAtTheFrictionAnglesFound) {
+    const auto dir = test::scratch_dir();
+    const auto scene = write_scene(dir);
+    const std::vector<std::string> args{scene.string(),
+                                        "-o",
+                                        (dir / "mortar.toml").string(),
+                                        "--report",
+                                        (dir / "r.json").string(),
+                                        "--threads",
+                                        "1",
+                                        "--compressive-strength",
+                                        "20e6",
+                                        "--tensile-strength",
+                                        "6e6",
+                                        "--strength-tolerance",
+                                        "0.05",
+                                        "--triaxial-limit",
+                                        "10MPa:95MPa",
+                                        "--friction-tolerance",
+                                        "0.1",
+                                        "--triaxial-steps-per-strain",
+                                        "2e6"};
+    const auto r = test::run_tool("calibrate", args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto lines = [&](const std::string& what) {
+        std::size_t n = 0;
+        for (auto at = r.err.find(what); at != std::string::npos; at = r.err.find(what, at + 1))
+            ++n;
+        return n;
+    };
+    // Step 2, step 4, then a pair of runs at the angles step 4 found.
+    EXPECT_EQ(lines("the strengths at these angles: sigma_c"), 1u) << r.err;
+    EXPECT_LT(r.err.find("phi_i"), r.err.find("the strengths at these angles")) << r.err;
+    std::ifstream in(dir / "r.json");
+    const auto j = nlohmann::json::parse(in);
+    const auto& s = j["strength"];
+    const auto& evaluations = s["evaluations"];
+    ASSERT_GE(evaluations.size(), 2u);
+    const auto& check = evaluations.back();
+    EXPECT_EQ(s["run_pairs_in_all_rounds"].get<std::size_t>(), evaluations.size());
+    EXPECT_EQ(check["compressive_strength_pa"], s["compressive_strength_pa"]);
+    EXPECT_EQ(check["cohesion_pa"], s["cohesion_pa"]);
+    // The scene's φ_i already met the limit, so the check ran the material the strength step
+    // ended with and gave its strengths to the last bit.
+    EXPECT_EQ(j["friction"]["runs"].get<int>(), 1) << j["friction"].dump();
+    EXPECT_EQ(check["compressive_strength_pa"],
+              evaluations[evaluations.size() - 2]["compressive_strength_pa"]);
+}
+
 TEST(CalibrateTool, ATargetsFileGivesTheTargetsAndTheirSources) {
     const auto dir = test::scratch_dir();
     std::ofstream(dir / "targets.toml") << R"(material = "test mortar"
