@@ -462,7 +462,7 @@ int main(int argc, char** argv) {
             !have_strength ? 0
             : elastic      ? elastic->young_modulus
                            : calibrate::static_elastic_constants(scene, packing).young_modulus;
-        const auto calibrate_strength = [&] {
+        const auto find_strengths = [&] {
             strength = calibrate::calibrate_strength(scene, packing, specimen_young,
                                                      strength_targets, say);
             warn_of_guards(calibrate::guards_warning("the strengths", strength->evaluations,
@@ -476,7 +476,7 @@ int main(int argc, char** argv) {
                                  strength->compressive_strength / 1e6,
                                  strength->tensile_strength / 1e6));
         };
-        const auto calibrate_angles = [&] {
+        const auto find_angles = [&] {
             friction = calibrate::calibrate_friction(scene, packing, friction_step_targets, say);
             warn_of_guards(calibrate::guards_warning("the friction angles", friction->evaluations,
                                                      "--triaxial-steps-per-strain"));
@@ -491,12 +491,12 @@ int main(int argc, char** argv) {
         };
         int strength_pairs = 0, triaxial_runs = 0;
         if (have_strength) {
-            calibrate_strength();
+            find_strengths();
             strength_pairs += static_cast<int>(strength->evaluations.size());
         }
         constexpr int rounds = 3;
         for (int round = 1; !triaxial_targets.empty(); ++round) {
-            calibrate_angles();
+            find_angles();
             triaxial_runs += static_cast<int>(friction->evaluations.size());
             if (!have_strength)
                 break;
@@ -516,7 +516,7 @@ int main(int argc, char** argv) {
                 strength->evaluations.push_back(check);
                 break;
             }
-            calibrate_strength();
+            find_strengths();
             strength_pairs += static_cast<int>(strength->evaluations.size());
             if (round == rounds) {
                 run.warn(fmt::format("the strengths moved after the friction angles in each of "
