@@ -264,12 +264,8 @@ int main(int argc, char** argv) {
                         {"solid_fraction", sim.specimen.solid_fraction},
                         {"gauge_spheres", static_cast<double>(cell.gauge_count())},
                         {"initial_time_step", dt0},
-                        {"density_scaling_mass_increase", sim.engine->mass_increase()},
-                        {"confinement_error_max", summary.guards.confinement_error},
-                        {"energy_balance_error_max", summary.guards.energy_balance_error},
-                        {"unbalanced_force_ratio_max", summary.guards.unbalanced_force_ratio},
-                        {"unbalanced_force_ratio_softening_max",
-                         summary.guards.unbalanced_force_ratio_softening}};
+                        {"density_scaling_mass_increase", sim.engine->mass_increase()}};
+        meta.numbers.merge(dem::loading::guard_figures(summary.guards));
         const auto* spheres = snap ? &snap->spheres() : nullptr;
         dem::io::write_result(result_out.temp_path(), meta, history, spheres, sim.engine.get());
         dem::io::write_result_xdmf(xmf_out.temp_path(),
@@ -339,11 +335,7 @@ int main(int argc, char** argv) {
         r["snapshots"] = snap ? snap->count() : 0;
         r["checkpoints"] = checkpoints;
         r["checkpoint_write_time_s"] = checkpoint_seconds;
-        r["guards"] = {{"confinement_error_max", summary.guards.confinement_error},
-                       {"energy_balance_error_max", summary.guards.energy_balance_error},
-                       {"unbalanced_force_ratio_max", summary.guards.unbalanced_force_ratio},
-                       {"unbalanced_force_ratio_softening_max",
-                        summary.guards.unbalanced_force_ratio_softening}};
+        r["guards"] = dem::loading::guard_figures(summary.guards);
         for (const auto& w : dem::loading::guard_warnings(summary.guards))
             run.warn(w);
         if (summary.status == dem::loading::RunStatus::interrupted)

@@ -25,12 +25,6 @@ nlohmann::json micro_json(const CompactionParameters& m) {
             {"consolidation_stiffness_ratio", m.consolidation_stiffness_ratio}};
 }
 
-nlohmann::json guards_json(const dem::loading::RunGuards& g) {
-    return {{"confinement_error", g.confinement_error},
-            {"energy_balance_error", g.energy_balance_error},
-            {"unbalanced_force_ratio", g.unbalanced_force_ratio}};
-}
-
 } // namespace
 
 nlohmann::json report(const ElasticTargets& targets, const ElasticCalibration& c) {
@@ -86,7 +80,7 @@ nlohmann::json report(const CompactionTargets& targets, const CompactionCalibrat
                                {"fit", fit_json(v.fit)},
                                {"curve_strain_error", v.curve_strain_error},
                                {"links_broken", v.links_broken},
-                               {"guards", guards_json(v.guards)},
+                               {"guards", dem::loading::guard_figures(v.guards)},
                                {"wall_time_s", v.wall_time_s}});
     return e;
 }
@@ -115,7 +109,7 @@ nlohmann::json report(const StrengthTargets& targets, const StrengthCalibration&
                                {"compressive_strength_pa", v.compressive_strength},
                                {"compressive_peak_found", v.compressive_peak_found},
                                {"tensile_strength_pa", v.tensile_strength},
-                               {"guards", guards_json(v.guards)},
+                               {"guards", dem::loading::guard_figures(v.guards)},
                                {"wall_time_s", v.wall_time_s}});
     return e;
 }
@@ -144,7 +138,7 @@ nlohmann::json report(const FrictionTargets& targets, const FrictionCalibration&
              {"limit_deviator_pa", v.limit_deviator},
              {"limit_kind", v.limit_kind},
              {"limit_axial_strain", v.limit_axial_strain},
-             {"guards", guards_json(v.guards)},
+             {"guards", dem::loading::guard_figures(v.guards)},
              {"wall_time_s", v.wall_time_s}});
     return e;
 }
@@ -163,7 +157,7 @@ nlohmann::json report(const InterfaceTargets& targets, const InterfaceCalibratio
         evaluations.push_back({{"degradation_factor", v.degradation_factor},
                                {"compressive_strength_pa", v.compressive_strength},
                                {"peak_found", v.peak_found},
-                               {"guards", guards_json(v.guards)},
+                               {"guards", dem::loading::guard_figures(v.guards)},
                                {"wall_time_s", v.wall_time_s}});
     return e;
 }

@@ -115,6 +115,13 @@ std::vector<std::string> guard_warnings(const RunGuards& g) {
     return out;
 }
 
+std::map<std::string, double> guard_figures(const RunGuards& g) {
+    return {{"confinement_error_max", g.confinement_error},
+            {"energy_balance_error_max", g.energy_balance_error},
+            {"unbalanced_force_ratio_max", g.unbalanced_force_ratio},
+            {"unbalanced_force_ratio_softening_max", g.unbalanced_force_ratio_softening}};
+}
+
 namespace {
 
 bool all_walls(LoadingType t) {

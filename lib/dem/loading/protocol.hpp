@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -199,6 +200,10 @@ double next_rate_factor(double factor, double excess, double max_factor);
 
 /// One line per guard beyond its bound.
 std::vector<std::string> guard_warnings(const RunGuards& guards);
+
+/// The guards by the names every report gives them (dem-run's result and report, calibrate's
+/// evaluations): each the largest over the run, hence `_max`.
+std::map<std::string, double> guard_figures(const RunGuards& guards);
 
 struct RunSummary {
     RunStatus status = RunStatus::completed;
