@@ -8,13 +8,15 @@ packages=(
     build-essential cmake pkg-config
     libopencv-dev libtiff-dev libcgal-dev libeigen3-dev libhdf5-dev hdf5-tools
     libopenvdb-dev libopenvdb-tools libtbb-dev libboost-dev libboost-iostreams-dev libblosc-dev
-    libcli11-dev nlohmann-json3-dev libtoml11-dev libssl-dev libfmt-dev
+    libcli11-dev nlohmann-json3-dev libtoml11-dev libssl-dev libfmt-dev zlib1g-dev
     libgtest-dev libbenchmark-dev gnuplot-nox time jq help2man
     # Tests only: clang and its libFuzzer and sanitizer runtimes for the harnesses of tests/fuzz/.
     clang libclang-rt-14-dev
     # Tests only: the peer codes that read import-packing's files, and h5py for the Python
     # example. YADE is tested when present but not installed here (about 900 MB).
     liggghts lammps python3-h5py
+    # Tests only: teem's unu, the NRRD format's reference implementation (about 3 MB).
+    teem-apps
 )
 
 missing=()

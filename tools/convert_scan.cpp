@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // convert-scan: a CT scan from one supported form to another (slices, multipage TIFF, .mhd,
-// .vdb), keeping gray levels and voxel size, so scans from other software enter the pipeline.
+// .nrrd, .vdb), keeping gray levels and voxel size, so scans from other software enter the
+// pipeline.
 #include "cli/atomic_output.hpp"
 #include "cli/option_checks.hpp"
 #include "cli/tool.hpp"
@@ -22,9 +23,10 @@ namespace fs = std::filesystem;
 int main(int argc, char** argv) {
     cli::Tool tool("convert-scan",
                    "Convert a CT scan between a slice directory, a multipage TIFF, a MetaImage "
-                   ".mhd + .raw and a VDB FloatGrid 'gray'. The output form follows the output "
-                   "name: .tif/.tiff, .mhd, .vdb, anything else is a slice directory. A VDB mask "
-                   "or label grid (--grid) converts to an 8-bit .tif/.tiff or .mhd, an id grid "
+                   ".mhd + .raw, an NRRD and a VDB FloatGrid 'gray'. The output form follows the "
+                   "output name: .tif/.tiff, .mhd, .nrrd, .vdb, anything else is a slice "
+                   "directory. A VDB mask or label grid (--grid) converts to an 8-bit .tif/.tiff, "
+                   ".mhd or .nrrd, an id grid "
                    "(codes beyond 255, such as 'aggregate_ids') to 16- or 32-bit. --roi (or "
                    "--roi-mm) and --bin cut "
                    "and bin the scan on the way, and --remove-rings takes ring artefacts out of it "
@@ -37,7 +39,8 @@ int main(int argc, char** argv) {
     std::vector<double> ring_centre;
     segment::RingRemovalOptions rings;
     auto& app = tool.app();
-    app.add_option("input", input, "Scan: slice directory, .tif/.tiff, .mhd or .vdb")->required();
+    app.add_option("input", input, "Scan: slice directory, .tif/.tiff, .mhd, .nrrd/.nhdr or .vdb")
+        ->required();
     app.add_option("output", output, "Converted scan")->required();
     app.add_option("--voxel-size", voxel_size,
                    "Voxel size in m (one value, or three for x y z) of the input; required when "
@@ -95,7 +98,7 @@ int main(int argc, char** argv) {
                     throw InputError("'" + input + "' is a VDB already");
                 segment::LabelOutput out(output, force);
                 if (out.form() == segment::LabelOutput::Form::vdb)
-                    throw InputError("a mask or label grid converts to .tif/.tiff or .mhd");
+                    throw InputError("a mask or label grid converts to .tif/.tiff, .mhd or .nrrd");
                 run.add_input(input);
                 // An Int32Grid of codes up to 255 is labels (8-bit); one beyond is ids, such as
                 // 'aggregate_ids' (16-bit, or 32-bit when they need it).
@@ -128,8 +131,8 @@ int main(int argc, char** argv) {
             }
         }
         const bool to_mhd = ext == ".mhd", to_tiff = ext == ".tif" || ext == ".tiff",
-                   to_vdb = ext == ".vdb";
-        const bool to_slices = !to_mhd && !to_tiff && !to_vdb;
+                   to_nrrd = ext == ".nrrd", to_vdb = ext == ".vdb";
+        const bool to_slices = !to_mhd && !to_tiff && !to_nrrd && !to_vdb;
         cli::AtomicOutput out(output, to_slices, force);
         std::optional<cli::AtomicOutput> raw_out;
         const std::string raw_name = fs::path(output).stem().string() + ".raw";
@@ -184,6 +187,8 @@ int main(int argc, char** argv) {
             raw_out->commit();
         } else if (to_tiff) {
             volume::write_multipage_tiff(out.temp_path(), scan.gray, scan.bit_depth, prov);
+        } else if (to_nrrd) {
+            volume::write_nrrd(out.temp_path(), scan.gray, scan.bit_depth, prov);
         } else if (to_vdb) {
             volume::VdbWriter vdb(prov);
             vdb.add_gray("gray", scan.gray,

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
         ->required();
     app.add_option("-t,--truth", truth,
                    "Ground-truth label volume: .vdb (Int32Grid 'phases'), or 8-bit .tif/.tiff "
-                   "(multipage) or .mhd (+ .raw)")
+                   "(multipage), .mhd (+ .raw) or .nrrd")
         ->required();
     app.add_option("--truth-objects", truth_objects,
                    "Object truth, for object scores: .vdb with Int32Grids 'aggregate_ids' "

@@ -66,8 +66,8 @@ int main(int argc, char** argv) {
     double size_class_mm = 1, min_size_mm = 0, min_pore_mm = 0;
     auto& app = tool.app();
     app.add_option("segmented", segmented,
-                   "Segmentation: .vdb (Int32Grid), or an 8-bit slice directory, .tif/.tiff or "
-                   ".mhd of phase codes")
+                   "Segmentation: .vdb (Int32Grid), or an 8-bit slice directory, .tif/.tiff, "
+                   ".mhd or .nrrd of phase codes")
         ->required();
     app.add_option("-t,--truth", truth, "Ground truth, in the same forms")->required();
     app.add_option("--grid", grid, "Grid of a .vdb segmentation")->capture_default_str();

@@ -50,17 +50,17 @@ int main(int argc, char** argv) {
     auto& app = tool.app();
     app.add_option("scan", input, segment::scan_input_help)->required();
     app.add_option("--pores", pores_path,
-                   "Output of segment-pores: .vdb ('pores', 'specimen'), or its 8-bit .tif/.tiff "
-                   "or .mhd (0 background, 1 specimen solid, 3 pore)")
+                   "Output of segment-pores: .vdb ('pores', 'specimen'), or its 8-bit .tif/.tiff, "
+                   ".mhd or .nrrd (0 background, 1 specimen solid, 3 pore)")
         ->required();
     app.add_option("-o,--output", output,
                    "Volumes to write: .vdb (BoolGrid 'aggregates', Int32Grid 'phases', Int32Grid "
-                   "'aggregate_ids'), or the 8-bit phases alone as .tif/.tiff (multipage) or .mhd "
-                   "(+ .raw)")
+                   "'aggregate_ids'), or the 8-bit phases alone as .tif/.tiff (multipage), .mhd "
+                   "(+ .raw) or .nrrd")
         ->required();
     app.add_option("--aggregate-ids", ids_output,
                    "Also write the aggregate ids (1..N, one per grain, 0 elsewhere) as a "
-                   ".tif/.tiff or .mhd label image of 16-bit integers (32-bit beyond 65535 "
+                   ".tif/.tiff, .mhd or .nrrd label image of 16-bit integers (32-bit beyond 65535 "
                    "grains), for Fiji or porespy and for tag-phases --aggregate-ids beside a "
                    "TIFF or MetaImage -o");
     app.add_option("--window", window,
@@ -119,9 +119,10 @@ int main(int argc, char** argv) {
                 throw InputError("--aggregate-ids and -o name the same file");
             ids_out.emplace(ids_output);
             if (ids_out->form() == segment::LabelOutput::Form::vdb)
-                throw InputError("--aggregate-ids writes .tif/.tiff or .mhd (a .vdb -o holds "
-                                 "the ids already), not '" +
-                                 ids_output + "'");
+                throw InputError(
+                    "--aggregate-ids writes .tif/.tiff, .mhd or .nrrd (a .vdb -o holds "
+                    "the ids already), not '" +
+                    ids_output + "'");
         }
         std::optional<cli::AtomicOutput> slice_out, histogram_out, histogram_svg_out;
         if (!slice_png.empty())

@@ -28,8 +28,8 @@ int main(int argc, char** argv) {
     app.add_option("scan", input, segment::scan_input_help)->required();
     app.add_option("-o,--output", output,
                    "Masks to write: .vdb (BoolGrids 'pores', 'specimen'), or one 8-bit volume "
-                   "(0 background, 1 specimen solid, 3 pore) as .tif/.tiff (multipage) or .mhd "
-                   "(+ .raw)")
+                   "(0 background, 1 specimen solid, 3 pore) as .tif/.tiff (multipage), .mhd "
+                   "(+ .raw) or .nrrd")
         ->required();
     auto* porosity = app.add_option("--porosity", o.porosity,
                                     "Target pore fraction of the specimen; the threshold is "

@@ -58,18 +58,19 @@ int main(int argc, char** argv) {
     auto& app = tool.app();
     app.add_option("-p,--packing", packing_path, "Sphere packing (.h5, from pack-spheres)")
         ->required();
-    app.add_option("-l,--labels", labels_path,
-                   "Phase-label volume, codes 0 background, 1 mortar, 2 aggregate, 3 pore: a .vdb "
-                   "Int32Grid (segment-aggregates, make-phantom --truth), or an 8-bit slice "
-                   "directory, .tif/.tiff or .mhd with its voxel size (a segmentation made in "
-                   "Fiji or porespy). A .vdb's Int32Grid 'aggregate_ids', if any "
-                   "(segment-aggregates), numbers the aggregates, else each connected component "
-                   "of aggregate voxels is one")
+    app.add_option(
+           "-l,--labels", labels_path,
+           "Phase-label volume, codes 0 background, 1 mortar, 2 aggregate, 3 pore: a .vdb "
+           "Int32Grid (segment-aggregates, make-phantom --truth), or an 8-bit slice "
+           "directory, .tif/.tiff, .mhd or .nrrd with its voxel size (a segmentation made in "
+           "Fiji or porespy). A .vdb's Int32Grid 'aggregate_ids', if any "
+           "(segment-aggregates), numbers the aggregates, else each connected component "
+           "of aggregate voxels is one")
         ->required();
     app.add_option("--aggregate-ids", ids_path,
                    "Aggregate ids (a positive integer per grain on every aggregate voxel), for "
-                   "labels without them: an 8/16/32-bit integer slice directory, .tif/.tiff or "
-                   ".mhd (segment-aggregates --aggregate-ids, or a watershed's regions from "
+                   "labels without them: an 8/16/32-bit integer slice directory, .tif/.tiff, "
+                   ".mhd, .nrrd (segment-aggregates --aggregate-ids, or a watershed's regions from "
                    "porespy or MorphoLibJ), or a .vdb's Int32Grid 'aggregate_ids'");
     app.add_option("--grid", grid, "Name of the label grid of a .vdb")->capture_default_str();
     app.add_option("-o,--output", output, "Tagged packing to write (.h5, scan frame)")->required();

@@ -21,6 +21,8 @@ LabelOutput::Form form_of(const fs::path& path) {
         return LabelOutput::Form::tiff;
     if (ext == ".mhd")
         return LabelOutput::Form::mhd;
+    if (ext == ".nrrd")
+        return LabelOutput::Form::nrrd;
     return LabelOutput::Form::vdb; // as before these forms existed, whatever the name
 }
 
@@ -44,8 +46,10 @@ void write_form(LabelOutput::Form form, const fs::path& file, const fs::path& ra
         volume::write_multipage_tiff(file, v, provenance_json);
     else if (form == LabelOutput::Form::mhd)
         volume::write_mhd(file, raw, raw_name, v);
+    else if (form == LabelOutput::Form::nrrd)
+        volume::write_nrrd(file, v, provenance_json);
     else
-        throw std::logic_error("LabelOutput::write is for TIFF and MetaImage outputs");
+        throw std::logic_error("LabelOutput::write is for TIFF, MetaImage and NRRD outputs");
 }
 
 } // namespace

@@ -2,7 +2,8 @@
 #pragma once
 // Where a segmentation tool writes its mask or label volume, chosen by the output's extension:
 // .tif/.tiff (one 8-bit multipage TIFF, read by Fiji, porespy and ParaView), .mhd (MetaImage
-// header with a .raw beside it), any other name a VDB file (grids the caller adds to a
+// header with a .raw beside it), .nrrd (one file, read by 3D Slicer, ITK and ParaView), any
+// other name a VDB file (grids the caller adds to a
 // VdbWriter). Every file goes through cli::AtomicOutput. read_labels reads any of these back,
 // and label volumes made elsewhere (Fiji, porespy) in the scan forms.
 #include "cli/atomic_output.hpp"
@@ -16,7 +17,7 @@ namespace tomodem::segment {
 
 class LabelOutput {
 public:
-    enum class Form { vdb, tiff, mhd };
+    enum class Form { vdb, tiff, mhd, nrrd };
 
     /// Throws InputError for a path AtomicOutput refuses.
     explicit LabelOutput(const std::filesystem::path& path, bool force = false);
@@ -24,9 +25,11 @@ public:
     Form form() const { return form_; }
     /// Where the caller writes its VDB file (Form::vdb).
     const std::filesystem::path& temp_path() const { return out_.temp_path(); }
-    /// Writes `labels` with its voxel size (and, in a TIFF, the provenance) (Form::tiff, mhd).
+    /// Writes `labels` with its voxel size (and, in a TIFF, the provenance) (Form::tiff, mhd,
+    /// nrrd).
     void write(const volume::Volume<std::uint8_t>& labels, const std::string& provenance_json);
-    /// Writes an id volume as 16-bit samples, or 32-bit when an id needs them (Form::tiff, mhd).
+    /// Writes an id volume as 16-bit samples, or 32-bit when an id needs them (Form::tiff, mhd,
+    /// nrrd).
     void write(const volume::Volume<std::int32_t>& ids, const std::string& provenance_json);
     void commit();
 

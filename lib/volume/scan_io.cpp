@@ -4,6 +4,8 @@
 #include "core/error.hpp"
 #include "core/output_file.hpp"
 #include "core/text.hpp"
+#include "volume/nrrd.hpp"
+#include "volume/raw_volume.hpp"
 #include "volume/vdb_io.hpp"
 
 #include <algorithm>
@@ -46,51 +48,6 @@ bool is_slice_file(const fs::path& p) {
     return is_tiff(p) || to_lower(p.extension().string()) == ".png";
 }
 
-enum class Element { u8, i8, u16, i16, u32, i32, f32 };
-
-const char* element_name(Element e) {
-    switch (e) {
-    case Element::u8:
-        return "uint8";
-    case Element::i8:
-        return "int8";
-    case Element::u16:
-        return "uint16";
-    case Element::i16:
-        return "int16";
-    case Element::u32:
-        return "uint32";
-    case Element::i32:
-        return "int32";
-    case Element::f32:
-        return "float32";
-    }
-    return "?";
-}
-
-std::size_t element_bytes(Element e) {
-    switch (e) {
-    case Element::u8:
-    case Element::i8:
-        return 1;
-    case Element::u16:
-    case Element::i16:
-        return 2;
-    default:
-        return 4;
-    }
-}
-
-/// Voxels as stored, native byte order, x fastest, before they become gray levels.
-struct RawVolume {
-    Element type = Element::u8;
-    Dims dims;
-    std::vector<unsigned char> bytes;
-    unsigned char* slice(std::int64_t z) {
-        return bytes.data() + static_cast<std::size_t>(z * dims.nx * dims.ny) * element_bytes(type);
-    }
-};
-
 template <class T> void to_gray(const RawVolume& raw, const std::string& name, Scan& scan) {
     const std::size_t n = raw.dims.count();
     const auto value = [&](std::size_t i) {
@@ -131,26 +88,6 @@ template <class T> void to_gray(const RawVolume& raw, const std::string& name, S
         scan.element_type, lo, hi, lo, scale));
 }
 
-/// Calls `f` with a value of the C++ type of `e`.
-template <class F> void with_element_type(Element e, F&& f) {
-    switch (e) {
-    case Element::u8:
-        return f(std::uint8_t{});
-    case Element::i8:
-        return f(std::int8_t{});
-    case Element::u16:
-        return f(std::uint16_t{});
-    case Element::i16:
-        return f(std::int16_t{});
-    case Element::u32:
-        return f(std::uint32_t{});
-    case Element::i32:
-        return f(std::int32_t{});
-    case Element::f32:
-        return f(float{});
-    }
-}
-
 void raw_to_gray(const RawVolume& raw, const std::string& name, Scan& scan) {
     with_element_type(raw.type, [&](auto x) { to_gray<decltype(x)>(raw, name, scan); });
 }
@@ -188,24 +125,6 @@ TiffPtr open_tiff(const fs::path& file, const char* mode) {
         bad("cannot decode TIFF '" + file.string() + "'" +
             (tiff_message.empty() ? "" : ": " + tiff_message));
     return t;
-}
-
-std::optional<double> length_unit_m(std::string unit) {
-    unit = to_lower(unit);
-    if (unit == "m" || unit == "meter" || unit == "metre")
-        return 1.0;
-    if (unit == "cm")
-        return 1e-2;
-    if (unit == "mm")
-        return 1e-3;
-    if (unit == "micron" || unit == "microns" || unit == "um" || unit == "\xc2\xb5m" ||
-        unit == "\xb5m" || unit == "\\u00b5m")
-        return 1e-6;
-    if (unit == "nm")
-        return 1e-9;
-    if (unit == "inch" || unit == "in")
-        return 0.0254;
-    return std::nullopt;
 }
 
 /// The key=value lines of an ImageDescription (ImageJ's and ours).
@@ -515,6 +434,34 @@ Scan read_multipage(const fs::path& file, const std::optional<RoiSpec>& roi, Raw
     return scan;
 }
 
+/// A note on where the file's frame puts the first voxel's centre (`field`, in
+/// scan.file_first_voxel_centre_m), which is not applied, unless it is the half voxel that
+/// tomodem itself writes.
+void note_first_voxel_centre(Scan& scan, const std::string& h, const char* field) {
+    if (!scan.file_first_voxel_centre_m)
+        return;
+    const auto& c = *scan.file_first_voxel_centre_m;
+    const auto& vs = scan.gray.voxel_size_m;
+    std::array<double, 3> shift{};
+    bool ours = true;
+    for (std::size_t a = 0; a < 3; ++a) {
+        shift[a] = c[a] - 0.5 * vs[a];
+        ours = ours && std::abs(shift[a]) <= 1e-6 * vs[a];
+    }
+    if (!scan.voxel_size_known)
+        scan.notes.push_back(
+            fmt::format("'{}': its {} puts the first voxel's centre at ({:g}, {:g}, {:g}) mm; "
+                        "positions here have that voxel's corner at 0",
+                        h, field, c[0] * 1e3, c[1] * 1e3, c[2] * 1e3));
+    else if (!ours)
+        scan.notes.push_back(fmt::format(
+            "'{}': its {} puts the first voxel's centre at ({:g}, {:g}, {:g}) mm; "
+            "positions here have that voxel's corner at 0: add ({:g}, {:g}, {:g}) mm to go "
+            "back to the file's frame",
+            h, field, c[0] * 1e3, c[1] * 1e3, c[2] * 1e3, shift[0] * 1e3, shift[1] * 1e3,
+            shift[2] * 1e3));
+}
+
 // MetaImage keys we understand; anything else is a typo or a feature we do not support.
 const std::set<std::string> known_mhd_keys = {"ObjectType",
                                               "NDims",
@@ -639,28 +586,7 @@ Scan read_mhd(const fs::path& header_path, RawVolume& raw) {
             scan.file_first_voxel_centre_m = {o[0] * 1e-3, o[1] * 1e-3, o[2] * 1e-3};
             break;
         }
-    if (scan.file_first_voxel_centre_m) {
-        const auto& c = *scan.file_first_voxel_centre_m;
-        const auto& vs = scan.gray.voxel_size_m;
-        std::array<double, 3> shift{};
-        bool ours = true;
-        for (std::size_t a = 0; a < 3; ++a) {
-            shift[a] = c[a] - 0.5 * vs[a];
-            ours = ours && std::abs(shift[a]) <= 1e-6 * vs[a];
-        }
-        if (!scan.voxel_size_known)
-            scan.notes.push_back(fmt::format(
-                "'{}': its Offset puts the first voxel's centre at ({:g}, {:g}, {:g}) mm; "
-                "positions here have that voxel's corner at 0",
-                h, c[0] * 1e3, c[1] * 1e3, c[2] * 1e3));
-        else if (!ours)
-            scan.notes.push_back(fmt::format(
-                "'{}': its Offset puts the first voxel's centre at ({:g}, {:g}, {:g}) mm; "
-                "positions here have that voxel's corner at 0: add ({:g}, {:g}, {:g}) mm to go "
-                "back to the file's frame",
-                h, c[0] * 1e3, c[1] * 1e3, c[2] * 1e3, shift[0] * 1e3, shift[1] * 1e3,
-                shift[2] * 1e3));
-    }
+    note_first_voxel_centre(scan, h, "Offset");
     if (keys.count("TransformMatrix")) {
         const auto m = numbers(h, "TransformMatrix", keys["TransformMatrix"], 9);
         const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -751,8 +677,13 @@ Scan read_raw(const fs::path& path, const std::optional<RoiSpec>& roi, RawVolume
         return read_multipage(path, roi, raw);
     if (ext == ".mhd" || ext == ".mha")
         return read_mhd(path, raw);
+    if (ext == ".nrrd" || ext == ".nhdr") {
+        Scan scan = read_nrrd(path, raw);
+        note_first_voxel_centre(scan, path.string(), "space origin");
+        return scan;
+    }
     bad("'" + path.string() +
-        "' is not a scan: expected a slice directory, .tif/.tiff, .mhd or .vdb");
+        "' is not a scan: expected a slice directory, .tif/.tiff, .mhd, .nrrd/.nhdr or .vdb");
 }
 
 template <class T>
@@ -782,8 +713,8 @@ Volume<std::int32_t> read_id_volume(const fs::path& path) {
     const Scan scan = read_raw(path, std::nullopt, raw);
     if (!scan.voxel_size_known)
         bad("'" + path.string() +
-            "' does not state its voxel size (no scan.json, TIFF resolution or MetaImage "
-            "ElementSpacing)");
+            "' does not state its voxel size (no scan.json, TIFF resolution, MetaImage "
+            "ElementSpacing or NRRD spacings)");
     Volume<std::int32_t> ids(raw.dims, scan.gray.voxel_size_m);
     const std::string name = path.string();
     with_element_type(raw.type, [&](auto x) {
@@ -834,29 +765,12 @@ Scan read_scan(const fs::path& path, const ScanReadOptions& options) {
     }
     if (!scan.voxel_size_known && options.require_voxel_size)
         bad("'" + path.string() +
-            "' does not state its voxel size (no scan.json, TIFF resolution or MetaImage "
-            "ElementSpacing): pass --voxel-size");
+            "' does not state its voxel size (no scan.json, TIFF resolution, MetaImage "
+            "ElementSpacing or NRRD spacings): pass --voxel-size");
     return scan;
 }
 
 namespace {
-
-void check_bit_depth(const Volume<std::uint16_t>& gray, int bit_depth) {
-    if (bit_depth != 8 && bit_depth != 16)
-        throw std::invalid_argument("bit depth must be 8 or 16");
-    if (bit_depth == 8 && std::any_of(gray.values.begin(), gray.values.end(),
-                                      [](std::uint16_t v) { return v > 255; }))
-        throw std::invalid_argument("8-bit output needs gray levels <= 255");
-}
-
-/// 16 when every id fits in 16 bits (Fiji's native integer depth), else 32; a negative id is
-/// refused.
-int id_bits(const Volume<std::int32_t>& ids) {
-    const auto [lo, hi] = std::minmax_element(ids.values.begin(), ids.values.end());
-    if (lo != ids.values.end() && *lo < 0)
-        throw std::invalid_argument("ids must not be negative");
-    return hi == ids.values.end() || *hi <= 65535 ? 16 : 32;
-}
 
 /// The description Fiji reads (unit, z spacing, stack size) plus our exact voxel size and the
 /// provenance, one key=value per line.

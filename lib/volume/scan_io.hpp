@@ -6,6 +6,8 @@
 //   - a raw volume with a MetaImage .mhd header (MET_UCHAR/CHAR/USHORT/SHORT/UINT/INT/FLOAT;
 //     ElementSpacing in mm; Offset, the first voxel's centre, is reported, not applied, and
 //     written as half a voxel, where tomodem's frame has it);
+//   - an NRRD file (.nrrd, or a detached .nhdr header): raw or gzip data, the same element types,
+//     spacings or space directions in their units (millimetres when none is given);
 //   - a .vdb file holding a FloatGrid of gray levels.
 // The segmentation works on 16-bit gray levels. Intensities that are all integers in 0..65535
 // are kept as they are; any others (negatives, fractions, values above 65535) are mapped
@@ -23,7 +25,7 @@ namespace tomodem::volume {
 struct Scan {
     Volume<std::uint16_t> gray;
     int bit_depth = 16;
-    std::string format;            // "slices", "multipage-tiff", "mhd", "vdb"
+    std::string format;            // "slices", "multipage-tiff", "mhd", "nrrd", "vdb"
     std::string element_type;      // as stored: "uint8", "int8", "uint16", ..., "float32"
     bool voxel_size_known = false; // from the file, a sidecar or --voxel-size, not defaulted
     /// intensity as stored = intensity_offset + intensity_scale * gray
@@ -102,6 +104,18 @@ void write_mhd(const std::filesystem::path& header, const std::filesystem::path&
 /// An id volume (MET_USHORT when every id fits in 16 bits, else MET_UINT), the same way.
 void write_mhd(const std::filesystem::path& header, const std::filesystem::path& raw_file,
                const std::string& element_data_file, const Volume<std::int32_t>& ids);
+
+/// One .nrrd file: a header (type, sizes, spacings in mm, the provenance as a comment), then
+/// the raw little-endian voxels, read by 3D Slicer, ITK, ParaView, Fiji and pynrrd. Gray levels
+/// as 8- or 16-bit samples.
+void write_nrrd(const std::filesystem::path& file, const Volume<std::uint16_t>& gray, int bit_depth,
+                const std::string& provenance_json);
+/// An 8-bit mask or label volume, the same way.
+void write_nrrd(const std::filesystem::path& file, const Volume<std::uint8_t>& labels,
+                const std::string& provenance_json);
+/// An id volume (16-bit when every id fits, else 32-bit), the same way.
+void write_nrrd(const std::filesystem::path& file, const Volume<std::int32_t>& ids,
+                const std::string& provenance_json);
 
 /// Name of the sidecar written beside slices: {"voxel_size_m": [...], "provenance": {...}}.
 inline constexpr const char* slice_sidecar_name = "scan.json";

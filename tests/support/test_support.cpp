@@ -220,6 +220,11 @@ CommandResult run_shell(const std::string& command) {
     return r;
 }
 
+std::string find_program(const std::string& name) {
+    const auto r = run_shell("command -v " + shell_quote(name));
+    return r.exit_code == 0 ? r.out.substr(0, r.out.find('\n')) : "";
+}
+
 std::vector<std::string> leftover_temporaries(const fs::path& dir) {
     std::vector<std::string> out;
     if (!fs::is_directory(dir))

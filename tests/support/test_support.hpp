@@ -59,6 +59,10 @@ CommandResult run_shell(const std::string& command);
 /// `s` quoted for a POSIX shell.
 std::string shell_quote(const std::string& s);
 
+/// The path of program `name` on PATH, or "" when it is not installed (peer codes and tools
+/// whose tests skip, saying so, without them).
+std::string find_program(const std::string& name);
+
 /// Whether `file` is well-formed XML (an SVG, a VTK XML file): "" if so, else the parser's
 /// message. Python's expat parser, an independent reader (python3 comes with python3-h5py).
 std::string xml_error(const std::filesystem::path& file);

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // convert-scan from the command line: float and signed reconstructions in, micrometre voxels
-// through VDB, masks and labels out as TIFF and MetaImage.
+// through VDB, masks and labels out as TIFF, MetaImage and NRRD.
 #include "test_support.hpp"
 #include "volume/roi.hpp"
 #include "volume/scan_io.hpp"
@@ -61,7 +61,7 @@ TEST(ConvertScanTool, FloatReconstructionWithMicrometreVoxelsThroughVdb) {
     EXPECT_EQ(tiff.gray.voxel_size_m, vdb.gray.voxel_size_m);
 }
 
-TEST(ConvertScanTool, MaskAndLabelGridsToTiffAndMetaImage) {
+TEST(ConvertScanTool, MaskAndLabelGridsToTiffMetaImageAndNrrd) {
     const auto dir = test::scratch_dir();
     volume::Volume<std::uint8_t> labels({6, 5, 4}, {2e-6, 2e-6, 3e-6});
     for (std::size_t i = 0; i < labels.size(); ++i)
@@ -78,7 +78,7 @@ TEST(ConvertScanTool, MaskAndLabelGridsToTiffAndMetaImage) {
     w.add_ids("aggregate_ids", ids);
     w.write(dir / "in.vdb");
     // Ids beyond 255 leave as integers, not 8-bit codes.
-    for (const char* ext : {".tif", ".mhd"}) {
+    for (const char* ext : {".tif", ".mhd", ".nrrd"}) {
         const auto out = dir / (std::string("ids") + ext);
         const auto r = test::run_tool(
             "convert-scan", {(dir / "in.vdb").string(), out.string(), "--grid", "aggregate_ids"});
@@ -86,7 +86,7 @@ TEST(ConvertScanTool, MaskAndLabelGridsToTiffAndMetaImage) {
         EXPECT_EQ(volume::read_id_volume(out).values, ids.values) << ext;
     }
     for (const auto& [grid, expected] : {std::pair{"phases", &labels}, std::pair{"pores", &mask}})
-        for (const char* ext : {".tif", ".mhd"}) {
+        for (const char* ext : {".tif", ".mhd", ".nrrd"}) {
             const auto out = dir / (std::string(grid) + ext);
             SCOPED_TRACE(out.string());
             const auto r = test::run_tool(

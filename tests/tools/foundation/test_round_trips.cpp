@@ -21,13 +21,17 @@ TEST(ToolRoundTrips, PhantomThroughEveryScanFormatKeepsValuesAndVoxelSize) {
     EXPECT_EQ(original.gray.dims, (volume::Dims{40, 40, 24}));
     EXPECT_DOUBLE_EQ(original.gray.voxel_size_m[0], 0.25e-3);
 
-    // slices -> mhd -> vdb -> slices, each step through the tool.
+    // slices -> mhd -> nrrd -> vdb -> slices, each step through the tool.
     ASSERT_EQ(
         test::run_tool("convert-scan", {(dir / "slices").string(), (dir / "a.mhd").string(), "-q"})
             .exit_code,
         0);
     ASSERT_EQ(
-        test::run_tool("convert-scan", {(dir / "a.mhd").string(), (dir / "b.vdb").string(), "-q"})
+        test::run_tool("convert-scan", {(dir / "a.mhd").string(), (dir / "a.nrrd").string(), "-q"})
+            .exit_code,
+        0);
+    ASSERT_EQ(
+        test::run_tool("convert-scan", {(dir / "a.nrrd").string(), (dir / "b.vdb").string(), "-q"})
             .exit_code,
         0);
     ASSERT_EQ(test::run_tool("convert-scan", {(dir / "b.vdb").string(), (dir / "c").string(), "-q"})
@@ -84,9 +88,9 @@ TEST(ToolRoundTrips, TextPackingToHdf5AndBack) {
     EXPECT_NE(r.out.find("tomodem packing, 2 spheres"), std::string::npos) << r.out;
 }
 
-TEST(ToolRoundTrips, PhantomTruthAsTiffAndMetaImage) {
+TEST(ToolRoundTrips, PhantomTruthAsTiffMetaImageAndNrrd) {
     const auto dir = test::scratch_dir();
-    for (const char* truth : {"t.vdb", "t.tif", "t.mhd"}) {
+    for (const char* truth : {"t.vdb", "t.tif", "t.mhd", "t.nrrd"}) {
         const auto r =
             test::run_tool("make-phantom", {"--size", "24", "--seed", "5", "-o",
                                             (dir / (std::string(truth) + ".scan")).string(), "-t",
@@ -94,7 +98,7 @@ TEST(ToolRoundTrips, PhantomTruthAsTiffAndMetaImage) {
         ASSERT_EQ(r.exit_code, 0) << r.err;
     }
     const auto labels = volume::read_vdb_labels(dir / "t.vdb", "phases");
-    for (const char* truth : {"t.tif", "t.mhd"}) {
+    for (const char* truth : {"t.tif", "t.mhd", "t.nrrd"}) {
         SCOPED_TRACE(truth);
         const auto back = volume::read_scan(dir / truth);
         ASSERT_EQ(back.gray.dims, labels.dims);

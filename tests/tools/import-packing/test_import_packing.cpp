@@ -37,11 +37,6 @@ fs::path tagged_file(const fs::path& dir) {
 }
 
 /// The program's path if it is on PATH, else "".
-std::string find_program(const std::string& name) {
-    const auto r = test::run_shell("command -v " + name);
-    return r.exit_code == 0 ? r.out.substr(0, r.out.find('\n')) : "";
-}
-
 void export_to(const fs::path& h5, const fs::path& text) {
     const auto r = test::run_tool("import-packing", {h5.string(), text.string(), "-q"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -108,7 +103,7 @@ TEST(ImportPackingPeers, LiggghtsAndLammpsReadTheDataFileAndGiveItBack) {
         {"lmp", "modify format line \"%d %d %.17g %.17g %.17g %.17g\""}};
     int ran = 0;
     for (const auto& [name, format] : peers) {
-        const std::string program = find_program(name);
+        const std::string program = test::find_program(name);
         if (program.empty()) {
             std::cout << "[ SKIPPED  ] " << name << " is not installed (Debian: "
                       << (std::string(name) == "lmp" ? "lammps" : "liggghts") << ")\n";
@@ -132,7 +127,7 @@ TEST(ImportPackingPeers, LiggghtsAndLammpsReadTheDataFileAndGiveItBack) {
 }
 
 TEST(ImportPackingPeers, LiggghtsReadsTheDump) {
-    const std::string program = find_program("liggghts");
+    const std::string program = test::find_program("liggghts");
     if (program.empty())
         GTEST_SKIP() << "liggghts is not installed (Debian: liggghts)";
     const auto dir = test::scratch_dir();
@@ -164,7 +159,7 @@ TEST(ImportPackingPeers, LiggghtsReadsTheDump) {
 }
 
 TEST(ImportPackingPeers, YadeLoadsTheExportWithItsAttributes) {
-    const std::string program = find_program("yade");
+    const std::string program = test::find_program("yade");
     if (program.empty())
         GTEST_SKIP() << "yade is not installed (Debian: yade, about 900 MB with its Qt, MPI and "
                         "SciPy dependencies, so not in scripts/install-deps.sh)";
