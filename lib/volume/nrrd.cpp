@@ -376,14 +376,7 @@ void write_nrrd_as(const fs::path& file, const Volume<T>& v, const char* type,
         // Voxels are cells whose first one has its corner at 0 (tomodem's frame).
         << "centers: cell cell cell\naxis mins: 0 0 0\n"
         << (sizeof(Stored) > 1 ? "endian: little\n" : "") << "encoding: raw\n\n";
-    if constexpr (std::is_same_v<Stored, T>) {
-        out.write(reinterpret_cast<const char*>(v.values.data()),
-                  static_cast<std::streamsize>(v.values.size() * sizeof(T)));
-    } else {
-        const std::vector<Stored> stored(v.values.begin(), v.values.end());
-        out.write(reinterpret_cast<const char*>(stored.data()),
-                  static_cast<std::streamsize>(stored.size() * sizeof(Stored)));
-    }
+    write_values_as<Stored>(out, v);
     finish_output(out, file);
 }
 

@@ -7,7 +7,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <ostream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace tomodem::volume {
@@ -45,6 +47,19 @@ template <class F> void with_element_type(Element e, F&& f) {
         return f(std::int32_t{});
     case Element::f32:
         return f(float{});
+    }
+}
+
+/// Writes `v`'s values to `out` as `Stored` (this machine's byte order), converting them only
+/// when the types differ.
+template <class Stored, class T> void write_values_as(std::ostream& out, const Volume<T>& v) {
+    if constexpr (std::is_same_v<Stored, T>) {
+        out.write(reinterpret_cast<const char*>(v.values.data()),
+                  static_cast<std::streamsize>(v.values.size() * sizeof(T)));
+    } else {
+        const std::vector<Stored> stored(v.values.begin(), v.values.end());
+        out.write(reinterpret_cast<const char*>(stored.data()),
+                  static_cast<std::streamsize>(stored.size() * sizeof(Stored)));
     }
 }
 

@@ -860,14 +860,7 @@ void write_gray_pages(const fs::path& file, const Volume<std::uint16_t>& gray, i
 /// Writes `v`'s values as unsigned `Stored` to `raw_file`.
 template <class Stored, class T> void write_raw(const fs::path& raw_file, const Volume<T>& v) {
     std::ofstream raw(raw_file, std::ios::binary);
-    if constexpr (std::is_same_v<Stored, T>) {
-        raw.write(reinterpret_cast<const char*>(v.values.data()),
-                  static_cast<std::streamsize>(v.values.size() * sizeof(T)));
-    } else {
-        const std::vector<Stored> stored(v.values.begin(), v.values.end());
-        raw.write(reinterpret_cast<const char*>(stored.data()),
-                  static_cast<std::streamsize>(stored.size() * sizeof(Stored)));
-    }
+    write_values_as<Stored>(raw, v);
     finish_output(raw, raw_file);
 }
 

@@ -43,9 +43,13 @@ std::string big_endian(const std::vector<std::int16_t>& values) {
     return out;
 }
 
-void expect_input_error(const fs::path& p, const std::string& fragment) {
+/// `p` is refused with a one-line message holding `fragment` (read with a voxel size given,
+/// unless `options` say otherwise).
+void expect_input_error(const fs::path& p, const std::string& fragment,
+                        const ScanReadOptions& options = {
+                            std::array<double, 3>{1e-3, 1e-3, 1e-3}}) {
     try {
-        read_scan(p, {std::array<double, 3>{1e-3, 1e-3, 1e-3}});
+        read_scan(p, options);
         ADD_FAILURE() << "no error for " << p;
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
@@ -187,13 +191,9 @@ TEST(NrrdErrors, WhatIsNotSupportedOrNotWholeIsRefusedInOneLine) {
                             std::string(8, '\0')),
                        "'parsec' is not a length unit");
     // A scan without a voxel size needs --voxel-size.
-    try {
-        read_scan(file("k.nrrd", head + "endian: little\nencoding: raw\n\n", std::string(8, '\0')));
-        ADD_FAILURE() << "no error without a voxel size";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("does not state its voxel size"), std::string::npos)
-            << e.what();
-    }
+    expect_input_error(
+        file("k.nrrd", head + "endian: little\nencoding: raw\n\n", std::string(8, '\0')),
+        "does not state its voxel size", {});
 }
 
 // The peer: teem, the NRRD format's reference implementation (Debian: teem-apps, whose `unu`
