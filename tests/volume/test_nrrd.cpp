@@ -32,6 +32,14 @@ std::string gzipped(const std::string& bytes) {
     return out;
 }
 
+Volume<std::uint16_t> random_gray(Dims d, std::array<double, 3> voxel_size_m, unsigned seed) {
+    Volume<std::uint16_t> v(d, voxel_size_m);
+    std::mt19937 rng(seed);
+    for (auto& x : v.values)
+        x = static_cast<std::uint16_t>(rng() % 65536);
+    return v;
+}
+
 /// `values` as big-endian 16-bit words.
 std::string big_endian(const std::vector<std::int16_t>& values) {
     std::string out;
@@ -61,10 +69,7 @@ void expect_input_error(const fs::path& p, const std::string& fragment,
 
 TEST(Nrrd, OurFilesReadBackExactlyWithTheirVoxelSizeAndProvenance) {
     const auto dir = test::scratch_dir();
-    std::mt19937 rng(3);
-    Volume<std::uint16_t> gray({9, 4, 6}, {2e-4, 3e-4, 5e-4});
-    for (auto& x : gray.values)
-        x = static_cast<std::uint16_t>(rng() % 65536);
+    const auto gray = random_gray({9, 4, 6}, {2e-4, 3e-4, 5e-4}, 3);
     write_nrrd(dir / "gray.nrrd", gray, 16, R"({"tool":"test"})");
     const auto scan = read_scan(dir / "gray.nrrd");
     EXPECT_EQ(scan.format, "nrrd");
@@ -206,10 +211,7 @@ TEST(NrrdPeers, TeemsUnuReadsOurFilesAndWeReadWhatItWrites) {
     if (unu.empty())
         GTEST_SKIP() << "teem's unu is not installed (Debian: teem-apps)";
     const auto dir = test::scratch_dir();
-    std::mt19937 rng(11);
-    Volume<std::uint16_t> gray({7, 5, 3}, {0.25e-3, 0.25e-3, 0.5e-3});
-    for (auto& x : gray.values)
-        x = static_cast<std::uint16_t>(rng() % 65536);
+    const auto gray = random_gray({7, 5, 3}, {0.25e-3, 0.25e-3, 0.5e-3}, 11);
     write_nrrd(dir / "ours.nrrd", gray, 16, R"({"tool":"test"})");
     const auto q = [](const fs::path& p) { return test::shell_quote(p.string()); };
     for (const auto& [name, options] :
