@@ -13,6 +13,7 @@
 #include "test_packings.hpp"
 
 #include <cmath>
+#include <functional>
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -75,7 +76,73 @@ const HistoryRecord& axial_start(const std::vector<HistoryRecord>& rows) {
     return rows.front();
 }
 
+/// Rows of a synthetic triaxial test at 650 MPa, every 1e-4 of axial strain to 0.16: q(ε_a)
+/// in Pa; the volume contracts (ε_v = 0.4 ε_a) to 0.08, then dilates.
+std::vector<HistoryRecord> synthetic_triaxial(const std::function<double(double)>& q) {
+    constexpr double confinement = 650e6;
+    std::vector<HistoryRecord> rows;
+    for (int i = 0; i <= 1600; ++i) {
+        const double eps_a = 1e-4 * i;
+        const double eps_t = eps_a < 0.08 ? -0.3 * eps_a : -0.024 - 0.8 * (eps_a - 0.08);
+        HistoryRecord r;
+        r.step = i;
+        r.time = i; // a constant loading rate
+        r.phase = i == 0 ? loading::LoadingPhase::hydrostatic : loading::LoadingPhase::axial;
+        r.strain_gauges = {-eps_t, -eps_t, -eps_a, 0, 0, 0}; // tension positive
+        r.stress_walls = {-confinement, -confinement, -(confinement + q(eps_a)), 0, 0, 0};
+        rows.push_back(r);
+    }
+    return rows;
+}
+
+/// The axial strain of the row at which the watch says the limit is reached (-1: never).
+double stop_strain(const std::vector<HistoryRecord>& rows) {
+    loading::LimitStateWatch watch(loading::StageKind::triaxial_compression, false, 2, rows[0]);
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+        watch.add(rows[i]);
+        if (watch.reached())
+            return -rows[i].strain_gauges[2];
+    }
+    return -1;
+}
+
 } // namespace
+
+// At high confinement a burst of link failures drops q by several per cent, then the specimen
+// hardens past the burst and flattens: the limit is that plateau, not the burst.
+TEST(LimitStateWatch, ABurstThatTheHardeningMakesGoodIsNoPeak) {
+    const auto q = [](double e) {
+        if (e <= 0.1)
+            return 1e10 * e;                                  // 1000 MPa at 0.1
+        return std::min(910e6 + 1e10 * (e - 0.1005), 1050e6); // -9 %, then past it, then flat
+    };
+    const auto rows = synthetic_triaxial(q);
+    const double stop = stop_strain(rows);
+    std::printf("burst at 0.1, back past it at 0.1095, flat from 0.1145: stopped at %.4g\n", stop);
+    EXPECT_GT(stop, 0.1145);
+    curves::TestHistory h;
+    h.loading = curves::Loading::triaxial;
+    h.confining_pressure_pa = 650e6;
+    h.axial_axis = 2;
+    for (const auto& r : rows)
+        if (-r.strain_gauges[2] <= stop)
+            loading::append_row(h, r);
+    const auto states = curves::find_limit_states(h, curves::to_compression_positive(h),
+                                                  curves::LimitStateOptions{});
+    EXPECT_EQ(states.limit_kind, curves::LimitKind::plateau);
+    EXPECT_NEAR(states.limit.q, 1050e6, 0.03 * 1050e6);
+}
+
+// A peak that q does not come back to stops the stage a quarter of its strain later.
+TEST(LimitStateWatch, APeakStopsTheStageOnceConfirmed) {
+    const auto q = [](double e) {
+        return e <= 0.1 ? 1e10 * e : 910e6 - 2e9 * (e - 0.1005); // -9 %, then softening
+    };
+    const double stop = stop_strain(synthetic_triaxial(q));
+    std::printf("peak at 0.1, softening after: stopped at %.4g\n", stop);
+    EXPECT_GE(stop, (1 + loading::peak_confirmation) * 0.1);
+    EXPECT_LT(stop, (1 + loading::peak_confirmation) * 0.1 + 0.005);
+}
 
 TEST(LimitStateStop, ATriaxialTestEndsAtTheLimitStateItsAnalysisFinds) {
     omp_set_num_threads(1);

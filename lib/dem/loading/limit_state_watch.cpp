@@ -60,7 +60,11 @@ bool LimitStateWatch::reached() {
     } catch (const std::invalid_argument&) {
         return false; // rows without a strain change yet: no fit
     }
-    reached_ = curves::limit_reached(states.limit_kind) &&
+    const bool confirmed =
+        states.limit_kind != curves::LimitKind::peak ||
+        (states.residual && std::abs(states.residual->eps_a - states.limit.eps_a) >=
+                                peak_confirmation * std::abs(states.limit.eps_a));
+    reached_ = curves::limit_reached(states.limit_kind) && confirmed &&
                (!needs_transition_ || states.transition.has_value());
     return reached_;
 }

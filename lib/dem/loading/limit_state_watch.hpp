@@ -17,6 +17,12 @@ namespace tomodem::dem::loading {
 /// walls' stress, with the row's phase.
 void append_row(curves::TestHistory& history, const HistoryRecord& row);
 
+/// A peak stops the stage only once the axial strain has gone this fraction of the peak's
+/// strain past it with q still below it: at high confinement a burst of link failures drops q
+/// by several per cent, then the hardening goes on (docs/model.md, "Stopping at the limit
+/// state"). The same fraction as curves::LimitStateOptions::plateau_tail.
+inline constexpr double peak_confirmation = 0.25;
+
 class LimitStateWatch {
 public:
     /// Watches a stage of `kind` (uniaxial or triaxial compression, or uniaxial tension when
