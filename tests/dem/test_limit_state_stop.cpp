@@ -76,14 +76,14 @@ const HistoryRecord& axial_start(const std::vector<HistoryRecord>& rows) {
     return rows.front();
 }
 
-/// Rows of a synthetic triaxial test at 650 MPa, every 1e-4 of axial strain to 0.16: q(ε_a)
-/// in Pa; the volume contracts (ε_v = 0.4 ε_a) to 0.08, then dilates.
-std::vector<HistoryRecord> synthetic_triaxial(const std::function<double(double)>& q) {
-    constexpr double confinement = 650e6;
+/// Rows of a synthetic triaxial test at `confinement` (Pa), every 1e-4 of axial strain to 0.24:
+/// q(ε_a) in Pa; the volume contracts (ε_v = 0.4 ε_a) to `turn`, then dilates.
+std::vector<HistoryRecord> synthetic_triaxial(const std::function<double(double)>& q,
+                                              double confinement = 650e6, double turn = 0.08) {
     std::vector<HistoryRecord> rows;
-    for (int i = 0; i <= 1600; ++i) {
+    for (int i = 0; i <= 2400; ++i) {
         const double eps_a = 1e-4 * i;
-        const double eps_t = eps_a < 0.08 ? -0.3 * eps_a : -0.024 - 0.8 * (eps_a - 0.08);
+        const double eps_t = eps_a < turn ? -0.3 * eps_a : -0.3 * turn - 0.8 * (eps_a - turn);
         HistoryRecord r;
         r.step = i;
         r.time = i; // a constant loading rate
@@ -133,15 +133,46 @@ TEST(LimitStateWatch, ABurstThatTheHardeningMakesGoodIsNoPeak) {
     EXPECT_NEAR(states.limit.q, 1050e6, 0.03 * 1050e6);
 }
 
-// A peak that q does not come back to stops the stage a quarter of its strain later.
+// At 50 MPa a burst after the peak, a recovery to within 2 % of it that looks like a plateau,
+// then softening in steps to a residual: the limit is the peak.
+TEST(LimitStateWatch, ARecoveryThatSoftensAfterAllIsNoPlateau) {
+    const auto q = [](double e) {
+        if (e <= 0.039)
+            return 183e6 * (1 - (1 - e / 0.039) * (1 - e / 0.039)); // flattening to its peak
+        if (e <= 0.0445)
+            return 166e6 + (179.5e6 - 166e6) * (e - 0.039) / 0.0055; // -9 %, back to -2 %
+        if (e <= 0.047)
+            return 179.5e6;
+        return std::max(179.5e6 - 61.5e6 * (e - 0.047) / 0.015, 118e6); // steps down
+    };
+    const auto rows = synthetic_triaxial(q, 50e6, 0.03);
+    const double stop = stop_strain(rows);
+    std::printf("peak at 0.039, back near it from 0.0445, softening from 0.047: stopped at %.4g\n",
+                stop);
+    EXPECT_GE(stop, (1 + loading::limit_confirmation) * 0.039);
+    curves::TestHistory h;
+    h.loading = curves::Loading::triaxial;
+    h.confining_pressure_pa = 50e6;
+    h.axial_axis = 2;
+    for (const auto& r : rows)
+        if (-r.strain_gauges[2] <= stop)
+            loading::append_row(h, r);
+    const auto states = curves::find_limit_states(h, curves::to_compression_positive(h),
+                                                  curves::LimitStateOptions{});
+    EXPECT_EQ(states.limit_kind, curves::LimitKind::peak);
+    EXPECT_NEAR(states.limit.q, 183e6, 0.02 * 183e6);
+}
+
+// A peak that q does not come back to stops the stage a quarter of the strain at which the drop
+// showed it later.
 TEST(LimitStateWatch, APeakStopsTheStageOnceConfirmed) {
     const auto q = [](double e) {
         return e <= 0.1 ? 1e10 * e : 910e6 - 2e9 * (e - 0.1005); // -9 %, then softening
     };
     const double stop = stop_strain(synthetic_triaxial(q));
     std::printf("peak at 0.1, softening after: stopped at %.4g\n", stop);
-    EXPECT_GE(stop, (1 + loading::peak_confirmation) * 0.1);
-    EXPECT_LT(stop, (1 + loading::peak_confirmation) * 0.1 + 0.005);
+    EXPECT_GE(stop, (1 + loading::limit_confirmation) * 0.1);
+    EXPECT_LT(stop, (1 + loading::limit_confirmation) * 0.102 + 0.002);
 }
 
 TEST(LimitStateStop, ATriaxialTestEndsAtTheLimitStateItsAnalysisFinds) {

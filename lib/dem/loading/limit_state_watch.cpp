@@ -60,12 +60,17 @@ bool LimitStateWatch::reached() {
     } catch (const std::invalid_argument&) {
         return false; // rows without a strain change yet: no fit
     }
-    const bool confirmed =
-        states.limit_kind != curves::LimitKind::peak ||
-        (states.residual && std::abs(states.residual->eps_a - states.limit.eps_a) >=
-                                peak_confirmation * std::abs(states.limit.eps_a));
-    reached_ = curves::limit_reached(states.limit_kind) && confirmed &&
-               (!needs_transition_ || states.transition.has_value());
+    const bool found = curves::limit_reached(states.limit_kind) &&
+                       (!needs_transition_ || states.transition.has_value());
+    // The axial strain from the start of the loading, as the analysis measures it.
+    const auto axis = static_cast<std::size_t>(history_.axial_axis);
+    const double strain =
+        std::abs(history_.strain.back()[axis] - history_.strain[states.loading_start_row][axis]);
+    if (!found)
+        found_at_strain_ = -1; // q went past what looked like a limit: watch again
+    else if (found_at_strain_ < 0)
+        found_at_strain_ = strain;
+    reached_ = found && strain >= (1 + limit_confirmation) * found_at_strain_;
     return reached_;
 }
 
@@ -82,6 +87,7 @@ void LimitStateWatch::save(const engine::StateWriter& out) const {
     out.put("stress", stress);
     out.put("phase", history_.phase);
     out.put("analysed_rows", analysed_rows_);
+    out.put("found_at_strain", found_at_strain_);
     out.put("reached", reached_);
 }
 
@@ -102,6 +108,7 @@ void LimitStateWatch::restore(const engine::StateReader& in) {
             history_.stress_pa[i][c] = stress[6 * i + c];
         }
     in.get("analysed_rows", analysed_rows_);
+    in.get("found_at_strain", found_at_strain_);
     in.get("reached", reached_);
 }
 

@@ -17,11 +17,12 @@ namespace tomodem::dem::loading {
 /// walls' stress, with the row's phase.
 void append_row(curves::TestHistory& history, const HistoryRecord& row);
 
-/// A peak stops the stage only once the axial strain has gone this fraction of the peak's
-/// strain past it with q still below it: at high confinement a burst of link failures drops q
-/// by several per cent, then the hardening goes on (docs/model.md, "Stopping at the limit
-/// state"). The same fraction as curves::LimitStateOptions::plateau_tail.
-inline constexpr double peak_confirmation = 0.25;
+/// A limit state stops the stage only once the axial strain has grown by this fraction since
+/// the rows first showed it, and they still show one: after a burst of link failures q may
+/// harden past a peak again (650 MPa), and a recovery that looked like a plateau may soften
+/// after all (50 MPa) (docs/model.md, "Stopping at the limit state"). The same fraction as
+/// curves::LimitStateOptions::plateau_tail.
+inline constexpr double limit_confirmation = 0.25;
 
 class LimitStateWatch {
 public:
@@ -45,6 +46,8 @@ public:
 private:
     curves::TestHistory history_;
     std::size_t analysed_rows_ = 0;
+    // The axial strain at which the rows first showed the limit state now shown (-1: none).
+    double found_at_strain_ = -1;
     bool needs_transition_ = true;
     bool reached_ = false;
 };
