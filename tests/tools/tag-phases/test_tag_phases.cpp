@@ -191,10 +191,10 @@ TEST(TagPhasesTool, LabelsAsTiffOrMetaImageTagAsTheVdb) {
     EXPECT_FALSE(fs::exists(dir / "no.h5"));
 }
 
-// segment-aggregates writes its grains' ids beside TIFF or MetaImage phases (--aggregate-ids),
-// as the .vdb's; tag-phases given them numbers the aggregate spheres as from the .vdb, where
-// from the phases alone touching grains become one aggregate.
-TEST(TagPhasesTool, AggregateIdsBesideTiffOrMetaImagePhasesTagAsTheVdb) {
+// segment-aggregates writes its grains' ids beside TIFF, MetaImage or NRRD phases
+// (--aggregate-ids), as the .vdb's; tag-phases given them numbers the aggregate spheres as from the
+// .vdb, where from the phases alone touching grains become one aggregate.
+TEST(TagPhasesTool, AggregateIdsBesideTiffMetaImageOrNrrdPhasesTagAsTheVdb) {
     const auto dir = test::scratch_dir();
     const std::string scan = (dir / "scan").string(), pores = (dir / "pores.vdb").string();
     test::run_ok("make-phantom", {"-q", "--size", "64", "--seed", "5108", "--touching-aggregates",
@@ -203,7 +203,7 @@ TEST(TagPhasesTool, AggregateIdsBesideTiffOrMetaImagePhasesTagAsTheVdb) {
     test::run_ok("segment-aggregates",
                  {"-q", scan, "--pores", pores, "-o", (dir / "phases.vdb").string()});
     const auto vdb_ids = volume::read_vdb_ids(dir / "phases.vdb", "aggregate_ids");
-    for (const std::string form : {".tif", ".mhd"})
+    for (const std::string form : {".tif", ".mhd", ".nrrd"})
         test::run_ok("segment-aggregates",
                      {"-q", scan, "--pores", pores, "-o", (dir / ("phases" + form)).string(),
                       "--aggregate-ids", (dir / ("ids" + form)).string()});
@@ -224,7 +224,7 @@ TEST(TagPhasesTool, AggregateIdsBesideTiffOrMetaImagePhasesTagAsTheVdb) {
         return ids.size();
     };
     const auto from_vdb = tag({"-l", (dir / "phases.vdb").string()}, "vdb.h5");
-    for (const std::string form : {".tif", ".mhd"}) {
+    for (const std::string form : {".tif", ".mhd", ".nrrd"}) {
         SCOPED_TRACE(form);
         const auto ids = volume::read_id_volume(dir / ("ids" + form));
         EXPECT_EQ(ids.values, vdb_ids.values);
@@ -241,5 +241,5 @@ TEST(TagPhasesTool, AggregateIdsBesideTiffOrMetaImagePhasesTagAsTheVdb) {
     test::expect_rejected("segment-aggregates",
                           {scan, "--pores", pores, "-o", (dir / "x.tif").string(),
                            "--aggregate-ids", (dir / "x.vdb").string()},
-                          dir / "x.tif", "--aggregate-ids writes .tif/.tiff or .mhd");
+                          dir / "x.tif", "--aggregate-ids writes .tif/.tiff, .mhd or .nrrd");
 }
