@@ -348,9 +348,7 @@ Scan read_nrrd(const fs::path& header_path, RawVolume& raw) {
                         data_path.string(), expected, stored.size() - offset));
     raw.bytes.assign(stored.begin() + static_cast<std::ptrdiff_t>(offset), stored.end());
     if (big_endian)
-        for (std::size_t i = 0; i < expected; i += bytes)
-            std::reverse(raw.bytes.begin() + static_cast<std::ptrdiff_t>(i),
-                         raw.bytes.begin() + static_cast<std::ptrdiff_t>(i + bytes));
+        raw.reverse_byte_order();
     scan.source_dims = raw.dims;
     scan.box = whole(raw.dims);
     return scan;

@@ -41,6 +41,15 @@ std::size_t element_bytes(Element e) {
     }
 }
 
+void RawVolume::reverse_byte_order() {
+    const std::size_t b = element_bytes(type);
+    if (b == 1)
+        return;
+    for (std::size_t i = 0; i + b <= bytes.size(); i += b)
+        std::reverse(bytes.begin() + static_cast<std::ptrdiff_t>(i),
+                     bytes.begin() + static_cast<std::ptrdiff_t>(i + b));
+}
+
 std::optional<double> length_unit_m(std::string unit) {
     unit = to_lower(unit);
     if (unit == "m" || unit == "meter" || unit == "metre")

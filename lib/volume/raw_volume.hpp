@@ -28,6 +28,8 @@ struct RawVolume {
     unsigned char* slice(std::int64_t z) {
         return bytes.data() + static_cast<std::size_t>(z * dims.nx * dims.ny) * element_bytes(type);
     }
+    /// From the other byte order (a big-endian file's voxels) to this machine's.
+    void reverse_byte_order();
 };
 
 /// Calls `f` with a value of the C++ type of `e`.

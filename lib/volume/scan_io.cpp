@@ -633,10 +633,8 @@ Scan read_mhd(const fs::path& header_path, RawVolume& raw) {
     in_raw.read(reinterpret_cast<char*>(raw.bytes.data()), static_cast<std::streamsize>(expected));
     if (!in_raw)
         bad("cannot read voxel data from '" + data_path.string() + "'");
-    if (msb && bytes > 1)
-        for (std::size_t i = 0; i < expected; i += bytes)
-            std::reverse(raw.bytes.begin() + static_cast<std::ptrdiff_t>(i),
-                         raw.bytes.begin() + static_cast<std::ptrdiff_t>(i + bytes));
+    if (msb)
+        raw.reverse_byte_order();
     scan.source_dims = raw.dims;
     scan.box = whole(raw.dims);
     return scan;

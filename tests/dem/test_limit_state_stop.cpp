@@ -106,6 +106,20 @@ double stop_strain(const std::vector<HistoryRecord>& rows) {
     return -1;
 }
 
+/// extract-curves' analysis of the rows up to axial strain `stop`.
+curves::LimitStates limit_states_until(const std::vector<HistoryRecord>& rows, double stop,
+                                       double confinement) {
+    curves::TestHistory h;
+    h.loading = curves::Loading::triaxial;
+    h.confining_pressure_pa = confinement;
+    h.axial_axis = 2;
+    for (const auto& r : rows)
+        if (-r.strain_gauges[2] <= stop)
+            loading::append_row(h, r);
+    return curves::find_limit_states(h, curves::to_compression_positive(h),
+                                     curves::LimitStateOptions{});
+}
+
 } // namespace
 
 // At high confinement a burst of link failures drops q by several per cent, then the specimen
@@ -120,15 +134,7 @@ TEST(LimitStateWatch, ABurstThatTheHardeningMakesGoodIsNoPeak) {
     const double stop = stop_strain(rows);
     std::printf("burst at 0.1, back past it at 0.1095, flat from 0.1145: stopped at %.4g\n", stop);
     EXPECT_GT(stop, 0.1145);
-    curves::TestHistory h;
-    h.loading = curves::Loading::triaxial;
-    h.confining_pressure_pa = 650e6;
-    h.axial_axis = 2;
-    for (const auto& r : rows)
-        if (-r.strain_gauges[2] <= stop)
-            loading::append_row(h, r);
-    const auto states = curves::find_limit_states(h, curves::to_compression_positive(h),
-                                                  curves::LimitStateOptions{});
+    const auto states = limit_states_until(rows, stop, 650e6);
     EXPECT_EQ(states.limit_kind, curves::LimitKind::plateau);
     EXPECT_NEAR(states.limit.q, 1050e6, 0.03 * 1050e6);
 }
@@ -150,15 +156,7 @@ TEST(LimitStateWatch, ARecoveryThatSoftensAfterAllIsNoPlateau) {
     std::printf("peak at 0.039, back near it from 0.0445, softening from 0.047: stopped at %.4g\n",
                 stop);
     EXPECT_GE(stop, (1 + loading::limit_confirmation) * 0.039);
-    curves::TestHistory h;
-    h.loading = curves::Loading::triaxial;
-    h.confining_pressure_pa = 50e6;
-    h.axial_axis = 2;
-    for (const auto& r : rows)
-        if (-r.strain_gauges[2] <= stop)
-            loading::append_row(h, r);
-    const auto states = curves::find_limit_states(h, curves::to_compression_positive(h),
-                                                  curves::LimitStateOptions{});
+    const auto states = limit_states_until(rows, stop, 50e6);
     EXPECT_EQ(states.limit_kind, curves::LimitKind::peak);
     EXPECT_NEAR(states.limit.q, 183e6, 0.02 * 183e6);
 }
