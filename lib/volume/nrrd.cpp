@@ -181,10 +181,11 @@ Scan read_nrrd(const fs::path& header_path, RawVolume& raw) {
         bad("cannot read '" + h + "'");
     std::string line;
     std::getline(in, line);
+    if (!line.empty() && line.back() == '\r')
+        line.pop_back();
     if (line.rfind("NRRD000", 0) != 0 || line.size() != 8 || line[7] < '1' || line[7] > '5')
         bad("'" + h + "' is not an NRRD file (its first line is not NRRD0001 ... NRRD0005)");
     std::map<std::string, std::string> fields;
-    std::vector<std::string> ignored;
     int line_no = 1;
     while (std::getline(in, line)) {
         ++line_no;

@@ -156,6 +156,18 @@ TEST(Nrrd, SpacingsWithoutUnitsAreMillimetresAndATurnedFrameIsNoted) {
     EXPECT_NEAR(turned.gray.voxel_size_m[0], 1e-3, 1e-18);
 }
 
+// A header written on Windows ends its lines with CR LF, the blank line before the data too.
+TEST(Nrrd, AHeaderWithWindowsLineEndsReads) {
+    const auto dir = test::scratch_dir();
+    std::ofstream(dir / "crlf.nrrd", std::ios::binary)
+        << "NRRD0004\r\ntype: uchar\r\ndimension: 3\r\nsizes: 2 1 1\r\n"
+           "spacings: 0.5 0.5 0.5\r\nunits: \"mm\" \"mm\" \"mm\"\r\nencoding: raw\r\n\r\n"
+        << '\x07' << '\x09';
+    const auto scan = read_scan(dir / "crlf.nrrd");
+    EXPECT_EQ(scan.gray.values, (std::vector<std::uint16_t>{7, 9}));
+    EXPECT_NEAR(scan.gray.voxel_size_m[0], 5e-4, 1e-18);
+}
+
 TEST(NrrdErrors, WhatIsNotSupportedOrNotWholeIsRefusedInOneLine) {
     const auto dir = test::scratch_dir();
     const auto file = [&](const std::string& name, const std::string& header,

@@ -160,7 +160,8 @@ std::vector<SceneKey> make_keys() {
         {"loading.stage", "stop_at_limit_state", K::flag, "–", "", any,
          "uniaxial and triaxial compression, uniaxial tension: end the stage at its limit state, "
          "a peak or a plateau of q and, in compression, the contractancy–dilatancy transition, as "
-         "extract-curves finds them; `stop_axial_strain` is then the cap (docs/model.md)",
+         "extract-curves finds them, still found after a quarter more axial strain; "
+         "`stop_axial_strain` is then the cap (docs/model.md)",
          [](const Scene&) { return std::string("false"); }},
         {"loading.stage", "post_peak_min_strain", K::number_or_auto, "–", "",
          Bounds::non_negative(),
@@ -174,8 +175,9 @@ std::vector<SceneKey> make_keys() {
          "(after the ramp in triaxial tests)"},
         {"stop", "limit_state", K::flag, "–", "", any,
          "stop the axial loading at its limit state: a peak or a plateau of q and, in "
-         "compression, the contractancy–dilatancy transition, as extract-curves finds them; "
-         "`axial_strain` is then the cap, and a run that reaches it ends `axial_strain_cap` "
+         "compression, the contractancy–dilatancy transition, as extract-curves finds them, "
+         "still found after a quarter more axial strain; `axial_strain` is then the cap, and a "
+         "run that reaches it ends `axial_strain_cap` "
          "(docs/model.md)",
          [](const Scene&) { return std::string("false"); }},
         {"stop", "post_peak_stress_fraction", K::number, "–", "", Bounds::between(0, 1, true, true),
