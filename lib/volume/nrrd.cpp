@@ -9,7 +9,6 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -77,20 +76,6 @@ const std::set<std::string> descriptive_fields = {"content",
                                                   "space",
                                                   "space dimension",
                                                   "comment"};
-
-std::vector<double> numbers(const std::string& h, const std::string& field,
-                            const std::string& value) {
-    std::vector<double> out;
-    for (auto f : split_fields(value, " \t")) {
-        double v = 0;
-        if (!parse_double(f, v))
-            bad(fmt::format("'{}': {} is not numeric: {}", h, field, value));
-        out.push_back(v);
-    }
-    if (out.size() != 3)
-        bad(fmt::format("'{}': {} needs 3 values, found {}", h, field, out.size()));
-    return out;
-}
 
 /// "(a,b,c) (d,e,f) ..." as vectors; "none" is a non-spatial axis, which a scan cannot have.
 std::vector<std::array<double, 3>> vectors(const std::string& h, const std::string& field,
@@ -274,7 +259,7 @@ Scan read_nrrd(const fs::path& header_path, RawVolume& raw) {
         if (fields.count("space units"))
             unit_m = units(h, "space units", fields["space units"]);
     } else if (fields.count("spacings")) {
-        const auto s = numbers(h, "spacings", fields["spacings"]);
+        const auto s = header_numbers(h, "spacings", fields["spacings"], 3);
         lengths = {s[0], s[1], s[2]};
         if (fields.count("units"))
             unit_m = units(h, "units", fields["units"]);
@@ -329,8 +314,17 @@ Scan read_nrrd(const fs::path& header_path, RawVolume& raw) {
         bad(fmt::format("'{}': byte skip must be an integer >= -1", h));
     for (std::int64_t i = 0; i < line_skip && std::getline(data, line); ++i) {
     }
-    std::vector<unsigned char> stored{std::istreambuf_iterator<char>(data),
-                                      std::istreambuf_iterator<char>()};
+    if (!data)
+        bad(fmt::format("'{}' has fewer lines than its line skip ({})", data_path.string(),
+                        line_skip));
+    const std::streamoff start = data.tellg();
+    data.seekg(0, std::ios::end);
+    std::vector<unsigned char> stored(static_cast<std::size_t>(
+        std::max<std::streamoff>(std::streamoff(data.tellg()) - start, 0)));
+    data.seekg(start);
+    data.read(reinterpret_cast<char*>(stored.data()), static_cast<std::streamsize>(stored.size()));
+    if (!data)
+        bad("cannot read voxel data from '" + data_path.string() + "'");
     if (gzip)
         stored = inflate_all(data_path.string(), stored);
     const std::size_t expected = raw.dims.count() * bytes;
@@ -347,7 +341,8 @@ Scan read_nrrd(const fs::path& header_path, RawVolume& raw) {
         bad(fmt::format("'{}' is larger than sizes x type says ({} bytes of voxel data expected, "
                         "{} found)",
                         data_path.string(), expected, stored.size() - offset));
-    raw.bytes.assign(stored.begin() + static_cast<std::ptrdiff_t>(offset), stored.end());
+    stored.erase(stored.begin(), stored.begin() + static_cast<std::ptrdiff_t>(offset));
+    raw.bytes = std::move(stored);
     if (big_endian)
         raw.reverse_byte_order();
     scan.source_dims = raw.dims;

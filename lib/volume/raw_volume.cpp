@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "volume/raw_volume.hpp"
 
+#include "core/error.hpp"
 #include "core/text.hpp"
 
 #include <algorithm>
+#include <fmt/format.h>
 #include <stdexcept>
 
 namespace tomodem::volume {
@@ -48,6 +50,21 @@ void RawVolume::reverse_byte_order() {
     for (std::size_t i = 0; i + b <= bytes.size(); i += b)
         std::reverse(bytes.begin() + static_cast<std::ptrdiff_t>(i),
                      bytes.begin() + static_cast<std::ptrdiff_t>(i + b));
+}
+
+std::vector<double> header_numbers(const std::string& header, const std::string& key,
+                                   const std::string& value, std::size_t expected) {
+    std::vector<double> out;
+    for (auto field : split_fields(value, " \t")) {
+        double v = 0;
+        if (!parse_double(field, v))
+            throw InputError("'" + header + "': " + key + " is not numeric: " + value);
+        out.push_back(v);
+    }
+    if (out.size() != expected)
+        throw InputError(
+            fmt::format("'{}': {} needs {} values, found {}", header, key, expected, out.size()));
+    return out;
 }
 
 std::optional<double> length_unit_m(std::string unit) {

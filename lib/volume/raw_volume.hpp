@@ -65,6 +65,11 @@ template <class Stored, class T> void write_values_as(std::ostream& out, const V
     }
 }
 
+/// The whitespace-separated numbers of a header's `key` (MetaImage, NRRD), exactly `expected`
+/// of them; otherwise an InputError naming `header`.
+std::vector<double> header_numbers(const std::string& header, const std::string& key,
+                                   const std::string& value, std::size_t expected);
+
 /// A length unit's size in metres ("mm", "um", "µm", "micron", "cm", "m", "nm", "inch"), any
 /// case; nothing for a unit we do not know.
 std::optional<double> length_unit_m(std::string unit);

@@ -488,20 +488,6 @@ const std::set<std::string> known_mhd_keys = {"ObjectType",
                                               "ObjectSubType",
                                               "Name"};
 
-std::vector<double> numbers(const std::string& header, const std::string& key,
-                            const std::string& value, std::size_t expected) {
-    std::vector<double> out;
-    for (auto field : split_fields(value, " \t")) {
-        double v = 0;
-        if (!parse_double(field, v))
-            bad("'" + header + "': " + key + " is not numeric: " + value);
-        out.push_back(v);
-    }
-    if (out.size() != expected)
-        bad(fmt::format("'{}': {} needs {} values, found {}", header, key, expected, out.size()));
-    return out;
-}
-
 bool truthy(const std::string& v) {
     const std::string l = to_lower(v);
     return l == "true" || l == "1";
@@ -546,7 +532,7 @@ Scan read_mhd(const fs::path& header_path, RawVolume& raw) {
 
     Scan scan;
     scan.format = "mhd";
-    const auto dim = numbers(h, "DimSize", keys["DimSize"], 3);
+    const auto dim = header_numbers(h, "DimSize", keys["DimSize"], 3);
     for (double d : dim)
         if (d < 1 || d != std::floor(d) || d > 1e6)
             bad("'" + h + "': DimSize must be positive integers");
@@ -565,7 +551,7 @@ Scan read_mhd(const fs::path& header_path, RawVolume& raw) {
     const std::size_t bytes = element_bytes(raw.type);
     const std::string spacing_key = keys.count("ElementSpacing") ? "ElementSpacing" : "ElementSize";
     if (keys.count(spacing_key)) {
-        const auto s = numbers(h, spacing_key, keys[spacing_key], 3);
+        const auto s = header_numbers(h, spacing_key, keys[spacing_key], 3);
         for (double v : s)
             if (!(v > 0) || !std::isfinite(v))
                 bad("'" + h + "': " + spacing_key + " must be positive");
@@ -579,7 +565,7 @@ Scan read_mhd(const fs::path& header_path, RawVolume& raw) {
     // tomodem itself writes.
     for (const char* key : {"Offset", "Origin", "Position"})
         if (keys.count(key)) {
-            const auto o = numbers(h, key, keys[key], 3);
+            const auto o = header_numbers(h, key, keys[key], 3);
             for (double v : o)
                 if (!std::isfinite(v))
                     bad("'" + h + "': " + key + " must be finite");
@@ -588,7 +574,7 @@ Scan read_mhd(const fs::path& header_path, RawVolume& raw) {
         }
     note_first_voxel_centre(scan, h, "Offset");
     if (keys.count("TransformMatrix")) {
-        const auto m = numbers(h, "TransformMatrix", keys["TransformMatrix"], 9);
+        const auto m = header_numbers(h, "TransformMatrix", keys["TransformMatrix"], 9);
         const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
         if (!std::equal(m.begin(), m.end(), identity))
             scan.notes.push_back(fmt::format("'{}': its TransformMatrix (a rotation of the axes) "
