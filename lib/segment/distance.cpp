@@ -164,39 +164,72 @@ volume::Volume<float> distance_to_unset(const volume::Volume<std::uint8_t>& set)
     // Squared distances in x voxel units, in place: single precision between the passes keeps
     // a 1024^3 scan's transform at 4 GiB; each line is worked in double.
     volume::Volume<float> dist(d, set.voxel_size_m, 0.0f);
-    auto& sq = dist.values;
-    for (std::size_t i = 0; i < sq.size(); ++i)
-        sq[i] = set.values[i] ? far : 0.0f;
-    const std::int64_t n[3] = {d.nx, d.ny, d.nz};
-    const std::int64_t stride[3] = {1, d.nx, d.nx * d.ny};
-    for (int axis = 0; axis < 3; ++axis) {
-        const double w = set.voxel_size_m[static_cast<std::size_t>(axis)] / set.voxel_size_m[0];
-        const std::int64_t len = n[axis];
-        if (len == 0)
-            continue;
-        const std::int64_t lines = static_cast<std::int64_t>(sq.size()) / len;
-        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    if (dist.size() == 0)
+        return dist;
+    float* sq = dist.values.data();
+    const std::int64_t nx = d.nx, ny = d.ny, nz = d.nz;
+
+    // Along x the sources are the row's own unset voxels: two sweeps give the nearest one.
+    constexpr std::int64_t none = std::numeric_limits<std::int64_t>::max() / 4;
 #pragma omp parallel
-        {
-            const auto m = static_cast<std::size_t>(len);
-            std::vector<double> line(m), out(m), z(m + 1);
-            std::vector<std::int64_t> v(m);
+    {
+        std::vector<std::int64_t> before(static_cast<std::size_t>(nx));
 #pragma omp for schedule(static)
-            for (std::int64_t l = 0; l < lines; ++l) {
-                const std::int64_t base = (l % n[a1]) * stride[a1] + (l / n[a1]) * stride[a2];
-                for (std::int64_t i = 0; i < len; ++i)
-                    line[static_cast<std::size_t>(i)] =
-                        sq[static_cast<std::size_t>(base + i * stride[axis])];
-                lower_envelope(line.data(), len, w * w, v, z, out);
-                for (std::int64_t i = 0; i < len; ++i)
-                    sq[static_cast<std::size_t>(base + i * stride[axis])] =
-                        static_cast<float>(line[static_cast<std::size_t>(i)]);
+        for (std::int64_t r = 0; r < ny * nz; ++r) {
+            const std::uint8_t* m = set.values.data() + r * nx;
+            std::int64_t last = -none;
+            for (std::int64_t x = 0; x < nx; ++x) {
+                if (!m[x])
+                    last = x;
+                before[static_cast<std::size_t>(x)] = x - last;
+            }
+            float* o = sq + r * nx;
+            std::int64_t next = nx + none;
+            for (std::int64_t x = nx - 1; x >= 0; --x) {
+                if (!m[x])
+                    next = x;
+                const std::int64_t gap = std::min(before[static_cast<std::size_t>(x)], next - x);
+                o[x] = gap >= none ? far : static_cast<float>(gap * gap);
             }
         }
     }
+
+    // Along y and z the lines are strided: a tile of `tile` neighbouring lines (consecutive x)
+    // is read row by row into contiguous lines, so each cache line read serves the whole tile.
+    constexpr std::int64_t tile = 16;
+    const auto along = [&](int axis, std::int64_t len, std::int64_t stride, std::int64_t outer,
+                           std::int64_t outer_stride) {
+        const double w = set.voxel_size_m[static_cast<std::size_t>(axis)] / set.voxel_size_m[0];
+        const std::int64_t tiles_x = (nx + tile - 1) / tile;
+#pragma omp parallel
+        {
+            const auto m = static_cast<std::size_t>(len);
+            std::vector<double> lines(m * tile), out(m), z(m + 1);
+            std::vector<std::int64_t> v(m);
+#pragma omp for schedule(static)
+            for (std::int64_t t = 0; t < outer * tiles_x; ++t) {
+                const std::int64_t x0 = (t % tiles_x) * tile, width = std::min(tile, nx - x0);
+                float* base = sq + (t / tiles_x) * outer_stride + x0;
+                for (std::int64_t i = 0; i < len; ++i)
+                    for (std::int64_t k = 0; k < width; ++k)
+                        lines[static_cast<std::size_t>(k * len + i)] = base[i * stride + k];
+                for (std::int64_t k = 0; k < width; ++k)
+                    lower_envelope(lines.data() + k * len, len, w * w, v, z, out);
+                for (std::int64_t i = 0; i < len; ++i)
+                    for (std::int64_t k = 0; k < width; ++k)
+                        base[i * stride + k] =
+                            static_cast<float>(lines[static_cast<std::size_t>(k * len + i)]);
+            }
+        }
+    };
+    along(1, ny, nx, nz, nx * ny);
+    along(2, nz, nx * ny, ny, nx);
+
     const double to_m = set.voxel_size_m[0];
-    for (auto& v : sq)
-        v = static_cast<float>(std::sqrt(static_cast<double>(v)) * to_m);
+    const auto n = static_cast<std::int64_t>(dist.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i)
+        sq[i] = static_cast<float>(std::sqrt(static_cast<double>(sq[i])) * to_m);
     return dist;
 }
 

@@ -5,8 +5,10 @@
 #include "segment/distance.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <unordered_map>
 
 namespace tomodem::segment {
@@ -56,15 +58,58 @@ struct Levels {
     }
 };
 
+/// A small direct-mapped cache of float bit patterns: a distance map repeats few values over
+/// and over, so nearly every voxel's value is found here instead of in a hash map.
+class BitsCache {
+public:
+    static constexpr int slot_bits = 12;
+    static constexpr std::size_t slots = std::size_t{1} << slot_bits;
+
+    BitsCache() { keys_.fill(empty); }
+    /// The slot of `bits`, and whether it held them already (else it does now).
+    std::pair<std::size_t, bool> find_or_take(std::uint32_t bits) {
+        const std::size_t slot = (bits * 2654435761u) >> (32 - slot_bits);
+        const bool hit = keys_[slot] == bits;
+        keys_[slot] = bits;
+        return {slot, hit};
+    }
+
+private:
+    static constexpr std::uint32_t empty = 0xffffffffu; // a NaN's bits: never a distance
+    std::array<std::uint32_t, slots> keys_;
+};
+
+/// Levels::rank through a BitsCache.
+class RankLookup {
+public:
+    explicit RankLookup(const Levels& levels) : levels_(levels) {}
+    std::uint32_t operator()(float v) {
+        const auto [slot, hit] = cache_.find_or_take(Levels::bits(v));
+        if (!hit)
+            rank_[slot] = levels_.rank(v);
+        return rank_[slot];
+    }
+
+private:
+    const Levels& levels_;
+    BitsCache cache_;
+    std::array<std::uint32_t, BitsCache::slots> rank_{};
+};
+
 /// Each mask voxel's value, once: a distance map's values repeat many times over.
 std::vector<float> distinct_values(const volume::Volume<float>& values,
                                    const volume::Volume<std::uint8_t>& mask, float shift) {
     std::unordered_map<std::uint32_t, float> seen;
+    BitsCache recent;
+    const auto note = [&](float v) {
+        const auto b = Levels::bits(v);
+        if (!recent.find_or_take(b).second)
+            seen.emplace(b, v);
+    };
     for (std::size_t i = 0; i < values.size(); ++i)
         if (mask.values[i]) {
-            seen.emplace(Levels::bits(values.values[i]), values.values[i]);
-            const float shifted = std::max(0.0f, values.values[i] - shift);
-            seen.emplace(Levels::bits(shifted), shifted);
+            note(values.values[i]);
+            note(std::max(0.0f, values.values[i] - shift));
         }
     std::vector<float> out;
     out.reserve(seen.size());
@@ -73,39 +118,63 @@ std::vector<float> distinct_values(const volume::Volume<float>& values,
     return out;
 }
 
+/// Voxels sorted by level (counting sort): those of level r are order[start[r]..start[r + 1]),
+/// in scan order.
+template <class Index> struct ByLevel {
+    std::vector<Index> order;
+    std::vector<std::size_t> start;
+
+    ByLevel(const std::vector<std::uint32_t>& level, const volume::Volume<std::uint8_t>& mask,
+            std::size_t levels)
+        : start(levels + 1, 0) {
+        for (std::size_t i = 0; i < level.size(); ++i)
+            if (mask.values[i])
+                ++start[level[i] + 1];
+        for (std::size_t r = 0; r < levels; ++r)
+            start[r + 1] += start[r];
+        order.resize(start.back());
+        std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t i = 0; i < level.size(); ++i)
+            if (mask.values[i])
+                order[fill[level[i]]++] = static_cast<Index>(i);
+    }
+};
+
 /// Reconstruction by dilation of max(dist - h, 0) under dist, in the mask: the h-maxima
 /// transform. Each voxel rises to the highest level it reaches from a neighbour, capped by its
 /// own distance; the highest levels are settled first (one bucket per level, as the result does
 /// not depend on the order within a level). Returns each voxel's level as a rank of `levels`.
-std::vector<std::uint32_t> h_maxima_transform(const volume::Volume<float>& dist,
-                                              const volume::Volume<std::uint8_t>& mask, float h,
-                                              const Levels& levels,
-                                              const std::vector<std::uint32_t>& dist_rank) {
+template <class Index>
+std::vector<std::uint32_t>
+h_maxima_transform(const volume::Volume<float>& dist, const volume::Volume<std::uint8_t>& mask,
+                   float h, const Levels& levels, const std::vector<std::uint32_t>& dist_rank) {
     std::vector<std::uint32_t> rec(dist.size(), 0);
-    std::vector<std::vector<std::size_t>> bucket(levels.values.size());
+    RankLookup rank(levels);
     for (std::size_t i = 0; i < rec.size(); ++i)
-        if (mask.values[i]) {
-            rec[i] = levels.rank(std::max(0.0f, dist.values[i] - h));
-            bucket[rec[i]].push_back(i);
-        }
-    for (std::size_t r = bucket.size(); r-- > 0;) {
-        auto& here = bucket[r];
-        while (!here.empty()) {
-            const std::size_t i = here.back();
-            here.pop_back();
+        if (mask.values[i])
+            rec[i] = rank(std::max(0.0f, dist.values[i] - h));
+    const ByLevel<Index> start_level(rec, mask, levels.values.size());
+    // Voxels raised to a level after the start, queued there.
+    std::vector<std::vector<Index>> raised(levels.values.size());
+    for (std::size_t r = levels.values.size(); r-- > 0;) {
+        const auto settle = [&](std::size_t i) {
             if (rec[i] != r)
-                continue; // raised again since it was queued
+                return; // raised since it was queued
+            // Outside the mask dist_rank is 0, so no voxel there is ever raised.
             for_face_neighbours(dist.dims, i, [&](std::size_t j) {
-                if (!mask.values[j])
-                    return;
                 const std::uint32_t up = std::min(static_cast<std::uint32_t>(r), dist_rank[j]);
                 if (up > rec[j]) {
                     rec[j] = up;
-                    bucket[up].push_back(j);
+                    raised[up].push_back(static_cast<Index>(j));
                 }
             });
-        }
-        here.shrink_to_fit();
+        };
+        for (std::size_t k = start_level.start[r]; k < start_level.start[r + 1]; ++k)
+            settle(start_level.order[k]);
+        auto& here = raised[r];
+        for (std::size_t k = 0; k < here.size(); ++k) // grows while it is read
+            settle(here[k]);
+        here = {};
     }
     return rec;
 }
@@ -196,6 +265,72 @@ void merge_small_grains(volume::Volume<std::int32_t>& ids, std::uint64_t min_vox
             id = renumbered[static_cast<std::size_t>(into[static_cast<std::size_t>(id)])];
 }
 
+/// Ids 1..n from the markers down the distance map (a priority flood: the queued voxel of
+/// largest distance first, then the earliest queued). Each voxel is queued once, when it takes
+/// an id, so a bucket per distance level holds at most that level's voxels: the buckets are
+/// slices of one array, each read in the order it was filled, with the highest non-empty one
+/// on top, which pops exactly that order.
+template <class Index>
+void flood_from_markers(const volume::Volume<std::uint8_t>& mask,
+                        const std::vector<std::uint32_t>& dist_rank, std::size_t levels,
+                        volume::Volume<std::int32_t>& ids) {
+    ByLevel<Index> capacity(dist_rank, mask, levels);
+    std::vector<Index>& queue = capacity.order;
+    std::vector<std::size_t> head(capacity.start.begin(), capacity.start.end() - 1);
+    std::vector<std::size_t> tail = head;
+    std::size_t top = 0;
+    // Outside the mask ids are -1 during the flood: one array read tells a voxel to take.
+    constexpr std::int32_t outside = -1;
+    for (std::size_t i = 0; i < ids.size(); ++i)
+        if (!mask.values[i])
+            ids.values[i] = outside;
+    auto spread = [&](std::size_t i) {
+        for_face_neighbours(mask.dims, i, [&](std::size_t j) {
+            if (ids.values[j] == 0) {
+                ids.values[j] = ids.values[i];
+                queue[tail[dist_rank[j]]++] = static_cast<Index>(j);
+                top = std::max<std::size_t>(top, dist_rank[j]);
+            }
+        });
+    };
+    // The markers are listed first: spreading labels voxels the scan has not reached yet.
+    std::vector<Index> markers;
+    for (std::size_t i = 0; i < ids.size(); ++i)
+        if (ids.values[i] > 0)
+            markers.push_back(static_cast<Index>(i));
+    for (auto i : markers)
+        spread(i);
+    for (;;) {
+        while (head[top] == tail[top] && top > 0)
+            --top;
+        if (head[top] == tail[top])
+            break;
+        spread(queue[head[top]++]);
+    }
+    for (auto& id : ids.values)
+        id = std::max(id, 0);
+}
+
+template <class Index>
+void split_grains(const volume::Volume<std::uint8_t>& mask, float h,
+                  volume::Volume<std::int32_t>& ids) {
+    const volume::Volume<float> dist = distance_to_unset(mask);
+    const Levels levels(distinct_values(dist, mask, h));
+    std::vector<std::uint32_t> dist_rank(dist.size(), 0);
+#pragma omp parallel
+    {
+        RankLookup rank(levels);
+        const auto n = static_cast<std::int64_t>(dist.size());
+#pragma omp for schedule(static)
+        for (std::int64_t i = 0; i < n; ++i)
+            if (mask.values[static_cast<std::size_t>(i)])
+                dist_rank[static_cast<std::size_t>(i)] =
+                    rank(dist.values[static_cast<std::size_t>(i)]);
+    }
+    regional_maxima(h_maxima_transform<Index>(dist, mask, h, levels, dist_rank), mask, ids);
+    flood_from_markers<Index>(mask, dist_rank, levels.values.size(), ids);
+}
+
 } // namespace
 
 volume::Volume<std::int32_t> separate_grains(const volume::Volume<std::uint8_t>& mask, double h_m,
@@ -203,44 +338,11 @@ volume::Volume<std::int32_t> separate_grains(const volume::Volume<std::uint8_t>&
     volume::Volume<std::int32_t> ids(mask.dims, mask.voxel_size_m, 0);
     if (std::none_of(mask.values.begin(), mask.values.end(), [](std::uint8_t v) { return v; }))
         return ids;
-    const volume::Volume<float> dist = distance_to_unset(mask);
-    const auto h = static_cast<float>(h_m);
-    const Levels levels(distinct_values(dist, mask, h));
-    std::vector<std::uint32_t> dist_rank(dist.size(), 0);
-    for (std::size_t i = 0; i < dist.size(); ++i)
-        if (mask.values[i])
-            dist_rank[i] = levels.rank(dist.values[i]);
-    regional_maxima(h_maxima_transform(dist, mask, h, levels, dist_rank), mask, ids);
-
-    // Priority flood: the queued voxel of largest distance first, then the earliest queued. A
-    // bucket per distance, read in the order it was filled, with the highest non-empty one on
-    // top, pops exactly that order.
-    std::vector<std::vector<std::size_t>> bucket(levels.values.size());
-    std::vector<std::size_t> head(levels.values.size(), 0);
-    std::size_t top = 0;
-    auto spread = [&](std::size_t i) {
-        for_face_neighbours(mask.dims, i, [&](std::size_t j) {
-            if (mask.values[j] && ids.values[j] == 0) {
-                ids.values[j] = ids.values[i];
-                bucket[dist_rank[j]].push_back(j);
-                top = std::max<std::size_t>(top, dist_rank[j]);
-            }
-        });
-    };
-    // The markers are listed first: spreading labels voxels the scan has not reached yet.
-    std::vector<std::size_t> markers;
-    for (std::size_t i = 0; i < ids.size(); ++i)
-        if (ids.values[i] > 0)
-            markers.push_back(i);
-    for (auto i : markers)
-        spread(i);
-    for (;;) {
-        while (head[top] == bucket[top].size() && top > 0)
-            --top;
-        if (head[top] == bucket[top].size())
-            break;
-        spread(bucket[top][head[top]++]);
-    }
+    // 32-bit voxel indices halve the queues' memory wherever they suffice.
+    if (mask.size() <= std::numeric_limits<std::uint32_t>::max())
+        split_grains<std::uint32_t>(mask, static_cast<float>(h_m), ids);
+    else
+        split_grains<std::size_t>(mask, static_cast<float>(h_m), ids);
     const auto& vs = mask.voxel_size_m;
     const double min_volume = pi / 6 * min_diameter_m * min_diameter_m * min_diameter_m;
     merge_small_grains(

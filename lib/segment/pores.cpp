@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <numeric>
+#include <optional>
 
 namespace tomodem::segment {
 
@@ -58,18 +60,26 @@ int closer(int below, std::uint64_t at_below, int above, std::uint64_t at_above,
 int matched_threshold(const Gray& gray, const Mask& specimen, const Histogram& inside,
                       std::uint64_t target, std::uint64_t min_pore_voxels) {
     // Without a size filter the pore volume at t is the cumulative histogram.
-    std::uint64_t cumulative = 0;
-    int first = 0;
-    for (; first < 65535; ++first) {
-        if (cumulative + inside.counts[static_cast<std::size_t>(first)] >= target)
-            break;
-        cumulative += inside.counts[static_cast<std::size_t>(first)];
-    }
-    const std::uint64_t at_first = cumulative + inside.counts[static_cast<std::size_t>(first)];
+    std::vector<std::uint64_t> cumulative(inside.counts.size());
+    std::partial_sum(inside.counts.begin(), inside.counts.end(), cumulative.begin());
+    const auto level_reaching = [&](std::uint64_t volume) {
+        return static_cast<int>(std::lower_bound(cumulative.begin(), cumulative.end(), volume) -
+                                cumulative.begin());
+    };
+    const int first = std::min(level_reaching(target), 65535);
+    const std::uint64_t below_first =
+        first > 0 ? cumulative[static_cast<std::size_t>(first - 1)] : 0;
     if (min_pore_voxels <= 1)
-        return first == 0 ? 0 : closer(first - 1, cumulative, first, at_first, target);
+        return first == 0 ? 0
+                          : closer(first - 1, below_first, first,
+                                   cumulative[static_cast<std::size_t>(first)], target);
 
-    // The size filter only removes voxels, so the kept volume at `first - 1` is below target.
+    // The kept volume grows with t (pores only grow and merge), and it is below the cumulative
+    // histogram, so the level sought lies in the bracket (lo, hi] with kept(lo) < target <=
+    // kept(hi), lo = first - 1 to start with. Each labelling of the candidates is costly, so the
+    // probes are guesses: the voxels the size filter takes change slowly with t, and the level
+    // at which the histogram reaches the target plus the loss last seen below is close to the
+    // one sought. Bisection takes over when two guesses in a row do not halve the bracket.
     auto kept_at = [&](int t) {
         return kept_voxels(candidates_at(gray, specimen, t).parts, min_pore_voxels);
     };
@@ -80,19 +90,28 @@ int matched_threshold(const Gray& gray, const Mask& specimen, const Histogram& i
     std::uint64_t at_hi = kept_at(hi);
     if (at_hi < target)
         return hi;
+    std::optional<std::uint64_t> at_lo;
+    std::uint64_t lost_below = 0;
+    int poor_guesses = 0;
     while (hi - lo > 1) {
-        const int mid = lo + (hi - lo) / 2;
-        const std::uint64_t at_mid = kept_at(mid);
-        if (at_mid >= target) {
-            hi = mid;
-            at_hi = at_mid;
+        const int width = hi - lo;
+        const int probe = poor_guesses >= 2
+                              ? lo + width / 2
+                              : std::clamp(level_reaching(target + lost_below), lo + 1, hi - 1);
+        const std::uint64_t at_probe = kept_at(probe);
+        if (at_probe >= target) {
+            hi = probe;
+            at_hi = at_probe;
         } else {
-            lo = mid;
+            lo = probe;
+            at_lo = at_probe;
+            lost_below = cumulative[static_cast<std::size_t>(probe)] - at_probe;
         }
+        poor_guesses = 2 * (hi - lo) > width ? poor_guesses + 1 : 0;
     }
     if (lo < 0)
         return hi;
-    return closer(lo, kept_at(lo), hi, at_hi, target);
+    return closer(lo, at_lo ? *at_lo : kept_at(lo), hi, at_hi, target);
 }
 
 } // namespace

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Porosity-matched thresholding, background removal, small-pore removal and bad scans.
 #include "core/error.hpp"
+#include "segment/components.hpp"
 #include "segment/pores.hpp"
 
 #include <cmath>
@@ -93,6 +94,53 @@ TEST(Pores, SmallPoresAreRemovedAndThePorosityStillMatched) {
     EXPECT_GT(r.removed_pore_count, 100u);
     EXPECT_NEAR(r.porosity, o.porosity, 1e-3);
     EXPECT_GT(dice(r.pores, s.pores), 0.99);
+}
+
+// The search labels the candidates at a few guessed levels; the level it returns must be the
+// one a scan of every level gives: the first whose kept volume reaches the target, or the one
+// below it if that is closer (the lower on a tie).
+TEST(Pores, TheMatchedThresholdIsTheOneEveryLevelScannedGives) {
+    const volume::Dims d{20, 18, 16};
+    volume::Volume<std::uint16_t> gray(d, {1e-4, 1e-4, 1e-4}, 0);
+    std::mt19937 rng(8);
+    // Smooth dark blobs under fine speckle: the size filter takes a share that changes with t.
+    for (std::int64_t z = 0; z < d.nz; ++z)
+        for (std::int64_t y = 0; y < d.ny; ++y)
+            for (std::int64_t x = 0; x < d.nx; ++x)
+                gray(x, y, z) = static_cast<std::uint16_t>(
+                    400 + 150 * std::sin(0.7 * double(x)) * std::cos(0.5 * double(y + z)) +
+                    double(rng() % 200));
+    const auto kept_at = [&](int t, std::uint64_t min_voxels) {
+        volume::Volume<std::uint8_t> m(d, gray.voxel_size_m, 0);
+        for (std::size_t i = 0; i < m.size(); ++i)
+            m.values[i] = gray.values[i] <= t;
+        const segment::Components parts(m);
+        std::uint64_t kept = 0;
+        for (std::size_t c = 0; c < parts.count(); ++c)
+            if (parts.voxels(c) >= min_voxels)
+                kept += parts.voxels(c);
+        return kept;
+    };
+    for (const std::uint64_t min_voxels : {2u, 8u, 40u})
+        for (const double porosity : {0.01, 0.05, 0.2, 0.5}) {
+            segment::PoreOptions o;
+            o.remove_background = false;
+            o.porosity = porosity;
+            o.min_pore_voxels = min_voxels;
+            const auto target =
+                static_cast<std::uint64_t>(std::llround(porosity * double(gray.size())));
+            int first = 0;
+            while (kept_at(first, min_voxels) < target)
+                ++first;
+            const auto gap = [&](int t) {
+                const auto v = kept_at(t, min_voxels);
+                return v > target ? v - target : target - v;
+            };
+            const int expected = first > 0 && gap(first - 1) <= gap(first) ? first - 1 : first;
+            const auto r = segment::segment_pores(gray, o);
+            ASSERT_TRUE(r.threshold_gray);
+            EXPECT_EQ(*r.threshold_gray, expected) << min_voxels << " voxels, " << porosity;
+        }
 }
 
 TEST(Pores, ExplicitThresholdAndZeroPorosity) {
