@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "segment/components.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -92,7 +93,7 @@ Components::Components(const volume::Volume<std::uint8_t>& mask)
 
     label_.resize(total);
     for (std::int64_t r = 0; r < rows; ++r) {
-        const std::int64_t y = r % ny;
+        const std::int64_t y = r % ny, z = r / ny;
         for (auto i = row_start_[static_cast<std::size_t>(r)];
              i < row_start_[static_cast<std::size_t>(r + 1)]; ++i) {
             const auto root = find_root(parent, static_cast<std::uint32_t>(i));
@@ -100,11 +101,17 @@ Components::Components(const volume::Volume<std::uint8_t>& mask)
                 label_[i] = static_cast<std::uint32_t>(voxels_.size());
                 voxels_.push_back(0);
                 touches_side_.push_back(0);
+                bounds_.push_back({{nx, ny, dims_.nz}, {0, 0, 0}});
             } else {
                 label_[i] = label_[root];
             }
             const Run& run = runs_[i];
             voxels_[label_[i]] += static_cast<std::uint64_t>(run.x1 - run.x0);
+            Bounds& b = bounds_[label_[i]];
+            b.lo = {std::min<std::int64_t>(b.lo[0], run.x0), std::min(b.lo[1], y),
+                    std::min(b.lo[2], z)};
+            b.hi = {std::max<std::int64_t>(b.hi[0], run.x1), std::max(b.hi[1], y + 1),
+                    std::max(b.hi[2], z + 1)};
             if (run.x0 == 0 || run.x1 == nx || y == 0 || y == ny - 1)
                 touches_side_[label_[i]] = 1;
         }

@@ -8,6 +8,7 @@
 // Memory is a few bytes per run, not per voxel, so a 1024^3 mask labels in well under a GiB.
 #include "volume/volume.hpp"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -24,6 +25,12 @@ public:
     std::uint64_t voxels(std::size_t c) const { return voxels_[c]; }
     /// True if component c reaches a side of the scan (x = 0, x = nx-1, y = 0 or y = ny-1).
     bool touches_side(std::size_t c) const { return touches_side_[c] != 0; }
+
+    /// The voxels [lo, hi) along x, y and z that hold component c.
+    struct Bounds {
+        std::array<std::int64_t, 3> lo, hi;
+    };
+    const Bounds& bounds(std::size_t c) const { return bounds_[c]; }
 
     /// Sets to `value` every voxel of `out` that belongs to a component c with select[c] true.
     void paint(volume::Volume<std::uint8_t>& out, const std::vector<bool>& select,
@@ -43,6 +50,7 @@ private:
     std::vector<std::uint32_t> label_; // per run
     std::vector<std::uint64_t> voxels_;
     std::vector<std::uint8_t> touches_side_;
+    std::vector<Bounds> bounds_;
 };
 
 } // namespace tomodem::segment

@@ -2,6 +2,7 @@
 #include "segment/grains.hpp"
 
 #include "core/constants.hpp"
+#include "segment/components.hpp"
 #include "segment/distance.hpp"
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <unordered_map>
 
 namespace tomodem::segment {
@@ -311,9 +313,11 @@ void flood_from_markers(const volume::Volume<std::uint8_t>& mask,
         id = std::max(id, 0);
 }
 
+/// The grains of `mask` as ids 1..n in `ids`, numbered in the scan order of their markers'
+/// first voxels; returns the index of each marker's first voxel.
 template <class Index>
-void split_grains(const volume::Volume<std::uint8_t>& mask, float h,
-                  volume::Volume<std::int32_t>& ids) {
+std::vector<std::size_t> split_grains(const volume::Volume<std::uint8_t>& mask, float h,
+                                      volume::Volume<std::int32_t>& ids) {
     const volume::Volume<float> dist = distance_to_unset(mask);
     const Levels levels(distinct_values(dist, mask, h));
     std::vector<std::uint32_t> dist_rank(dist.size(), 0);
@@ -328,7 +332,13 @@ void split_grains(const volume::Volume<std::uint8_t>& mask, float h,
                     rank(dist.values[static_cast<std::size_t>(i)]);
     }
     regional_maxima(h_maxima_transform<Index>(dist, mask, h, levels, dist_rank), mask, ids);
+    // regional_maxima numbers a marker where the scan first meets it.
+    std::vector<std::size_t> first_voxels;
+    for (std::size_t i = 0; i < ids.size(); ++i)
+        if (ids.values[i] == static_cast<std::int32_t>(first_voxels.size()) + 1)
+            first_voxels.push_back(i);
     flood_from_markers<Index>(mask, dist_rank, levels.values.size(), ids);
+    return first_voxels;
 }
 
 } // namespace
@@ -336,13 +346,84 @@ void split_grains(const volume::Volume<std::uint8_t>& mask, float h,
 volume::Volume<std::int32_t> separate_grains(const volume::Volume<std::uint8_t>& mask, double h_m,
                                              double min_diameter_m) {
     volume::Volume<std::int32_t> ids(mask.dims, mask.voxel_size_m, 0);
-    if (std::none_of(mask.values.begin(), mask.values.end(), [](std::uint8_t v) { return v; }))
+    const Components parts(mask);
+    if (parts.count() == 0)
         return ids;
-    // 32-bit voxel indices halve the queues' memory wherever they suffice.
-    if (mask.size() <= std::numeric_limits<std::uint32_t>::max())
-        split_grains<std::uint32_t>(mask, static_cast<float>(h_m), ids);
-    else
-        split_grains<std::size_t>(mask, static_cast<float>(h_m), ids);
+    const volume::Volume<std::int32_t> part = parts.ids();
+    const auto h = static_cast<float>(h_m);
+    const std::array<std::int64_t, 3> scan{mask.dims.nx, mask.dims.ny, mask.dims.nz};
+
+    // Components share no voxel face, so a path from one to another crosses an unset voxel no
+    // farther than its end: each component's distances, markers and flood are its own. Each is
+    // split apart in the box of its bounds and a voxel of margin (where the scan goes on), which
+    // fits in cache where the whole scan does not, and they are split in parallel.
+    std::vector<std::vector<std::size_t>> first_voxels(parts.count());
+    const auto split_component = [&](std::size_t c) {
+        auto [lo, hi] = parts.bounds(c);
+        for (std::size_t a = 0; a < 3; ++a) {
+            lo[a] = std::max<std::int64_t>(0, lo[a] - 1);
+            hi[a] = std::min(scan[a], hi[a] + 1);
+        }
+        const volume::Dims box{hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+        volume::Volume<std::uint8_t> own(box, mask.voxel_size_m, 0);
+        const auto label = static_cast<std::int32_t>(c + 1);
+        for (std::int64_t z = 0; z < box.nz; ++z)
+            for (std::int64_t y = 0; y < box.ny; ++y)
+                for (std::int64_t x = 0; x < box.nx; ++x)
+                    own(x, y, z) = part(lo[0] + x, lo[1] + y, lo[2] + z) == label;
+        volume::Volume<std::int32_t> grains(box, mask.voxel_size_m, 0);
+        // 32-bit voxel indices halve the queues' memory wherever they suffice.
+        const auto first = box.count() <= std::numeric_limits<std::uint32_t>::max()
+                               ? split_grains<std::uint32_t>(own, h, grains)
+                               : split_grains<std::size_t>(own, h, grains);
+        for (std::int64_t z = 0; z < box.nz; ++z)
+            for (std::int64_t y = 0; y < box.ny; ++y)
+                for (std::int64_t x = 0; x < box.nx; ++x)
+                    if (own(x, y, z))
+                        ids(lo[0] + x, lo[1] + y, lo[2] + z) = grains(x, y, z);
+        for (const std::size_t i : first) {
+            const auto x = static_cast<std::int64_t>(i) % box.nx,
+                       y = static_cast<std::int64_t>(i) / box.nx % box.ny,
+                       z = static_cast<std::int64_t>(i) / (box.nx * box.ny);
+            first_voxels[c].push_back(ids.index(lo[0] + x, lo[1] + y, lo[2] + z));
+        }
+    };
+    // A component of more than half the mask (a mask whose aggregates touch throughout) is split
+    // alone, with every thread on its distance transform; the others one per thread, largest first.
+    std::vector<std::size_t> order(parts.count());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return parts.voxels(a) > parts.voxels(b);
+    });
+    std::uint64_t mask_voxels = 0;
+    for (std::size_t c = 0; c < parts.count(); ++c)
+        mask_voxels += parts.voxels(c);
+    std::size_t shared_from = 0;
+    if (2 * parts.voxels(order[0]) > mask_voxels)
+        split_component(order[shared_from++]);
+    const auto shared = static_cast<std::int64_t>(order.size());
+#pragma omp parallel for schedule(dynamic, 1)
+    for (auto k = static_cast<std::int64_t>(shared_from); k < shared; ++k)
+        split_component(order[static_cast<std::size_t>(k)]);
+
+    // Component c's grain g becomes the grain numbered by its marker's first voxel in the scan,
+    // as in one flood over the whole mask.
+    std::vector<std::size_t> offset(parts.count() + 1, 0);
+    std::vector<std::pair<std::size_t, std::size_t>> by_scan; // (first voxel, grain slot)
+    for (std::size_t c = 0; c < parts.count(); ++c) {
+        offset[c + 1] = offset[c] + first_voxels[c].size();
+        for (std::size_t g = 0; g < first_voxels[c].size(); ++g)
+            by_scan.emplace_back(first_voxels[c][g], offset[c] + g);
+    }
+    std::sort(by_scan.begin(), by_scan.end());
+    std::vector<std::int32_t> renumbered(by_scan.size());
+    for (std::size_t k = 0; k < by_scan.size(); ++k)
+        renumbered[by_scan[k].second] = static_cast<std::int32_t>(k + 1);
+    for (std::size_t i = 0; i < ids.size(); ++i)
+        if (ids.values[i] > 0)
+            ids.values[i] = renumbered[offset[static_cast<std::size_t>(part.values[i] - 1)] +
+                                       static_cast<std::size_t>(ids.values[i] - 1)];
+
     const auto& vs = mask.voxel_size_m;
     const double min_volume = pi / 6 * min_diameter_m * min_diameter_m * min_diameter_m;
     merge_small_grains(

@@ -61,6 +61,25 @@ TEST(Components, AgreeWithAFloodFillOnRandomMasks) {
         ASSERT_EQ(c.count(), expected.size()) << density;
         for (std::size_t i = 0; i < c.count(); ++i)
             EXPECT_EQ(c.voxels(i), expected[i]) << density << " component " << i;
+        // Each component's bounds are those of its voxels.
+        const auto ids = c.ids();
+        std::vector<segment::Components::Bounds> boxes(
+            c.count(), {{m.dims.nx, m.dims.ny, m.dims.nz}, {0, 0, 0}});
+        for (std::int64_t z = 0; z < m.dims.nz; ++z)
+            for (std::int64_t y = 0; y < m.dims.ny; ++y)
+                for (std::int64_t x = 0; x < m.dims.nx; ++x)
+                    if (const auto id = ids(x, y, z); id > 0) {
+                        auto& b = boxes[static_cast<std::size_t>(id - 1)];
+                        const std::array<std::int64_t, 3> p{x, y, z};
+                        for (std::size_t a = 0; a < 3; ++a) {
+                            b.lo[a] = std::min(b.lo[a], p[a]);
+                            b.hi[a] = std::max(b.hi[a], p[a] + 1);
+                        }
+                    }
+        for (std::size_t i = 0; i < c.count(); ++i) {
+            EXPECT_EQ(c.bounds(i).lo, boxes[i].lo) << density << " component " << i;
+            EXPECT_EQ(c.bounds(i).hi, boxes[i].hi) << density << " component " << i;
+        }
     }
 }
 
