@@ -368,19 +368,26 @@ volume::Volume<std::int32_t> separate_grains(const volume::Volume<std::uint8_t>&
         volume::Volume<std::uint8_t> own(box, mask.voxel_size_m, 0);
         const auto label = static_cast<std::int32_t>(c + 1);
         for (std::int64_t z = 0; z < box.nz; ++z)
-            for (std::int64_t y = 0; y < box.ny; ++y)
+            for (std::int64_t y = 0; y < box.ny; ++y) {
+                const std::int32_t* from = &part(lo[0], lo[1] + y, lo[2] + z);
+                std::uint8_t* to = &own(0, y, z);
                 for (std::int64_t x = 0; x < box.nx; ++x)
-                    own(x, y, z) = part(lo[0] + x, lo[1] + y, lo[2] + z) == label;
+                    to[x] = from[x] == label;
+            }
         volume::Volume<std::int32_t> grains(box, mask.voxel_size_m, 0);
         // 32-bit voxel indices halve the queues' memory wherever they suffice.
         const auto first = box.count() <= std::numeric_limits<std::uint32_t>::max()
                                ? split_grains<std::uint32_t>(own, h, grains)
                                : split_grains<std::size_t>(own, h, grains);
         for (std::int64_t z = 0; z < box.nz; ++z)
-            for (std::int64_t y = 0; y < box.ny; ++y)
+            for (std::int64_t y = 0; y < box.ny; ++y) {
+                const std::uint8_t* in = &own(0, y, z);
+                const std::int32_t* from = &grains(0, y, z);
+                std::int32_t* to = &ids(lo[0], lo[1] + y, lo[2] + z);
                 for (std::int64_t x = 0; x < box.nx; ++x)
-                    if (own(x, y, z))
-                        ids(lo[0] + x, lo[1] + y, lo[2] + z) = grains(x, y, z);
+                    if (in[x])
+                        to[x] = from[x];
+            }
         for (const std::size_t i : first) {
             const auto x = static_cast<std::int64_t>(i) % box.nx,
                        y = static_cast<std::int64_t>(i) / box.nx % box.ny,
