@@ -23,9 +23,9 @@ namespace tomodem::segment {
 /// first voxel (z, then y, then x). h_m, in metres, is the dynamic a hill of the distance map
 /// needs to seed a grain. A grain of equivalent diameter below min_diameter_m is a splinter of
 /// the split, not an aggregate: it joins the grain of at least that size it shares most voxel
-/// faces with (kept if it touches none). Deterministic: only the distance transform and the
-/// ranking of its values are multi-threaded, and the flood breaks ties of equal distance in the
-/// order voxels were queued.
+/// faces with (kept if it touches none). Deterministic: the connected components of the mask
+/// are split in parallel, each on its own (they cannot exchange voxels), and the flood breaks
+/// ties of equal distance in the order voxels were queued.
 volume::Volume<std::int32_t> separate_grains(const volume::Volume<std::uint8_t>& mask, double h_m,
                                              double min_diameter_m = 0);
 
