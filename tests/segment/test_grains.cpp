@@ -110,6 +110,18 @@ TEST(Grains, AnElongatedRoughGrainStaysOne) {
         EXPECT_LE(id, 1);
 }
 
+// The components are split one by one, but the ids follow the markers in the scan, as one
+// flood over the whole mask numbers them: ball A starts first in the scan (z = 1), ball B's
+// marker (its centre, z = 6) comes before A's (z = 9).
+TEST(Grains, AreNumberedByTheirMarkersInTheScanWhicheverComponentStartsFirst) {
+    Mask m({40, 24, 20}, {0.25e-3, 0.25e-3, 0.25e-3}, 0);
+    add_ellipsoid(m, 10, 12, 9, 8, 8, 8); // A
+    add_ellipsoid(m, 30, 12, 6, 3, 3, 3); // B
+    const auto ids = segment::separate_grains(m, 0.5e-3);
+    EXPECT_EQ(ids(30, 12, 6), 1);
+    EXPECT_EQ(ids(10, 12, 9), 2);
+}
+
 TEST(Grains, SameIdsWhateverTheThreadCount) {
     Mask m({40, 40, 30}, {0.25e-3, 0.25e-3, 0.3e-3}, 0);
     std::mt19937 rng(11);
