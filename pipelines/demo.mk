@@ -7,9 +7,9 @@
 #
 # Demo size: 1000 spheres in a 16 mm cube; uniaxial tests at 0.25 /s (compression) and
 # 0.1 /s (tension), slow enough for the unbalanced force guard; triaxial tests at 10 /s, each
-# run to its limit state (a plateau and the contractancy-dilatancy transition, at 3.5 to 4.1 %
+# run to its limit state (a peak and the contractancy-dilatancy transition, at 3.7 to 4.4 %
 # axial strain); a 1.6 ms hydrostatic ramp to 650 MPa; uc and tx650 again with a weakened
-# mortar. About 5 minutes on two cores, most of it dem-run. The strengths are those of the illustrative parameters (pipelines/materials/),
+# mortar. About 2.5 minutes on two cores, most of it dem-run. The strengths are those of the illustrative parameters (pipelines/materials/),
 # not calibrated ones: `make report` shows how the error falls with slower loading, more
 # spheres and a smaller time step.
 OUT          ?= out/demo
