@@ -13,9 +13,13 @@ if(describe MATCHES "^(v[^-]*)-0-g" AND NOT CMAKE_MATCH_1 STREQUAL "v${SEMANTIC}
   message(WARNING "tomodem: HEAD is tagged ${CMAKE_MATCH_1} but CMakeLists.txt says VERSION "
                   "${SEMANTIC}; fix one of them")
 endif()
+# The commit sits in a section of its own, at a fixed size: pipelines/tool-content-hash hashes a
+# tool with that section zeroed, so a rebuild that changes only the commit changes no hash.
+string(SUBSTRING "${describe}" 0 63 describe)
 string(CONCAT content "namespace tomodem {\n"
   "const char* semantic_version() { return \"${SEMANTIC}\"; }\n"
-  "const char* git_describe() { return \"${describe}\"; }\n"
+  "[[gnu::section(\".tomodem_commit\"), gnu::used]] static const char commit[64] = \"${describe}\";\n"
+  "const char* git_describe() { return commit; }\n"
   "} // namespace tomodem\n")
 if(EXISTS ${OUTPUT})
   file(READ ${OUTPUT} old)

@@ -73,6 +73,7 @@ MATERIALS_MORTAR    := $(CALIBRATION_DIR)/mortar.toml
 MATERIALS_AGGREGATE := $(CALIBRATION_DIR)/rock.toml
 MATERIALS_INTERFACE := $(CALIBRATION_DIR)/interface.toml
 CALIBRATE := $(BIN)/calibrate
+$(call tool_rules,calibrate)
 # The figures say how much of what the materials were calibrated on is assumed.
 count_in = $(shell grep -c $(call shell_quote,$(1)) $(2) 2>/dev/null || echo 0)
 FIGURE_CAPTION ?= micro-parameters calibrated (05-calibration) on targets of which \
@@ -117,13 +118,13 @@ targets_of.rock = $(TARGETS_ROCK)
 $(CALIBRATION_DIR)/mortar.toml: $(TARGETS_MORTAR)
 $(CALIBRATION_DIR)/rock.toml: $(TARGETS_ROCK)
 $(CALIBRATION_DIR)/%.toml: $(CALIBRATION_DIR)/%-scene.toml $(PACKING) $(CALIBRATION_DIR)/params \
-    $(CALIBRATE)
+    $(call tool,calibrate)
 	$(DEM_LAUNCH) $(CALIBRATE) $< --packing $(PACKING) --targets $(targets_of.$*) -o $@ \
 	  --threads $(dem_threads) --report $(@D)/$*-report.json -q --log $(@D)/$*.log \
 	  $(CALIBRATE_FLAGS) $(keep_warnings)
 
 $(CALIBRATION_DIR)/interface.toml: $(CALIBRATION_DIR)/interface-scene.toml $(SPECIMEN) \
-    $(CALIBRATION_DIR)/params $(CALIBRATION_DIR)/interface-params $(CALIBRATE)
+    $(CALIBRATION_DIR)/params $(CALIBRATION_DIR)/interface-params $(call tool,calibrate)
 	$(DEM_LAUNCH) $(CALIBRATE) $< --packing $(SPECIMEN) --concrete-compressive-strength $(CONCRETE_STRENGTH) \
 	  $(foreach t,$(CONCRETE_TRIAXIAL),--triaxial-limit $(t)) \
 	  -o $@ --threads $(dem_threads) --report $(@D)/interface-report.json -q \

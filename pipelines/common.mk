@@ -21,6 +21,24 @@ BIN ?= $(if $(wildcard $(ROOT)/CMakeLists.txt),$(ROOT)/build/bin,$(abspath $(ROO
 
 .PHONY: FORCE help
 
+# A stage depends on its tool's content hash, $(OUT)/.tool-hashes/<tool>.sha256, not on the
+# executable: pipelines/tool-content-hash hashes it with its commit stamp zeroed, and the file is
+# rewritten only when the hash changes. So a rebuild that stamps another commit into a tool and
+# changes none of its code (a commit elsewhere) leaves its results standing; a changed tool
+# reruns what it made. $(call tool,NAME) is that prerequisite; $(call tool_rules,NAMES) writes
+# their rules (once each) where OUT is known.
+tool = $(OUT)/.tool-hashes/$(1).sha256
+define tool_rule
+ifndef tool_rule_$(1)
+tool_rule_$(1) := 1
+$(call tool,$(1)): $(BIN)/$(1)
+	@mkdir -p $$(@D)
+	@$(PIPELINES)/tool-content-hash $$< > $$@.tmp
+	@if cmp -s $$@.tmp $$@; then rm $$@.tmp; else mv $$@.tmp $$@; fi
+endif
+endef
+tool_rules = $(foreach t,$(1),$(eval $(call tool_rule,$(t))))
+
 ##   TOOL_WARNINGS=show|keep  warnings of dem-run and extract-curves as they come, or kept in
 ##                      <target>.warnings for a summary at the end (demo.mk)      [show]
 TOOL_WARNINGS ?= show

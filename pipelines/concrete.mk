@@ -22,6 +22,7 @@ include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 SCAN ?= $(ROOT)/sample_data/scan
 ##   OUT=<dir>          where every stage writes its folder        [out/concrete]
 OUT  ?= out/concrete
+$(call tool_rules,convert-scan segment-pores segment-aggregates tag-phases)
 ##   LABELS=<file>      phase labels to tag the spheres with, instead of segmenting SCAN: a
 ##                      .vdb (e.g. sample_data/truth.vdb, the phantom's ground truth) or an
 ##                      8-bit .tif/.tiff or .mhd of codes 0-3 (a segmentation from Fiji)
@@ -102,7 +103,7 @@ SEGMENT_SCAN       := $(if $(strip $(SCAN_ARGS)),$(SCAN_DIR)/scan.vdb,$(SCAN))
 SEGMENT_SCAN_FILES := $(if $(strip $(SCAN_ARGS)),$(SEGMENT_SCAN),$(SCAN_FILES))
 $(SCAN_DIR)/params: FORCE
 	$(call write_params,$(SCAN_ARGS))
-$(SCAN_DIR)/scan.vdb: $(SCAN_FILES) $(SCAN_DIR)/params $(BIN)/convert-scan
+$(SCAN_DIR)/scan.vdb: $(SCAN_FILES) $(SCAN_DIR)/params $(call tool,convert-scan)
 	$(BIN)/convert-scan $(SCAN) $@ $(SCAN_ARGS) --report $(@D)/report.json -q
 .PHONY: scan
 ##   scan        the scan as the segmentation reads it (00-scan/scan.vdb, with ROI, BINNING,
@@ -116,12 +117,12 @@ AGGREGATES_ARGS = $(if $(SEGMENT_WINDOW),--window $(SEGMENT_WINDOW)) \
 # The scan read is a parameter too: giving or dropping ROI switches between two inputs.
 $(PORES_DIR)/params: FORCE
 	$(call write_params,$(SEGMENT_SCAN) $(PORES_ARGS))
-$(PORES_DIR)/pores.vdb: $(SEGMENT_SCAN_FILES) $(PORES_DIR)/params $(BIN)/segment-pores
+$(PORES_DIR)/pores.vdb: $(SEGMENT_SCAN_FILES) $(PORES_DIR)/params $(call tool,segment-pores)
 	$(BIN)/segment-pores $(SEGMENT_SCAN) -o $@ $(PORES_ARGS) --report $(@D)/report.json -q
 $(AGGREGATES_DIR)/params: FORCE
 	$(call write_params,$(AGGREGATES_ARGS))
 $(AGGREGATES_DIR)/phases.vdb: $(SEGMENT_SCAN_FILES) $(PORES_DIR)/pores.vdb \
-    $(AGGREGATES_DIR)/params $(BIN)/segment-aggregates
+    $(AGGREGATES_DIR)/params $(call tool,segment-aggregates)
 	$(BIN)/segment-aggregates $(SEGMENT_SCAN) --pores $(PORES_DIR)/pores.vdb -o $@ \
 	  $(AGGREGATES_ARGS) --slice-png $(@D)/slice.png --histogram-png $(@D)/histogram.png \
 	  --histogram-svg $(@D)/histogram.svg \
@@ -137,7 +138,7 @@ $(SPECIMEN_DIR)/params: FORCE
 	$(call write_params,$(TAG_ARGS))
 $(SPECIMEN): $(PACKING) $(LABELS_FILE) $(if $(LABELS),$(wildcard $(basename $(LABELS)).raw)) \
     $(AGGREGATE_IDS) $(if $(AGGREGATE_IDS),$(wildcard $(basename $(AGGREGATE_IDS)).raw)) \
-    $(SPECIMEN_DIR)/params $(BIN)/tag-phases
+    $(SPECIMEN_DIR)/params $(call tool,tag-phases)
 	$(BIN)/tag-phases -p $< -l $(LABELS_FILE) -o $@ $(TAG_ARGS) --vtu $(@D)/cells.vtu \
 	  $(if $(AGGREGATE_IDS),--aggregate-ids $(AGGREGATE_IDS)) --report $(@D)/report.json -q
 ##   specimen    the numerical concrete specimen (05-specimen/specimen.h5)

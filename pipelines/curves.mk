@@ -52,6 +52,7 @@ EXPERIMENTAL_hydrostatic ?=
 EXPERIMENTAL_triaxial ?=
 
 EXTRACT_CURVES := $(BIN)/extract-curves
+$(call tool_rules,extract-curves)
 ##   FIGURE_CAPTION="..."     a line under every figure's title (concrete.mk: where the
 ##                            micro-parameters come from)                       [none]
 FIGURE_CAPTION ?=
@@ -77,7 +78,7 @@ $(CURVES_DIR)/%/params: FORCE
 	$(call write_params,$(call curves_args_of,$*))
 
 $(CURVES_DIR)/%/curves.csv $(CURVES_DIR)/%/limits.json $(CURVES_DIR)/%/curves.png: \
-    $(RESULTS_DIR)/%/result.h5 $(CURVES_DIR)/%/params $(EXTRACT_CURVES)
+    $(RESULTS_DIR)/%/result.h5 $(CURVES_DIR)/%/params $(call tool,extract-curves)
 	$(EXTRACT_CURVES) $< -o $(@D)/curves.csv --limits $(@D)/limits.json \
 	  --plot $(@D)/curves $(call curves_args_of,$*) -q $(keep_warnings)
 
@@ -95,7 +96,7 @@ figure_args_of = $(if $(filter limit-states,$(1)),--fit-range $(CURVES_FIT_RANGE
 define figure_rule
 $(FIGURES_DIR)/$(1).png $(FIGURES_DIR)/$(1).svg $(FIGURES_DIR)/$(1).gnu &: \
     $(foreach t,$(call tests_of_type,$(1)),$(call result_of,$(t))) \
-    $(FIGURES_DIR)/$(1).params $(EXTRACT_CURVES) $(EXPERIMENTAL_$(1)) $(CAPTION_FILE)
+    $(FIGURES_DIR)/$(1).params $(call tool,extract-curves) $(EXPERIMENTAL_$(1)) $(CAPTION_FILE)
 	$(EXTRACT_CURVES) $(foreach t,$(call tests_of_type,$(1)),$(call result_of,$(t))) \
 	  --plot $(FIGURES_DIR)/$(1) $(call figure_args_of,$(1)) $$(caption_args) -q $$(keep_warnings)
 endef
@@ -111,7 +112,7 @@ PATH_TESTS = $(filter-out $(SUMMARY_TESTS),$(TESTS))
 # With the weakened-mortar tests of tests.mk (WEAKENED_MORTAR), their finding too.
 $(FIGURES_DIR)/limit-states.csv $(FIGURES_DIR)/limit-states.json $(STRESS_PATHS) &: \
     $(foreach t,$(SUMMARY_TESTS),$(call result_of,$(t))) $(FIGURES_DIR)/limit-states.params \
-    $(EXTRACT_CURVES) $(WEAKENED_RESULTS) $(CAPTION_FILE)
+    $(call tool,extract-curves) $(WEAKENED_RESULTS) $(CAPTION_FILE)
 	$(EXTRACT_CURVES) $(foreach t,$(SUMMARY_TESTS),$(call result_of,$(t))) \
 	  --summary $(FIGURES_DIR)/limit-states.csv --limits $(FIGURES_DIR)/limit-states.json \
 	  --stress-paths $(FIGURES_DIR)/stress-paths $(call figure_args_of,limit-states) $(caption_args) \
@@ -126,7 +127,7 @@ $(FIGURES_DIR)/limit-states.png $(FIGURES_DIR)/limit-states.svg &: \
 	mv $(FIGURES_DIR)/limit-states.tmp.svg $(FIGURES_DIR)/limit-states.svg
 
 $(FIGURES_DIR)/stages.csv: $(foreach t,$(PATH_TESTS),$(call result_of,$(t))) \
-    $(FIGURES_DIR)/limit-states.params $(EXTRACT_CURVES)
+    $(FIGURES_DIR)/limit-states.params $(call tool,extract-curves)
 	$(EXTRACT_CURVES) $(foreach t,$(PATH_TESTS),$(call result_of,$(t))) --stages $@ \
 	  $(call figure_args_of,limit-states) -q $(keep_warnings)
 

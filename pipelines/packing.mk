@@ -18,6 +18,7 @@ RADIUS_RATIO ?= 4
 ##   PACKING_SEED=<n>   seed of the packing                                    [1]
 PACKING_SEED ?= 1
 
+$(call tool_rules,mesh-cube pack-spheres)
 MESH_DIR    := $(OUT)/03-mesh
 PACKING_DIR := $(OUT)/04-packing
 PACKING     := $(PACKING_DIR)/packing.h5
@@ -25,13 +26,13 @@ PACKING     := $(PACKING_DIR)/packing.h5
 MESH_ARGS = --cube $(CUBE_EDGE) --spheres $(SPHERES) --radius-ratio $(RADIUS_RATIO)
 $(MESH_DIR)/params: FORCE
 	$(call write_params,$(MESH_ARGS))
-$(MESH_DIR)/mesh.h5: $(MESH_DIR)/params $(BIN)/mesh-cube
+$(MESH_DIR)/mesh.h5: $(MESH_DIR)/params $(call tool,mesh-cube)
 	$(BIN)/mesh-cube -o $@ $(MESH_ARGS) --vtu $(@D)/mesh.vtu --report $(@D)/report.json -q
 
 PACKING_ARGS = --spheres $(SPHERES) --radius-ratio $(RADIUS_RATIO) --seed $(PACKING_SEED)
 $(PACKING_DIR)/params: FORCE
 	$(call write_params,$(PACKING_ARGS))
-$(PACKING): $(MESH_DIR)/mesh.h5 $(PACKING_DIR)/params $(BIN)/pack-spheres
+$(PACKING): $(MESH_DIR)/mesh.h5 $(PACKING_DIR)/params $(call tool,pack-spheres)
 	$(BIN)/pack-spheres -m $< -o $@ $(PACKING_ARGS) --vtp $(@D)/packing.vtp \
 	  --report $(@D)/report.json -q
 

@@ -63,17 +63,18 @@ R := $(REPORT_OUT)
 $(R)/specimens/params: FORCE
 	$(call write_params,--cube $(CUBE_EDGE) --radius-ratio $(RADIUS_RATIO) --seed $(PACKING_SEED) \
 	  $(TAG_ARGS))
-$(R)/specimens/n%/mesh.h5: $(R)/specimens/params $(BIN)/mesh-cube
+$(R)/specimens/n%/mesh.h5: $(R)/specimens/params $(call tool,mesh-cube)
 	@mkdir -p $(@D)
 	$(BIN)/mesh-cube -o $@ --cube $(CUBE_EDGE) --radius-ratio $(RADIUS_RATIO) --spheres $* -q
-$(R)/specimens/n%/packing.h5: $(R)/specimens/n%/mesh.h5 $(BIN)/pack-spheres
+$(R)/specimens/n%/packing.h5: $(R)/specimens/n%/mesh.h5 $(call tool,pack-spheres)
 	$(BIN)/pack-spheres -m $< -o $@ --radius-ratio $(RADIUS_RATIO) --spheres $* \
 	  --seed $(PACKING_SEED) --report $(@D)/packing.json -q
 turn_columns_2 := $$$$2,$$$$3,$$$$1
 turn_columns_3 := $$$$3,$$$$1,$$$$2
+$(call tool_rules,import-packing)
 # $(call turned_rules,K): n<N>/o<K>/packing.h5, through import-packing's CSV.
 define turned_rules
-$(R)/specimens/n%/o$(1)/packing.h5: $(R)/specimens/n%/packing.h5 $(BIN)/import-packing
+$(R)/specimens/n%/o$(1)/packing.h5: $(R)/specimens/n%/packing.h5 $(call tool,import-packing)
 	@mkdir -p $$(@D)
 	$(BIN)/import-packing $$< $$(@D)/unturned.csv -q
 	awk -F, -v OFS=, '/^#|^x_m/ { next } { print $(turn_columns_$(1)),$$$$4 }' $$(@D)/unturned.csv \
@@ -82,7 +83,7 @@ $(R)/specimens/n%/o$(1)/packing.h5: $(R)/specimens/n%/packing.h5 $(BIN)/import-p
 	rm $$(@D)/unturned.csv $$(@D)/turned.csv
 endef
 $(foreach k,$(REPORT_TURNS),$(eval $(call turned_rules,$(k))))
-$(R)/specimens/%/specimen.h5: $(R)/specimens/%/packing.h5 $(LABELS_FILE) $(BIN)/tag-phases
+$(R)/specimens/%/specimen.h5: $(R)/specimens/%/packing.h5 $(LABELS_FILE) $(call tool,tag-phases)
 	$(BIN)/tag-phases -p $< -l $(LABELS_FILE) -o $@ $(TAG_ARGS) --report $(@D)/tags.json -q
 
 # --- the runs: <test>/n<spheres>_r<rate>_s<safety>[_o<turn>] ---------------------------------
@@ -106,11 +107,11 @@ $(R)/runs/$(1)/$(2)/scene.toml: TIME_STEP_SAFETY_$(1) := $(call run_field,s,$(2)
 $(R)/runs/$(1)/$(2)/scene.toml: FORCE $(MATERIAL_FRAGMENTS)
 	$$(call write_scene,$(1))
 $(R)/runs/$(1)/$(2)/result.h5 $(R)/runs/$(1)/$(2)/report.json &: $(R)/runs/$(1)/$(2)/scene.toml \
-    $(call run_specimen,$(2)) $(DEM_RUN)
+    $(call run_specimen,$(2)) $(call tool,dem-run)
 	$(DEM_LAUNCH) $(DEM_RUN) $$< -o $$(@D)/result.h5 --packing $(call run_specimen,$(2)) \
 	  --threads $(DEM_THREADS) --report $$(@D)/report.json -q
 $(R)/runs/$(1)/$(2)/row.csv: $(R)/runs/$(1)/$(2)/result.h5 $(R)/runs/$(1)/$(2)/report.json \
-    $(EXTRACT_CURVES) $(PIPELINES)/report/row.awk
+    $(call tool,extract-curves) $(PIPELINES)/report/row.awk
 	$(EXTRACT_CURVES) $$< --summary $$(@D)/summary.csv --plot $$(@D)/curves -q
 	awk -F, -v test=$(1) -v spheres=$(call run_field,n,$(2)) -v rate=$(call run_field,r,$(2)) \
 	  -v safety=$(call run_field,s,$(2)) -v turn=$(call run_turn,$(2)) -f $(PIPELINES)/report/row.awk \

@@ -16,6 +16,7 @@ include $(dir $(SRMK))common.mk
 ## Segmentation report:
 ##   OUT=<dir>          where the report goes                        [out/segmentation-report]
 OUT ?= out/segmentation-report
+$(call tool_rules,make-phantom convert-scan segment-pores segment-aggregates score-segmentation)
 ##   SIZE=<n>           phantom size, voxels per side                [256]
 SIZE ?= 256
 ##   CASES="..."        phantoms as n<noise std>-s<seed>[-r<ring amplitude, gray levels>]
@@ -47,29 +48,29 @@ run_boundary = $(word 3,$(subst -, ,$(1)))
 
 # $(call case_rules,CASE): the phantom and the pore masks of each mode.
 define case_rules
-$(OUT)/$(1)/truth.vdb: $(BIN)/make-phantom
+$(OUT)/$(1)/truth.vdb: $(call tool,make-phantom)
 	@mkdir -p $$(@D)
 	$(BIN)/make-phantom --size $(SIZE) --noise $(call noise_of,$(1)) --seed $(call seed_of,$(1)) \
 	  $(if $(call rings_of,$(1)),--rings 12 --ring-amplitude $(call rings_of,$(1))) \
 	  -o $(OUT)/$(1)/scan -t $$@ -q
-$(OUT)/$(1)/scan-rr.vdb: $(OUT)/$(1)/truth.vdb $(BIN)/convert-scan
+$(OUT)/$(1)/scan-rr.vdb: $(OUT)/$(1)/truth.vdb $(call tool,convert-scan)
 	$(BIN)/convert-scan $(OUT)/$(1)/scan $$@ --remove-rings -q
 $(foreach m,slice volume $(if $(call rings_of,$(1)),rings),
 $(OUT)/$(1)/pores-$(m).vdb: $(OUT)/$(1)/truth.vdb $(if $(filter rings,$(m)),$(OUT)/$(1)/scan-rr.vdb) \
-    $(BIN)/segment-pores
+    $(call tool,segment-pores)
 	/usr/bin/time -f '$(time_fmt)' -o $(OUT)/$(1)/pores-$(m).time \
 	  $(BIN)/segment-pores $(call scan_of,$(1),$(m)) -o $$@ --mode $(call pores_mode,$(m)) -q)
 endef
 
 # $(call run_rules,CASE,RUN): one segmentation, its score and its CSV row.
 define run_rules
-$(OUT)/$(1)/$(2)/phases.vdb: $(OUT)/$(1)/pores-$(call run_mode,$(2)).vdb $(BIN)/segment-aggregates
+$(OUT)/$(1)/$(2)/phases.vdb: $(OUT)/$(1)/pores-$(call run_mode,$(2)).vdb $(call tool,segment-aggregates)
 	@mkdir -p $$(@D)
 	/usr/bin/time -f '$(time_fmt)' -o $$(@D)/aggregates.time \
 	  $(BIN)/segment-aggregates $(call scan_of,$(1),$(call run_mode,$(2))) --pores $$< -o $$@ \
 	  --window $(call run_window,$(2)) --boundary $(call run_boundary,$(2)) \
 	  --report $$(@D)/aggregates.json -q
-$(OUT)/$(1)/$(2)/score.json: $(OUT)/$(1)/$(2)/phases.vdb $(BIN)/score-segmentation
+$(OUT)/$(1)/$(2)/score.json: $(OUT)/$(1)/$(2)/phases.vdb $(call tool,score-segmentation)
 	$(BIN)/score-segmentation $$< -t $(OUT)/$(1)/truth.vdb --report $$@ -q > $$(@D)/score.txt
 $(OUT)/$(1)/$(2)/row.csv: $(OUT)/$(1)/$(2)/score.json
 	@read pw pu ps pm < $(OUT)/$(1)/pores-$(call run_mode,$(2)).time; \

@@ -14,6 +14,7 @@ TESTS_MK_INCLUDED := 1
 include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 
 DEM_RUN   := $(BIN)/dem-run
+$(call tool_rules,dem-run)
 TESTS_DIR ?= $(OUT)/06-tests
 
 ## Loading tests (tests.mk; parameters of every test unless suffixed _<test>):
@@ -128,7 +129,7 @@ $(TESTS_DIR)/%/scene.toml: FORCE $(MATERIAL_FRAGMENTS)
 
 # The tests of a folder of scenes: $(call test_rule,DIR).
 define test_rule
-$(1)/%/result.h5 $(1)/%/report.json: $(1)/%/scene.toml $$(SPECIMEN) $$(DEM_RUN)
+$(1)/%/result.h5 $(1)/%/report.json: $(1)/%/scene.toml $$(SPECIMEN) $$(call tool,dem-run)
 	$$(DEM_LAUNCH) $$(DEM_RUN) $$< -o $$(@D)/result.h5 --packing $$(SPECIMEN) \
 	  --threads $$(dem_threads) --report $$(@D)/report.json $$(DEM_RUN_FLAGS) $$(keep_warnings)
 endef

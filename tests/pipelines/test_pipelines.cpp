@@ -8,6 +8,7 @@
 #include "volume/vdb_io.hpp"
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -500,6 +501,70 @@ TEST(ConcretePipeline, AChangedParameterRerunsExactlyTheStagesDownstreamOfIt) {
     EXPECT_EQ(calls_of(log, "dem-run"), 5u) << log;
 }
 
+// A rebuild stamps the new commit into every tool (cmake/WriteVersion.cmake); the pipelines
+// depend on the tools' content hashes, which leave that stamp out, so only a tool whose code
+// changed reruns what it made.
+TEST(ToolContentHash, LeavesOutTheCommitStampAndSeesEverythingElse) {
+    const auto dir = test::scratch_dir();
+    const fs::path tool = dir / "mesh-cube";
+    fs::copy_file(fs::path(TOMODEM_BIN_DIR) / "mesh-cube", tool);
+    const std::string hash_tool = (test::source_dir() / "pipelines" / "tool-content-hash").string();
+    const auto hash = [&] {
+        const auto r = sh(hash_tool + " " + tool.string());
+        EXPECT_EQ(r.exit_code, 0) << r.out;
+        return r.out;
+    };
+    const std::string before = hash();
+    ASSERT_EQ(before.size(), 65u) << before; // 64 hex digits and a line end
+    // Another commit in the stamp (what a rebuild after a commit elsewhere makes).
+    std::string stamp = "0123456-another-commit";
+    stamp.resize(64, '\0');
+    std::ofstream(dir / "stamp", std::ios::binary) << stamp;
+    const fs::path other = dir / "other";
+    ASSERT_EQ(sh("objcopy --update-section .tomodem_commit=" + (dir / "stamp").string() + " " +
+                 tool.string() + " " + other.string())
+                  .exit_code,
+              0);
+    fs::rename(other, tool);
+    fs::permissions(tool, fs::perms::owner_all, fs::perm_options::add);
+    EXPECT_NE(sh(tool.string() + " --version").out.find("git 0123456-another-commit"),
+              std::string::npos)
+        << "the section is the stamp the tool reports";
+    EXPECT_EQ(hash(), before);
+    // Any other change is seen.
+    std::ofstream(dir / "extra") << "code";
+    ASSERT_EQ(sh("objcopy --add-section .extra=" + (dir / "extra").string() + " " + tool.string() +
+                 " " + other.string())
+                  .exit_code,
+              0);
+    fs::rename(other, tool);
+    EXPECT_NE(hash(), before);
+}
+
+TEST(ConcretePipeline, ATouchedToolRerunsNothingAChangedOneWhatItMade) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    const auto out = dir / "out";
+    ASSERT_EQ(sh(bin.make(out, "-j2 CONFINEMENTS=50")).exit_code, 0);
+    bin.take();
+    // Rebuilt, the same content: nothing reruns.
+    for (const char* t : {"pack-spheres", "dem-run", "extract-curves"})
+        fs::last_write_time(bin.dir / t,
+                            fs::file_time_type::clock::now() + std::chrono::seconds(2));
+    auto r = sh(bin.make(out, "CONFINEMENTS=50"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_EQ(bin.take(), "");
+    // pack-spheres changed: the packing and everything after it, not the mesh.
+    std::ofstream(bin.dir / "pack-spheres", std::ios::app) << "# changed\n";
+    r = sh(bin.make(out, "CONFINEMENTS=50"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const std::string log = bin.take();
+    EXPECT_EQ(calls_of(log, "mesh-cube"), 0u) << log;
+    EXPECT_EQ(calls_of(log, "pack-spheres"), 1u) << log;
+    EXPECT_EQ(calls_of(log, "tag-phases"), 1u) << log;
+    EXPECT_EQ(calls_of(log, "dem-run"), 4u) << log;
+}
+
 TEST(ConcretePipeline, AFailedTestLeavesNoResultAndTheOthersGoOn) {
     const auto dir = test::scratch_dir();
     const ConcreteBin bin(dir);
@@ -699,7 +764,8 @@ TEST(HomogeneousPipelines, MortarAndRockLoadTheUntaggedPackingWithOneMaterial) {
 
     r = make("mortar.mk", dir / "mortar", "-n CONFINEMENTS='50 100'");
     ASSERT_EQ(r.exit_code, 0) << r.out;
-    EXPECT_EQ(count(r.out, "/dem-run "), 3u) << r.out; // uc, tx50, tx100
+    EXPECT_EQ(count(r.out, "/dem-run " + (dir / "mortar" / "06-tests").string()), 3u)
+        << r.out; // uc, tx50, tx100
     EXPECT_NE(r.out.find("cat " +
                          (test::source_dir() / "pipelines" / "materials" / "mortar.toml").string()),
               std::string::npos)
