@@ -48,6 +48,10 @@ DAMPING ?=
 ##                              STRAIN_RATE while the loading stays quasi-static
 ##                              (numerics.max_rate_factor, docs/model.md)          [1: none]
 MAX_RATE_FACTOR ?=
+##   DENSITY_SCALING=yes|no     quasi-static runs: the smallest spheres' inertia scaled up so
+##                              that they no longer set the time step
+##                              (numerics.density_scaling, docs/model.md)           [no]
+DENSITY_SCALING ?= no
 ##   HISTORY_INTERVAL=<steps>   history sampling                 [dem-run's: docs/scene.md]
 HISTORY_INTERVAL ?=
 ##   SNAPSHOT_STRAINS="a b"     ParaView snapshots at these axial strains    [none]
@@ -83,6 +87,10 @@ path_stages = $(if $(filter hydrocycle,$(1)),\
     $(call hydrostatic_stage,$(1),$(call param,HYDRO_PRESSURE,$(1))),\
   '[[loading.stage]]' 'kind = "oedometric"' 'axial_strain_rate = $(call param,STRAIN_RATE,$(1))' \
     'stop_axial_stress = $(call param,OEDO_STRESS,$(1))')
+# DENSITY_SCALING_<test> or DENSITY_SCALING, yes or no.
+density_scaling = $(if $(filter-out yes no,$(call param,DENSITY_SCALING,$(1))),$(error \
+  DENSITY_SCALING$(if $(filter-out undefined,$(origin DENSITY_SCALING_$(1))),_$(1))='$(call \
+  printable,$(call param,DENSITY_SCALING,$(1)))': choose yes or no),$(call param,DENSITY_SCALING,$(1)))
 # The scene lines after the material fragments, one shell word each.
 scene_lines = \
   '[numerics]' $(if $(call param,DAMPING,$(1)),'damping = $(call param,DAMPING,$(1))') \
@@ -90,6 +98,7 @@ scene_lines = \
     'time_step_safety = $(call param,TIME_STEP_SAFETY,$(1))') \
   $(if $(call param,MAX_RATE_FACTOR,$(1)),\
     'max_rate_factor = $(call param,MAX_RATE_FACTOR,$(1))') \
+  $(if $(filter yes,$(call density_scaling,$(1))),'density_scaling = true') \
   '[loading]' 'type = "$(call loading_of,$(1))"' \
   $(if $(filter uc,$(1)),'platens = "$(call param,UC_PLATENS,$(1))"') \
   $(if $(call is_axial,$(1)),'axial_strain_rate = $(call param,STRAIN_RATE,$(1))') \

@@ -367,6 +367,17 @@ TEST(ConcretePipeline, TheRateControlIsSetPerTest) {
     EXPECT_NE(scene("tx650").find("[numerics]\nmax_rate_factor = 4\n"), std::string::npos)
         << scene("tx650");
     EXPECT_EQ(scene("tx50").find("max_rate_factor"), std::string::npos) << scene("tx50");
+    // Density scaling likewise, off unless asked for; anything but yes or no is refused.
+    EXPECT_EQ(scene("tx650").find("density_scaling"), std::string::npos) << scene("tx650");
+    ASSERT_EQ(sh(bin.make(out, scenes + " DENSITY_SCALING=yes DENSITY_SCALING_tx50=no")).exit_code,
+              0);
+    EXPECT_NE(scene("tx650").find("\ndensity_scaling = true\n"), std::string::npos)
+        << scene("tx650");
+    EXPECT_EQ(scene("tx50").find("density_scaling"), std::string::npos) << scene("tx50");
+    const auto bad = sh(bin.make(out, scenes + " DENSITY_SCALING_tx50=maybe"));
+    EXPECT_NE(bad.exit_code, 0);
+    EXPECT_NE(bad.out.find("DENSITY_SCALING_tx50='maybe': choose yes or no"), std::string::npos)
+        << bad.out;
 }
 
 TEST(ConcretePipeline, TheWeakenedMortarPairRunsWithHalfTheMortarsStrengthsAndFeedsTheFinding) {
