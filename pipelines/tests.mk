@@ -68,7 +68,8 @@ dem_threads = $$(case '$(DEM_THREADS)' in auto) case "$$MAKEFLAGS" in *-j*) echo
   *) echo '$(DEM_THREADS)';; esac)
 
 # A parameter of test t: VAR_t if set, else VAR.
-param = $(if $(filter-out undefined,$(origin $(1)_$(2))),$($(1)_$(2)),$($(1)))
+param_name = $(if $(filter-out undefined,$(origin $(1)_$(2))),$(1)_$(2),$(1))
+param = $($(call param_name,$(1),$(2)))
 loading_of = $(call test_type,$(1))
 is_axial = $(filter-out hydrostatic path,$(call loading_of,$(1)))
 is_pressure = $(filter hydrostatic triaxial,$(call loading_of,$(1)))
@@ -88,9 +89,8 @@ path_stages = $(if $(filter hydrocycle,$(1)),\
   '[[loading.stage]]' 'kind = "oedometric"' 'axial_strain_rate = $(call param,STRAIN_RATE,$(1))' \
     'stop_axial_stress = $(call param,OEDO_STRESS,$(1))')
 # DENSITY_SCALING_<test> or DENSITY_SCALING, yes or no.
-density_scaling = $(if $(filter-out yes no,$(call param,DENSITY_SCALING,$(1))),$(error \
-  DENSITY_SCALING$(if $(filter-out undefined,$(origin DENSITY_SCALING_$(1))),_$(1))='$(call \
-  printable,$(call param,DENSITY_SCALING,$(1)))': choose yes or no),$(call param,DENSITY_SCALING,$(1)))
+density_scaling = $(call yes_or_no,$(call param_name,DENSITY_SCALING,$(1)))$(call \
+  param,DENSITY_SCALING,$(1))
 # The scene lines after the material fragments, one shell word each.
 scene_lines = \
   '[numerics]' $(if $(call param,DAMPING,$(1)),'damping = $(call param,DAMPING,$(1))') \

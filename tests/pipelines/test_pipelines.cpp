@@ -531,24 +531,22 @@ TEST(ToolContentHash, LeavesOutTheCommitStampAndSeesEverythingElse) {
     std::string stamp = "0123456-another-commit";
     stamp.resize(64, '\0');
     std::ofstream(dir / "stamp", std::ios::binary) << stamp;
-    const fs::path other = dir / "other";
-    ASSERT_EQ(sh("objcopy --update-section .tomodem_commit=" + (dir / "stamp").string() + " " +
-                 tool.string() + " " + other.string())
-                  .exit_code,
-              0);
-    fs::rename(other, tool);
-    fs::permissions(tool, fs::perms::owner_all, fs::perm_options::add);
+    // objcopy OPTION into a copy, which then replaces the tool.
+    const auto rewrite = [&](const std::string& option) {
+        const fs::path other = dir / "other";
+        ASSERT_EQ(sh("objcopy " + option + " " + tool.string() + " " + other.string()).exit_code,
+                  0);
+        fs::rename(other, tool);
+        fs::permissions(tool, fs::perms::owner_all, fs::perm_options::add);
+    };
+    rewrite("--update-section .tomodem_commit=" + (dir / "stamp").string());
     EXPECT_NE(sh(tool.string() + " --version").out.find("git 0123456-another-commit"),
               std::string::npos)
         << "the section is the stamp the tool reports";
     EXPECT_EQ(hash(), before);
     // Any other change is seen.
     std::ofstream(dir / "extra") << "code";
-    ASSERT_EQ(sh("objcopy --add-section .extra=" + (dir / "extra").string() + " " + tool.string() +
-                 " " + other.string())
-                  .exit_code,
-              0);
-    fs::rename(other, tool);
+    rewrite("--add-section .extra=" + (dir / "extra").string());
     EXPECT_NE(hash(), before);
 }
 
