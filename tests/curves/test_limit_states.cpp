@@ -270,6 +270,25 @@ TEST(LimitStates, AHistoryWhoseStressNeverGrowsIsAClearError) {
     }
 }
 
+// A peak whose softening is still under way at the end of the history: the residual is not
+// reached. That is worth a warning for a run to a fixed strain, not for one its stop rule ended
+// at (or capped after) the limit state, which stops short of the residual by design.
+TEST(LimitStates, AnUnfinishedSofteningIsWarnedOfUnlessTheStopRuleEndedTheRun) {
+    SyntheticTest spec;
+    spec.final_strain = 1.3;
+    const auto fixed_strain = analyse(spec).states;
+    EXPECT_EQ(fixed_strain.limit_kind, LimitKind::peak);
+    EXPECT_FALSE(fixed_strain.residual_stabilised);
+    EXPECT_TRUE(mentions(fixed_strain.warnings, "the residual strength is not reached"));
+    for (const char* rule : {"limit_state", "axial_strain_cap", "post_peak_stress_fraction"}) {
+        spec.stop_reason = rule;
+        const auto stopped = analyse(spec).states;
+        EXPECT_EQ(stopped.limit_kind, LimitKind::peak) << rule;
+        EXPECT_FALSE(stopped.residual_stabilised) << rule;
+        EXPECT_FALSE(mentions(stopped.warnings, "residual")) << rule;
+    }
+}
+
 // At high confinement the servo holds the lateral stress only to a fraction of it, so a drop of
 // q smaller than that fraction of the confinement is no peak: at 650 MPa a 2.2 MPa fall from 22
 // MPa (what stopped a campaign's test at 0.1 % axial strain) is not one, an 80 MPa fall from 800
