@@ -138,6 +138,13 @@ order_tests = $(foreach t,$(1),$(if $(call test_type,$(t)),))$(filter uc,$(1)) $
   $(if $(filter tx%,$(1)),$(addprefix tx,$(shell printf '%s\n' \
   $(patsubst tx%,%,$(filter tx%,$(1))) | sort -g)))
 
+# The order make -jN starts the tests in: the longest first (the triaxial tests by decreasing
+# confinement, then the loading paths, then the rest), so that the longest does not start last
+# and finish alone on one core (the campaign's wall time, issue 11).
+longest_first = $(if $(filter tx%,$(1)),$(addprefix tx,$(shell printf '%s\n' \
+  $(patsubst tx%,%,$(filter tx%,$(1))) | sort -gr))) $(filter $(path_test_names),$(1)) \
+  $(filter-out tx% $(path_test_names),$(1))
+
 # Recipe of a stage's parameter file: $(call write_params,WORDS) keeps the target equal to
 # WORDS, one per line, and touches it only when they change, so the stages that depend on it
 # rerun exactly when one of their parameters changed (here or on the command line).

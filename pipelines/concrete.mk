@@ -159,4 +159,4 @@ include $(PIPELINES)/curves.mk
 
 ## Targets:
 ##   all         every stage, up to the curves and figures (default)
-all: $(CURVES_OUTPUTS) $(FIGURES_OUTPUTS) $(if $(LABELS),,$(AGGREGATES_DIR)/phases.vdb)
+all: $(TESTS_OUTPUTS) $(CURVES_OUTPUTS) $(FIGURES_OUTPUTS) $(if $(LABELS),,$(AGGREGATES_DIR)/phases.vdb)

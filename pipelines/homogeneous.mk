@@ -15,4 +15,4 @@ include $(PIPELINES)/curves.mk
 
 ## Targets:
 ##   all         every stage, up to the curves and figures (default)
-all: $(CURVES_OUTPUTS) $(FIGURES_OUTPUTS)
+all: $(TESTS_OUTPUTS) $(CURVES_OUTPUTS) $(FIGURES_OUTPUTS)

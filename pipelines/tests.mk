@@ -170,7 +170,9 @@ $(WEAKENED_DIR)/%/scene.toml: FORCE $(MATERIAL_FRAGMENTS) $(WEAKENED_DIR)/mortar
 	$(call write_scene,$*,$(WEAKENED_DIR)/mortar.toml)
 $(eval $(call test_rule,$(WEAKENED_DIR)))
 
-TESTS_OUTPUTS = $(foreach t,$(TESTS),$(TESTS_DIR)/$(t)/result.h5) $(WEAKENED_RESULTS)
+# Longest first, each weakened-mortar test beside its full one (common.mk: longest_first).
+TESTS_OUTPUTS = $(foreach t,$(call longest_first,$(TESTS)),$(TESTS_DIR)/$(t)/result.h5 \
+  $(if $(filter $(t),$(WEAKENED_TESTS)),$(WEAKENED_DIR)/$(t)/result.h5))
 .PHONY: tests
 ##   tests       every dem-run test (06-tests/<test>/result.h5)
 tests: $(TESTS_OUTPUTS)

@@ -748,6 +748,33 @@ TEST(ConcretePipeline, DryRunShowsTheWiringWithoutRunningAnything) {
               std::string::npos);
 }
 
+// make -jN starts the runs in the order it meets them: the longest first (the triaxial tests
+// by decreasing confinement, a weakened-mortar test beside its full one, then the loading paths
+// and the rest), so that the 650 MPa test does not start last and finish alone.
+TEST(ConcretePipeline, TheTestsStartLongestFirst) {
+    const auto dir = test::scratch_dir();
+    const ConcreteBin bin(dir);
+    const auto out = dir / "out";
+    const auto r = sh(bin.make(out, "-n TESTS='uc ut hydrocycle oedo tx50 tx650 tx200' "
+                                    "CONFINEMENTS='50 200 650' WEAKENED_MORTAR=yes"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    std::vector<std::string> started;
+    const std::string run = "/dem-run ";
+    for (std::size_t at = r.out.find(run + out.string()); at != std::string::npos;
+         at = r.out.find(run + out.string(), at + 1)) {
+        const auto scene =
+            r.out.substr(at + run.size(), r.out.find(' ', at + run.size()) - at - run.size());
+        const auto test_dir = fs::path(scene).parent_path();
+        started.push_back(test_dir.parent_path().filename().string() + "/" +
+                          test_dir.filename().string());
+    }
+    const std::vector<std::string> longest_first = {
+        "06-tests/tx650", "06-weakened-mortar/tx650", "06-tests/tx200",
+        "06-tests/tx50",  "06-tests/hydrocycle",      "06-tests/oedo",
+        "06-tests/uc",    "06-weakened-mortar/uc",    "06-tests/ut"};
+    EXPECT_EQ(started, longest_first) << r.out;
+}
+
 TEST(HomogeneousPipelines, MortarAndRockLoadTheUntaggedPackingWithOneMaterial) {
     const auto dir = test::scratch_dir();
     const ConcreteBin bin(dir);
