@@ -132,17 +132,17 @@ test_type = $(strip $(if $(filter uc,$(1)),uniaxial_compression,\
               $(if $(and $(filter tx%,$(1)),$(call is_mpa,$(patsubst tx%,%,$(1)))),triaxial,\
               $(error test '$(call printable,$(1))': its name must be uc, ut, hydro, hydrocycle, \
                 oedo or tx<MPa>)))))))
+# The triaxial tests of $(1) sorted by confinement with sort's flags $(2) (-g, -gr).
+triaxial_by_confinement = $(if $(filter tx%,$(1)),$(addprefix tx,$(shell printf '%s\n' \
+  $(patsubst tx%,%,$(filter tx%,$(1))) | sort $(2))))
 # uc, ut, hydro, hydrocycle and oedo first, then the triaxial tests by increasing confinement.
 order_tests = $(foreach t,$(1),$(if $(call test_type,$(t)),))$(filter uc,$(1)) $(filter ut,$(1)) \
-  $(filter hydro,$(1)) $(filter $(path_test_names),$(1)) \
-  $(if $(filter tx%,$(1)),$(addprefix tx,$(shell printf '%s\n' \
-  $(patsubst tx%,%,$(filter tx%,$(1))) | sort -g)))
+  $(filter hydro,$(1)) $(filter $(path_test_names),$(1)) $(call triaxial_by_confinement,$(1),-g)
 
 # The order make -jN starts the tests in: the longest first (the triaxial tests by decreasing
 # confinement, then the loading paths, then the rest), so that the longest does not start last
 # and finish alone on one core (the campaign's wall time, issue 11).
-longest_first = $(if $(filter tx%,$(1)),$(addprefix tx,$(shell printf '%s\n' \
-  $(patsubst tx%,%,$(filter tx%,$(1))) | sort -gr))) $(filter $(path_test_names),$(1)) \
+longest_first = $(call triaxial_by_confinement,$(1),-gr) $(filter $(path_test_names),$(1)) \
   $(filter-out tx% $(path_test_names),$(1))
 
 # Recipe of a stage's parameter file: $(call write_params,WORDS) keeps the target equal to
