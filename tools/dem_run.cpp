@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
         ->check(cli::positive());
     app.add_option("--resume", resume_path,
                    "Continue the run saved in this checkpoint (written by --checkpoint for the "
-                   "same scene, packing and --threads; refused otherwise)");
+                   "same scene and packing, on any number of threads; refused otherwise)");
     app.add_option("--start-from", start_from,
                    "Start from the final state of this result (a run on the same packing with "
                    "the same walls or platens, e.g. a hydrostatic test before a triaxial one): "
@@ -174,8 +174,7 @@ int main(int argc, char** argv) {
         if (want_snapshots)
             snap.emplace(vtp_dir->temp_path(), vtp_name, prov);
 
-        const dem::io::CheckpointIdentity identity{sf.text, provenance::sha256_file(packing_path),
-                                                   omp_get_max_threads()};
+        const dem::io::CheckpointIdentity identity{sf.text, provenance::sha256_file(packing_path)};
         std::vector<dem::loading::HistoryRecord> history;
         if (!start_from.empty()) {
             dem::io::read_final_state(start_from, *sim.engine);

@@ -325,7 +325,7 @@ TEST(StiffAndExtreme, AParkedFragmentIsPartOfTheCheckpoint) {
     const Scene s = kick_scene();
     const auto path = std::filesystem::temp_directory_path() /
                       ("tomodem-fragment-" + std::to_string(::getpid()) + ".checkpoint");
-    const io::CheckpointIdentity identity{"scene", "packing", 1};
+    const io::CheckpointIdentity identity{"scene", "packing"};
     {
         auto sim = prepare(s, specimen());
         kick_the_corner(sim, 20);

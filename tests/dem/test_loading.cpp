@@ -200,11 +200,12 @@ TEST(Determinism, SameOutputTwiceAndForOneOrTwoThreads) {
             EXPECT_EQ(x.strain_gauges, y.strain_gauges) << i;
             EXPECT_EQ(x.elastic, y.elastic) << i;
             EXPECT_EQ(x.links_broken_tension, y.links_broken_tension) << i;
+            // Sums over spheres and interactions add fixed chunks in order, whatever the
+            // thread count (engine/chunked_sums.hpp).
+            EXPECT_EQ(x.kinetic, y.kinetic) << i;
+            EXPECT_EQ(x.damping, y.damping) << i;
+            EXPECT_EQ(x.unbalanced_force_ratio, y.unbalanced_force_ratio) << i;
         }
-        // Sums over spheres add per-thread partial sums in thread order: the same for a given
-        // thread count (their round-off differs between thread counts).
-        EXPECT_EQ(a.history[i].kinetic, b.history[i].kinetic) << i;
-        EXPECT_EQ(a.history[i].unbalanced_force_ratio, b.history[i].unbalanced_force_ratio) << i;
     }
 }
 

@@ -2,6 +2,7 @@
 #include "dem/engine/engine.hpp"
 
 #include "core/error.hpp"
+#include "dem/engine/chunked_sums.hpp"
 #include "dem/engine/integrator.hpp"
 #include "dem/engine/state_io.hpp"
 
@@ -9,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
-#include <omp.h>
 #include <stdexcept>
 
 namespace tomodem::dem::engine {
@@ -18,27 +18,6 @@ namespace tomodem::dem::engine {
 // fragment: a tenth of its radius per step is about a tenth of its links' wave speed, where a
 // fragment of a brittle failure leaves at the failure strain times it (well under 1 %).
 constexpr double max_ejection_travel = 0.1;
-
-namespace {
-
-/// Per-thread partial sums added in thread order, so a sum does not depend on which thread
-/// finishes first. Each thread's sums sit on their own cache line.
-struct OrderedSums {
-    explicit OrderedSums(std::size_t count)
-        : stride((count + 7) / 8 * 8),
-          values(stride * static_cast<std::size_t>(omp_get_max_threads()), 0.0) {}
-    double* of(int thread) { return values.data() + stride * static_cast<std::size_t>(thread); }
-    double total(std::size_t i) const {
-        double s = 0;
-        for (std::size_t t = 0; t < values.size(); t += stride)
-            s += values[t + i];
-        return s;
-    }
-    std::size_t stride;
-    std::vector<double> values;
-};
-
-} // namespace
 
 Engine::Engine(Particles particles, std::unique_ptr<InteractionModel> model, EngineOptions options)
     : p_(std::move(particles)), model_(std::move(model)), o_(options) {
@@ -406,76 +385,103 @@ StepMeasures Engine::step(bool measure) {
     const Vec3* moment = l.moment.data();
     double max_d2 = 0;
     bool escaped = false;
-    OrderedSums sums(4); // kinetic before, kinetic after, Σ|F| free spheres, free spheres
+    // On a measured step: per chunk of spheres, the kinetic energy before and after, Σ|F| and
+    // count of the free spheres and the damping work; per chunk of interactions, Σ|F| and count
+    // of those that carry a force.
+    ChunkedSums sphere_sums(n, measure ? 5 : 0), force_sums(measure ? l.size() : 0, 2);
     // The same spheres on the same thread every step, as the force pass's blocks: their state
-    // stays in that core's caches, and a measured step's per-thread sums need it.
+    // stays in that core's caches.
 #pragma omp parallel reduction(max : max_d2) reduction(|| : escaped) if (n >= min_parallel_items)
     {
-        double* s = sums.of(omp_get_thread_num());
 #pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) {
-            if (ejected(i))
-                continue;
-            Vec3 f = Vec3::Zero(), m = Vec3::Zero();
-            for (auto k = first_start_[i]; k < first_start_[i + 1]; ++k) {
-                f -= force[k];
-                m += moment[k];
-            }
-            for (auto j = second_start_[i]; j < second_start_[i + 1]; ++j) {
-                const auto k = static_cast<std::size_t>(second_items_[static_cast<std::size_t>(j)]);
-                f += force[k];
-                m += moment[k];
-            }
-            if (near_walls_[i]) {
-                for (int w = 0; w < 6; ++w) {
-                    if (!((near_walls_[i] >> w) & 1u))
-                        continue;
-                    const auto& wall = walls_[static_cast<std::size_t>(w)];
-                    f[wall.axis] -= wall.side * wall_contact_force(w, i);
-                }
-            }
-            Vec3& v = p_.velocity[i];
-            const double inv_m = p_.inverse_mass[i];
-            const int fixed_axis = p_.clamp[i] != free_motion ? axis : -1;
-            double dissipated = 0, ke_before = 0, ke_after = 0;
-            // One velocity component (translation or spin) through the damped leap-frog.
-            const auto advance = [&](double& velocity, double load, double inv_inertia) {
-                const auto u = damped_leapfrog(velocity, load, inv_inertia, dt, lambda);
-                dissipated += u.dissipated;
-                if (measure) {
-                    ke_before += 0.5 * velocity * velocity / inv_inertia;
-                    ke_after += 0.5 * u.velocity * u.velocity / inv_inertia;
-                }
-                velocity = u.velocity;
-            };
-            for (int a = 0; a < 3; ++a) {
-                if (a == fixed_axis) {
-                    clamp_force_[i] = f[a];
-                    v[a] = platen_velocity_[p_.clamp[i] - 1];
+        for (std::size_t c = 0; c < sphere_sums.chunks(); ++c) {
+            double ke_before_sum = 0, ke_after_sum = 0, free_force = 0, free_count = 0, damping = 0;
+            for (std::size_t i = sphere_sums.begin(c); i < sphere_sums.end(c); ++i) {
+                if (ejected(i)) {
+                    damping += p_.damping_work[i];
                     continue;
                 }
-                advance(v[a], f[a], inv_m);
-            }
-            if (rotations) {
-                Vec3& w = p_.angular_velocity[i];
-                const Vec3 t = -p_.radius[i] * m;
-                for (int a = 0; a < 3; ++a)
-                    advance(w[a], t[a], p_.inverse_inertia[i]);
-            }
-            p_.damping_work[i] += dissipated;
-            Vec3& x = p_.position[i];
-            x += v * dt;
-            max_d2 = std::max(max_d2, (x - reference_position_[i]).squaredNorm());
-            escaped = escaped || !(x.array() > o_.escape_low.array()).all() ||
-                      !(x.array() < o_.escape_high.array()).all();
-            if (measure) {
-                s[0] += ke_before;
-                s[1] += ke_after;
-                if (p_.clamp[i] == free_motion) {
-                    s[2] += f.norm();
-                    s[3] += 1;
+                Vec3 f = Vec3::Zero(), m = Vec3::Zero();
+                for (auto k = first_start_[i]; k < first_start_[i + 1]; ++k) {
+                    f -= force[k];
+                    m += moment[k];
+                }
+                for (auto j = second_start_[i]; j < second_start_[i + 1]; ++j) {
+                    const auto k =
+                        static_cast<std::size_t>(second_items_[static_cast<std::size_t>(j)]);
+                    f += force[k];
+                    m += moment[k];
+                }
+                if (near_walls_[i]) {
+                    for (int w = 0; w < 6; ++w) {
+                        if (!((near_walls_[i] >> w) & 1u))
+                            continue;
+                        const auto& wall = walls_[static_cast<std::size_t>(w)];
+                        f[wall.axis] -= wall.side * wall_contact_force(w, i);
+                    }
+                }
+                Vec3& v = p_.velocity[i];
+                const double inv_m = p_.inverse_mass[i];
+                const int fixed_axis = p_.clamp[i] != free_motion ? axis : -1;
+                double dissipated = 0, ke_before = 0, ke_after = 0;
+                // One velocity component (translation or spin) through the damped leap-frog.
+                const auto advance = [&](double& velocity, double load, double inv_inertia) {
+                    const auto u = damped_leapfrog(velocity, load, inv_inertia, dt, lambda);
+                    dissipated += u.dissipated;
+                    if (measure) {
+                        ke_before += 0.5 * velocity * velocity / inv_inertia;
+                        ke_after += 0.5 * u.velocity * u.velocity / inv_inertia;
+                    }
+                    velocity = u.velocity;
+                };
+                for (int a = 0; a < 3; ++a) {
+                    if (a == fixed_axis) {
+                        clamp_force_[i] = f[a];
+                        v[a] = platen_velocity_[p_.clamp[i] - 1];
+                        continue;
+                    }
+                    advance(v[a], f[a], inv_m);
+                }
+                if (rotations) {
+                    Vec3& w = p_.angular_velocity[i];
+                    const Vec3 t = -p_.radius[i] * m;
+                    for (int a = 0; a < 3; ++a)
+                        advance(w[a], t[a], p_.inverse_inertia[i]);
+                }
+                p_.damping_work[i] += dissipated;
+                Vec3& x = p_.position[i];
+                x += v * dt;
+                max_d2 = std::max(max_d2, (x - reference_position_[i]).squaredNorm());
+                escaped = escaped || !(x.array() > o_.escape_low.array()).all() ||
+                          !(x.array() < o_.escape_high.array()).all();
+                damping += p_.damping_work[i];
+                if (measure) {
+                    ke_before_sum += ke_before;
+                    ke_after_sum += ke_after;
+                    if (p_.clamp[i] == free_motion) {
+                        free_force += f.norm();
+                        free_count += 1;
+                    }
                 }
             }
+            if (measure) {
+                const double mine[] = {ke_before_sum, ke_after_sum, free_force, free_count,
+                                       damping};
+                std::copy(std::begin(mine), std::end(mine), sphere_sums.of(c));
+            }
+        }
+#pragma omp for schedule(static) nowait
+        for (std::size_t c = 0; c < force_sums.chunks(); ++c) {
+            double force_sum = 0, forces = 0;
+            for (std::size_t k = force_sums.begin(c); k < force_sums.end(c); ++k) {
+                const double fk = l.force[k].norm();
+                if (fk > 0) {
+                    force_sum += fk;
+                    forces += 1;
+                }
+            }
+            force_sums.of(c)[0] = force_sum;
+            force_sums.of(c)[1] = forces;
         }
     }
     if (escaped) {
@@ -530,21 +536,14 @@ StepMeasures Engine::step(bool measure) {
     }
 
     if (measure) {
-        out.kinetic = 0.5 * (sums.total(0) + sums.total(1));
-        for (double d : p_.damping_work)
-            out.damping += d;
-        double mean_force = 0, count = 0;
-        for (std::size_t k = 0; k < l.size(); ++k) {
-            const double f = l.force[k].norm();
-            if (f > 0) {
-                mean_force += f;
-                count += 1;
-            }
-        }
-        const double free_count = sums.total(3);
-        out.unbalanced_force_ratio = count > 0 && mean_force > 0 && free_count > 0
-                                         ? (sums.total(2) / free_count) / (mean_force / count)
-                                         : 0.0;
+        out.kinetic = 0.5 * (sphere_sums.total(0) + sphere_sums.total(1));
+        out.damping = sphere_sums.total(4);
+        const double mean_force = force_sums.total(0), count = force_sums.total(1);
+        const double free_count = sphere_sums.total(3);
+        out.unbalanced_force_ratio =
+            count > 0 && mean_force > 0 && free_count > 0
+                ? (sphere_sums.total(2) / free_count) / (mean_force / count)
+                : 0.0;
     }
 
     time_ += dt;
@@ -752,12 +751,20 @@ void Engine::restore(const StateReader& in) {
 
 Eigen::Matrix3d Engine::stress_moment() const {
     const auto& l = model_->list();
-    Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
-    for (std::size_t k = 0; k < l.size(); ++k) {
-        const Vec3 branch = p_.position[static_cast<std::size_t>(l.second[k])] -
-                            p_.position[static_cast<std::size_t>(l.first[k])];
-        s -= l.force[k] * branch.transpose();
+    ChunkedSums sums(l.size(), 9);
+#pragma omp parallel for schedule(static) if (l.size() >= min_parallel_items)
+    for (std::size_t c = 0; c < sums.chunks(); ++c) {
+        Eigen::Matrix3d chunk = Eigen::Matrix3d::Zero();
+        for (std::size_t k = sums.begin(c); k < sums.end(c); ++k) {
+            const Vec3 branch = p_.position[static_cast<std::size_t>(l.second[k])] -
+                                p_.position[static_cast<std::size_t>(l.first[k])];
+            chunk -= l.force[k] * branch.transpose();
+        }
+        std::copy(chunk.data(), chunk.data() + 9, sums.of(c));
     }
+    Eigen::Matrix3d s;
+    for (std::size_t c = 0; c < 9; ++c)
+        s.data()[c] = sums.total(c);
     for (int w = 0; w < 6; ++w) {
         const auto& wall = walls_[static_cast<std::size_t>(w)];
         if (!wall.active)

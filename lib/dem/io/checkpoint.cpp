@@ -20,7 +20,6 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& prov
     f.set_attribute("/", "provenance", provenance_json);
     f.set_attribute("/", "scene", identity.scene_text);
     f.set_attribute("/", "packing_sha256", identity.packing_sha256);
-    f.set_attribute("/", "threads", identity.threads);
     write_history(f, "/history", history);
     protocol.save(engine::StateWriter(f, "/state"));
     if (snapshots)
@@ -47,11 +46,6 @@ std::vector<loading::HistoryRecord> read_checkpoint(const std::filesystem::path&
             throw InputError(name + " was written for another scene (its scene text differs)");
         if (f.string_attribute("/", "packing_sha256") != identity.packing_sha256)
             throw InputError(name + " was written for another packing (its SHA-256 differs)");
-        const double threads = f.double_attribute("/", "threads");
-        if (threads != static_cast<double>(identity.threads))
-            throw InputError(fmt::format("{} was written by a run on {} threads, this one has {}: "
-                                         "the sums, and so the results, depend on it (--threads)",
-                                         name, threads, identity.threads));
         auto history = read_history(f, "/history");
         protocol.restore(engine::StateReader(f, "/state"));
         // The scene decides whether a run takes snapshots, so only a damaged file disagrees.

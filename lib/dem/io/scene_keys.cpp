@@ -242,7 +242,7 @@ std::vector<SceneKey> make_keys() {
          "guard's 0.05)",
          [](const Scene& s) { return shown(s.loading.quasi_static_ratio); }},
         {"numerics", "threads", K::whole_number, "–", "", whole_at_least_0,
-         "OpenMP threads (0: all; `--threads` overrides). Results do not depend on it",
+         "OpenMP threads (0: all; `--threads` overrides). Results do not depend on it, bit for bit",
          [](const Scene& s) { return shown(s.numerics.threads); }},
 
         {"output", "history_interval", K::whole_number, "steps", "", whole_at_least_1,

@@ -3,6 +3,7 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "dem/engine/chunked_sums.hpp"
 #include "dem/engine/pair_kinematics.hpp"
 #include "dem/engine/state_io.hpp"
 
@@ -433,49 +434,66 @@ void ConcreteModel::restore(const engine::StateReader& in) {
 }
 
 engine::InteractionEnergies ConcreteModel::energies(const engine::Particles& p) const {
-    engine::InteractionEnergies e;
-    e.friction = retired_friction_;
-    e.compaction = retired_compaction_;
-    for (std::size_t k = 0; k < list_.size(); ++k) {
-        const PairLaw& law = laws_[type_[k]];
-        const auto cp = law.compression(kn_[k], d_ref_[k]);
-        const auto tp = law.tension(kn_[k], area_[k]);
-        const laws::LinkNormalState ls{{delta_max_[k]},
-                                       {u_max_[k], state_[k] == broken_in_tension}};
-        const double fn = normal_force(p, k);
-        e.elastic += state_[k] == link ? laws::link_normal_stored_energy(cp, tp, ls, fn)
-                                       : laws::compression_stored_energy(cp, ls.compression, fn);
-        if (law.shear_ratio > 0)
-            e.elastic += 0.5 * shear_force_[k].squaredNorm() / (law.shear_ratio * kn_[k]);
-        e.friction += friction_work_[k];
-        e.compaction +=
-            compaction_before_rupture_[k] + laws::compression_dissipated_energy(cp, ls.compression);
-        if (state_[k] != contact && std::isfinite(tp.f_max))
-            e.fracture += laws::tension_dissipated_energy(tp, ls.tension);
-        e.fracture += rupture_release_[k];
+    // In parallel over the force pass's shares of the interactions, which the threads' caches
+    // hold: a serial pass would pull the other threads' shares over and back each history row.
+    engine::ChunkedSums sums(list_.size(), 4);
+#pragma omp parallel for schedule(static) if (list_.size() >= engine::min_parallel_items)
+    for (std::size_t c = 0; c < sums.chunks(); ++c) {
+        double elastic = 0, friction = 0, compaction = 0, fracture = 0;
+        for (std::size_t k = sums.begin(c); k < sums.end(c); ++k) {
+            const PairLaw& law = laws_[type_[k]];
+            const auto cp = law.compression(kn_[k], d_ref_[k]);
+            const auto tp = law.tension(kn_[k], area_[k]);
+            const laws::LinkNormalState ls{{delta_max_[k]},
+                                           {u_max_[k], state_[k] == broken_in_tension}};
+            const double fn = normal_force(p, k);
+            elastic += state_[k] == link ? laws::link_normal_stored_energy(cp, tp, ls, fn)
+                                         : laws::compression_stored_energy(cp, ls.compression, fn);
+            if (law.shear_ratio > 0)
+                elastic += 0.5 * shear_force_[k].squaredNorm() / (law.shear_ratio * kn_[k]);
+            friction += friction_work_[k];
+            compaction += compaction_before_rupture_[k] +
+                          laws::compression_dissipated_energy(cp, ls.compression);
+            if (state_[k] != contact && std::isfinite(tp.f_max))
+                fracture += laws::tension_dissipated_energy(tp, ls.tension);
+            fracture += rupture_release_[k];
+        }
+        const double chunk[] = {elastic, friction, compaction, fracture};
+        std::copy(std::begin(chunk), std::end(chunk), sums.of(c));
     }
+    engine::InteractionEnergies e;
+    e.elastic = sums.total(0);
+    e.friction = retired_friction_ + sums.total(1);
+    e.compaction = retired_compaction_ + sums.total(2);
+    e.fracture = sums.total(3);
     return e;
 }
 
 engine::InteractionCounts ConcreteModel::counts(const engine::Particles& p) const {
-    engine::InteractionCounts c;
+    std::int64_t intact = 0, tension = 0, shear = 0, contacts = 0;
+#pragma omp parallel for schedule(static) reduction(+ : intact, tension, shear, contacts) if (list_.size() >= engine::min_parallel_items)
     for (std::size_t k = 0; k < list_.size(); ++k) {
         switch (state_[k]) {
         case link:
-            ++c.links_intact;
+            ++intact;
             continue;
         case broken_in_tension:
-            ++c.links_broken_tension;
+            ++tension;
             break;
         case broken_in_shear:
-            ++c.links_broken_shear;
+            ++shear;
             break;
         default:
             break;
         }
         if (normal_force(p, k) > 0)
-            ++c.contacts;
+            ++contacts;
     }
+    engine::InteractionCounts c;
+    c.links_intact = intact;
+    c.links_broken_tension = tension;
+    c.links_broken_shear = shear;
+    c.contacts = contacts;
     return c;
 }
 

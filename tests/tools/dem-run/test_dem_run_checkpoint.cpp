@@ -3,9 +3,10 @@
 // detection started and the neighbour lists were rebuilt; at a stage boundary; at a SIGTERM)
 // and resumed ends with the history and final state of a run never stopped, bit for bit, and
 // with its snapshots (.vtp files, .pvd and the result's /snapshots); a
-// checkpoint of another scene, packing or thread count, a truncated or a foreign file is
-// refused with one line and exit 2. A result's final state is documented, and a run starts from
-// it with --start-from (a triaxial test from a hydrostatic one's end).
+// checkpoint resumes on another thread count to the same bits; one of another scene or packing,
+// a truncated or a foreign file is refused with one line and exit 2. A result's final state is
+// documented, and a run starts from it with --start-from (a triaxial test from a hydrostatic one's
+// end).
 #include "h5/file.hpp"
 #include "packing/packing.hpp"
 #include "test_packings.hpp"
@@ -287,9 +288,9 @@ TEST(DemRunCheckpoint, ASigtermWritesACheckpointThatResumesToTheSameEnd) {
     expect_resumes_to(scene, checkpoint, straight, {"--threads", "1", "--max-steps", max_steps});
 }
 
-TEST(DemRunCheckpoint, OnTwoThreadsAResumedRunEndsAsAStraightOne) {
-    // 2048 spheres, so the force pass and the sphere update run on both threads, and the
-    // measured sums are added in thread order.
+TEST(DemRunCheckpoint, ACheckpointOfTwoThreadsResumesOnOneOrTwoToTheStraightRunsEnd) {
+    // 2048 spheres, so the force pass, the sphere update and the measured sums run on both
+    // threads.
     const auto dir = test::scratch_dir();
     const auto scene = write_scene(dir, "5.0", 8);
     const std::vector<std::string> options = {"--threads", "2", "--max-steps", "2400"};
@@ -302,6 +303,8 @@ TEST(DemRunCheckpoint, OnTwoThreadsAResumedRunEndsAsAStraightOne) {
     const auto checkpoint = dir / "two_threads.h5";
     checkpoint_at(scene, 1607, checkpoint, {"--threads", "2"});
     expect_resumes_to(scene, checkpoint, dir / "straight.h5", options);
+    expect_resumes_to(scene, checkpoint, dir / "straight.h5",
+                      {"--threads", "1", "--max-steps", "2400"});
 }
 
 TEST(DemRunCheckpoint, TimedCheckpointsLeaveTheRunAsItIsAndResumeAsWell) {
@@ -350,7 +353,6 @@ TEST(DemRunCheckpoint, ACheckpointOfAnotherRunOrNoneIsRefused) {
         {{s.scene.string(), "--packing", (dir / "other_packing.h5").string(), "--resume",
           checkpoint.string()},
          "another packing"},
-        {{s.scene.string(), "--resume", checkpoint.string(), "--threads", "2"}, "threads"},
         {{s.scene.string(), "--resume", (dir / "truncated.h5").string()}, "truncated.h5"},
         {{s.scene.string(), "--resume", s.result.string()}, "is not a dem-run checkpoint"},
         {{s.scene.string(), "--checkpoint-every", "10"}, "need --checkpoint FILE"},
@@ -384,8 +386,8 @@ TEST(DemRunCheckpoint, ADamagedCheckpointIsRefusedNotFollowed) {
         auto out = h5::File::create(dir / name);
         for (const char* a : {"format", "provenance", "scene", "packing_sha256"})
             out.set_attribute("/", a, in.string_attribute("/", a));
-        for (const char* a : {"format_version", "threads"})
-            out.set_attribute("/", a, static_cast<std::int64_t>(in.double_attribute("/", a)));
+        out.set_attribute("/", "format_version",
+                          static_cast<std::int64_t>(in.double_attribute("/", "format_version")));
         for (const char* group : {"/history", "/state"})
             for (const auto& d : datasets_under(in, group)) {
                 if (in.element_type(d).kind == "float")
