@@ -465,9 +465,9 @@ StepMeasures Engine::step(bool measure) {
                 }
             }
             if (measure) {
-                const double mine[] = {ke_before_sum, ke_after_sum, free_force, free_count,
-                                       damping};
-                std::copy(std::begin(mine), std::end(mine), sphere_sums.of(c));
+                const double chunk[] = {ke_before_sum, ke_after_sum, free_force, free_count,
+                                        damping};
+                std::copy(std::begin(chunk), std::end(chunk), sphere_sums.of(c));
             }
         }
 #pragma omp for schedule(static) nowait
