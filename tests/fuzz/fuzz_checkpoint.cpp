@@ -100,7 +100,7 @@ struct Setup {
         omp_set_num_threads(1);
         packing::write_packing(packing_path, packing, "{}");
         scene = dem::io::parse_scene(scene_text, "fuzz.toml", packing_path.parent_path());
-        identity = {scene.text, "sha", 1};
+        identity = {scene.text, "sha"};
         const auto checkpoint = fuzz::input_path("checkpoint.h5");
         auto sim = start(checkpoint_step + 1);
         dem::io::SnapshotWriter snapshots(snapshot_directory(), "vtp", "{}");
@@ -138,9 +138,8 @@ struct Setup {
         const auto f = h5::File::open_read(path);
         for (const char* a : {"format", "provenance", "scene", "packing_sha256"})
             text_attributes.emplace_back(a, f.string_attribute("/", a));
-        for (const char* a : {"format_version", "threads"})
-            integer_attributes.emplace_back(a,
-                                            static_cast<std::int64_t>(f.double_attribute("/", a)));
+        integer_attributes.emplace_back(
+            "format_version", static_cast<std::int64_t>(f.double_attribute("/", "format_version")));
         struct Visit {
             const h5::File* file;
             std::vector<Dataset>* datasets;
