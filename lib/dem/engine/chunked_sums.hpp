@@ -7,6 +7,7 @@
 // bounce its cache lines between the cores.)
 #include <algorithm>
 #include <cstddef>
+#include <initializer_list>
 #include <vector>
 
 namespace tomodem::dem::engine {
@@ -26,6 +27,9 @@ public:
 
     /// The `count` sums of `chunk`, to store its locals into.
     double* of(std::size_t chunk) { return values_.data() + chunk * count_; }
+    void store(std::size_t chunk, std::initializer_list<double> sums) {
+        std::copy(sums.begin(), sums.end(), of(chunk));
+    }
 
     double total(std::size_t i) const {
         double s = 0;

@@ -398,7 +398,8 @@ StepMeasures Engine::step(bool measure) {
             double ke_before_sum = 0, ke_after_sum = 0, free_force = 0, free_count = 0, damping = 0;
             for (std::size_t i = sphere_sums.begin(c); i < sphere_sums.end(c); ++i) {
                 if (ejected(i)) {
-                    damping += p_.damping_work[i];
+                    if (measure)
+                        damping += p_.damping_work[i];
                     continue;
                 }
                 Vec3 f = Vec3::Zero(), m = Vec3::Zero();
@@ -454,8 +455,8 @@ StepMeasures Engine::step(bool measure) {
                 max_d2 = std::max(max_d2, (x - reference_position_[i]).squaredNorm());
                 escaped = escaped || !(x.array() > o_.escape_low.array()).all() ||
                           !(x.array() < o_.escape_high.array()).all();
-                damping += p_.damping_work[i];
                 if (measure) {
+                    damping += p_.damping_work[i];
                     ke_before_sum += ke_before;
                     ke_after_sum += ke_after;
                     if (p_.clamp[i] == free_motion) {
@@ -464,11 +465,9 @@ StepMeasures Engine::step(bool measure) {
                     }
                 }
             }
-            if (measure) {
-                const double chunk[] = {ke_before_sum, ke_after_sum, free_force, free_count,
-                                        damping};
-                std::copy(std::begin(chunk), std::end(chunk), sphere_sums.of(c));
-            }
+            if (measure)
+                sphere_sums.store(c,
+                                  {ke_before_sum, ke_after_sum, free_force, free_count, damping});
         }
 #pragma omp for schedule(static) nowait
         for (std::size_t c = 0; c < force_sums.chunks(); ++c) {
@@ -480,8 +479,7 @@ StepMeasures Engine::step(bool measure) {
                     forces += 1;
                 }
             }
-            force_sums.of(c)[0] = force_sum;
-            force_sums.of(c)[1] = forces;
+            force_sums.store(c, {force_sum, forces});
         }
     }
     if (escaped) {

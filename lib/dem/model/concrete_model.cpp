@@ -458,8 +458,7 @@ engine::InteractionEnergies ConcreteModel::energies(const engine::Particles& p) 
                 fracture += laws::tension_dissipated_energy(tp, ls.tension);
             fracture += rupture_release_[k];
         }
-        const double chunk[] = {elastic, friction, compaction, fracture};
-        std::copy(std::begin(chunk), std::end(chunk), sums.of(c));
+        sums.store(c, {elastic, friction, compaction, fracture});
     }
     engine::InteractionEnergies e;
     e.elastic = sums.total(0);
