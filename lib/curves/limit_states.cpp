@@ -2,6 +2,7 @@
 #include "curves/limit_states.hpp"
 
 #include "core/error.hpp"
+#include "core/stop_reasons.hpp"
 #include "curves/smoothing.hpp"
 #include "curves/units.hpp"
 
@@ -216,10 +217,7 @@ LimitStates find_limit_states(const TestHistory& h, const Curve& c, const LimitS
         r.residual_stabilised = std::abs(residual_slope) <= o.plateau_slope * std::abs(stiffness);
         // A run its stop rule ended at (or capped after) its limit state stops short of the
         // residual by design: the report still says so, a warning would only be noise.
-        const bool stopped_by_rule = h.stop_reason == "limit_state" ||
-                                     h.stop_reason == "axial_strain_cap" ||
-                                     h.stop_reason == "post_peak_stress_fraction";
-        if (!r.residual_stabilised && !stopped_by_rule)
+        if (!r.residual_stabilised && !stop_reason::past_limit_by_design(h.stop_reason))
             warn(fmt::format("the residual strength is not reached: q still changes by {:.3g} % "
                              "of E at the end of the history",
                              100 * residual_slope / stiffness));

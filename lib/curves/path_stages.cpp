@@ -2,6 +2,7 @@
 #include "curves/path_stages.hpp"
 
 #include "core/error.hpp"
+#include "core/stop_reasons.hpp"
 #include "curves/smoothing.hpp"
 
 #include <algorithm>
@@ -106,7 +107,7 @@ std::optional<LimitStates> stage_limit_states(const TestHistory& h, const Curve&
                                               const LimitStateOptions& o,
                                               std::vector<std::string>& warnings) {
     const std::size_t n = s.last_row + 1 - start;
-    const bool post_peak = s.stage.end.rfind("post_peak_stress_fraction", 0) == 0;
+    const bool post_peak = s.stage.end == stop_reason::post_peak_stress_fraction;
     TestHistory stage;
     stage.source = fmt::format("{} stage {}", h.source, s.index);
     stage.interrupted = h.interrupted && s.index + 1 == h.stages.size();

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Every name documented in docs/formats.md must be present in a file the tools produce.
+#include "core/stop_reasons.hpp"
 #include "h5/file.hpp"
 #include "test_support.hpp"
 #include "volume/vdb_io.hpp"
@@ -157,4 +158,42 @@ TEST(FormatsDoc, TextPackingColumnsAreTheExportHeader) {
     for (const auto& name : documented)
         expected += (expected.empty() ? "" : ",") + name;
     EXPECT_EQ(line, expected);
+}
+
+namespace {
+
+/// The backticked words of the line of docs/formats.md that starts with `start`.
+std::vector<std::string> backticked_on_line_starting(const std::string& start) {
+    std::ifstream in(test::source_dir() / "docs" / "formats.md");
+    std::string line;
+    while (std::getline(in, line) && line.rfind(start, 0) != 0) {
+    }
+    std::vector<std::string> words;
+    for (std::size_t open = line.find('`'); open != std::string::npos;) {
+        const std::size_t close = line.find('`', open + 1);
+        if (close == std::string::npos)
+            break;
+        words.push_back(line.substr(open + 1, close - open - 1));
+        open = line.find('`', close + 1);
+    }
+    return words;
+}
+
+} // namespace
+
+TEST(FormatsDoc, EveryStopReasonIsDocumented) {
+    const auto run_reasons = backticked_on_line_starting("| `stop_reason` |");
+    const auto stage_ends = backticked_on_line_starting("| `/history/stage` |");
+    ASSERT_FALSE(run_reasons.empty());
+    ASSERT_FALSE(stage_ends.empty());
+    const auto documented = [](const std::vector<std::string>& words, std::string_view reason) {
+        return std::find(words.begin(), words.end(), reason) != words.end();
+    };
+    for (const auto reason : stop_reason::all) {
+        EXPECT_TRUE(documented(run_reasons, reason)) << reason << " (stop_reason)";
+        // A run ends without ending its stage only at max_steps or on a signal.
+        if (reason != stop_reason::max_steps && reason != stop_reason::interrupted) {
+            EXPECT_TRUE(documented(stage_ends, reason)) << reason << " (ends)";
+        }
+    }
 }

@@ -2,6 +2,7 @@
 #include "dem/loading/protocol.hpp"
 
 #include "core/error.hpp"
+#include "core/stop_reasons.hpp"
 #include "dem/engine/state_io.hpp"
 #include "dem/io/result_file.hpp"
 #include "dem/loading/limit_state_watch.hpp"
@@ -249,12 +250,12 @@ std::string LoadingProtocol::stage_label() const {
                        stage_kind_name(stage().kind), stage().unload ? " (unload)" : "");
 }
 
-void LoadingProtocol::end_stage(Progress& run, const std::string& reason, RunSummary& summary) {
+void LoadingProtocol::end_stage(Progress& run, std::string_view reason, RunSummary& summary) {
     const Stage& s = stage();
     if (!s.axial())
         summary.guards.confinement_error =
             std::max(summary.guards.confinement_error, largest_wall_error() / hydrostatic_scale());
-    summary.stage_ends.push_back(reason);
+    summary.stage_ends.emplace_back(reason);
     summary.stop_reason = reason;
     if (stage_ + 1 == stages_.size()) {
         run.stopping = true; // its last row is yet to come: its guards close with the run
@@ -303,7 +304,7 @@ std::array<AxisControl, 3> LoadingProtocol::controls(double t) const {
     return c;
 }
 
-void LoadingProtocol::request_end(Progress& run, const std::string& reason, bool measured,
+void LoadingProtocol::request_end(Progress& run, std::string_view reason, bool measured,
                                   RunSummary& summary) {
     // A stage's last history row is the state it ended at: ended on a step that was not
     // measured, it runs one step more, measured.
@@ -347,10 +348,9 @@ void LoadingProtocol::check_hydrostatic_stop(Progress& run, bool measured,
     const double longest_hold =
         ramp_time_ > 0 ? spec_.max_hold_fraction * ramp_time_ : 50 * cell_.servo_integral_time();
     if (measured && hydrostatic_settled(m))
-        end_stage(run, "pressure_reached", summary);
+        end_stage(run, stop_reason::pressure_reached, summary);
     else if (engine_.time() - ramp_end_time_ >= longest_hold)
-        request_end(run, "pressure_reached (hold time ended before the unbalanced force settled)",
-                    measured, summary);
+        request_end(run, stop_reason::pressure_reached_unsettled, measured, summary);
 }
 
 void LoadingProtocol::check_axial_stop(Progress& run, bool measured, RunSummary& summary) {
@@ -359,19 +359,20 @@ void LoadingProtocol::check_axial_stop(Progress& run, bool measured, RunSummary&
     const double min_strain =
         s.post_peak_min_strain.value_or(s.stop_axial_strain ? 0.1 * *s.stop_axial_strain : 1e-3);
     if (measured && limit_watch_ && limit_watch_->reached())
-        end_stage(run, "limit_state", summary);
+        end_stage(run, stop_reason::limit_state, summary);
     else if (strain >= s.stop_axial_strain.value_or(largest_stage_strain))
-        request_end(run, s.stop_at_limit_state ? "axial_strain_cap" : "axial_strain", measured,
-                    summary);
+        request_end(
+            run, s.stop_at_limit_state ? stop_reason::axial_strain_cap : stop_reason::axial_strain,
+            measured, summary);
     else if (s.stop_axial_stress &&
              crossed(start_axial_stress_, axial_stress_now(), *s.stop_axial_stress))
-        request_end(run, "axial_stress", measured, summary);
+        request_end(run, stop_reason::axial_stress, measured, summary);
     else if (s.stop_deviator && crossed(start_deviator_, -run.stress, *s.stop_deviator))
-        request_end(run, "deviator", measured, summary);
+        request_end(run, stop_reason::deviator, measured, summary);
     else if (s.stop_post_peak_fraction && run.peak_step >= 0 && strain >= min_strain &&
              engine_.steps() > run.peak_step &&
              std::abs(run.stress) < *s.stop_post_peak_fraction * run.peak)
-        request_end(run, "post_peak_stress_fraction", measured, summary);
+        request_end(run, stop_reason::post_peak_stress_fraction, measured, summary);
 }
 
 double LoadingProtocol::stage_fraction(const Progress& run, double t) const {
@@ -561,7 +562,7 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
                 check_hydrostatic_stop(run, measure, m, summary);
         }
         if (!run.stopping && spec_.max_steps > 0 && engine_.steps() >= spec_.max_steps) {
-            summary.stop_reason = "max_steps";
+            summary.stop_reason = stop_reason::max_steps;
             run.stopping = true;
         }
         const bool interrupted = !run.stopping && cb.interrupted && cb.interrupted();
@@ -570,7 +571,7 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
             cb.checkpoint(interrupted);
         if (interrupted) {
             summary.status = RunStatus::interrupted;
-            summary.stop_reason = "interrupted by a signal";
+            summary.stop_reason = stop_reason::interrupted;
             run.stopping = true;
         }
         if (cb.progress) {

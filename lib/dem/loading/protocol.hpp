@@ -23,6 +23,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace tomodem::dem::loading {
@@ -259,11 +260,11 @@ private:
     /// Starts stage `i` at the current state.
     void begin_stage(std::size_t i, const Progress& run);
     /// Ends the current stage for `reason`: moves on to the next, or stops the run.
-    void end_stage(Progress& run, const std::string& reason, RunSummary& summary);
+    void end_stage(Progress& run, std::string_view reason, RunSummary& summary);
 
     /// Ends the current stage for `reason` now if its last row is in the history (the step was
     /// `measured`, or this is the last stage, whose end is always measured), else after one step.
-    void request_end(Progress& run, const std::string& reason, bool measured, RunSummary& summary);
+    void request_end(Progress& run, std::string_view reason, bool measured, RunSummary& summary);
     /// The axis controls of the current stage at time t of it (s).
     std::array<AxisControl, 3> controls(double t) const;
     /// Hydrostatic stage: whether every wall holds the target and the forces balance.
