@@ -10,4 +10,4 @@ tomodem_test(test_pipelines SOURCES test_pipelines.cpp DEPS tomodem::packing tom
 add_dependencies(test_pipelines synthetic-result make-phantom convert-scan segment-pores segment-aggregates mesh-cube
   pack-spheres import-packing tag-phases extract-curves)
 target_compile_definitions(test_pipelines PRIVATE
-  TOMODEM_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/tests")
+  TOMODEM_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/tests" TOMODEM_BENCH_DIR="${CMAKE_BINARY_DIR}/bench")

@@ -1233,3 +1233,49 @@ TEST(SegmentationReportPipeline, ScoresEveryRunAndDrawsItsFigureAsPngAndSvg) {
     for (const auto& e : fs::directory_iterator(out))
         EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
 }
+
+// bench/campaign/compare_campaigns on two hand-made campaign outputs.
+namespace {
+
+const std::string compare_campaigns = std::string(TOMODEM_BENCH_DIR) + "/compare_campaigns";
+
+void write_campaign(const fs::path& out, const std::string& limit_rows, double wall_s) {
+    fs::create_directories(out / "08-figures");
+    fs::create_directories(out / "06-tests" / "tx100");
+    std::ofstream(out / "08-figures" / "limit-states.csv")
+        << "# provenance: made by the test\n"
+        << "test,limit_kind,poisson_ratio,q_limit_MPa,eps_a_limit,eps_v_limit\n"
+        << limit_rows;
+    std::ofstream(out / "06-tests" / "tx100" / "report.json")
+        << nlohmann::json{{"wall_time_s", wall_s}, {"steps", 1000}}.dump();
+}
+
+} // namespace
+
+TEST(CompareCampaigns, ErrorsAreRelativeExceptPoissonsRatioAndTheVolumetricStrain) {
+    const auto dir = test::scratch_dir();
+    // q +2 % of 300; ε_v by 0.0005 against the reference's ε_a of 0.05: +1 %; ν by 0.01.
+    write_campaign(dir / "run", "tx100,peak,0.21,306,0.051,0.0015\n", 10);
+    write_campaign(dir / "reference", "tx100,plateau,0.20,300,0.050,0.0010\n", 80);
+    const auto r =
+        sh(compare_campaigns + " " + (dir / "run").string() + " " + (dir / "reference").string());
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("q_limit_MPa +2.00%"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("eps_a_limit +2.00%"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("eps_v_limit +1.00%"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("poisson_ratio +1.00%"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("(limit peak, reference plateau)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("largest error: 2.00 %"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("tx100            10.0      80.0"), std::string::npos) << r.out;
+}
+
+TEST(CompareCampaigns, RefusesAnUnfinishedCampaign) {
+    const auto dir = test::scratch_dir();
+    write_campaign(dir / "run", "tx100,peak,0.21,306,0.051,0.0015\n", 10);
+    fs::create_directories(dir / "reference" / "06-tests");
+    const auto r =
+        sh(compare_campaigns + " " + (dir / "run").string() + " " + (dir / "reference").string());
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("not a finished campaign"), std::string::npos) << r.out;
+    EXPECT_EQ(count(r.out, "\n"), 1u) << r.out;
+}
