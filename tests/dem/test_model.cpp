@@ -186,11 +186,21 @@ TEST(ConcreteModel, TwoSpheresFollowTheTensileLawToRupture) {
     EXPECT_NEAR(pull_to(ue), -fmax, 1e-9 * fmax);
     EXPECT_NEAR(pull_to(2 * ue), -0.5 * fmax, 1e-9 * fmax);
     EXPECT_EQ(model.state(0), model::link);
+    const auto counted = [&](std::int64_t intact, std::int64_t tension, std::int64_t contacts) {
+        const auto c = model.measure(p).counts;
+        EXPECT_EQ(c.links_intact, intact);
+        EXPECT_EQ(c.links_broken_tension, tension);
+        EXPECT_EQ(c.links_broken_shear, 0);
+        EXPECT_EQ(c.contacts, contacts);
+    };
+    counted(1, 0, 0);
     EXPECT_EQ(pull_to(3.01 * ue), 0.0);
     EXPECT_EQ(model.state(0), model::broken_in_tension);
+    counted(0, 1, 0); // apart, it carries nothing
     // Back past D_init, the ex-link is a contact with the compression law.
     EXPECT_NEAR(pull_to(-0.5 * ue), 0.5 * fmax, 1e-9 * fmax);
-    const auto e = model.energies(p);
+    counted(0, 1, 1);
+    const auto e = model.measure(p).energies;
     EXPECT_NEAR(e.fracture, 0.5 * fmax * 3 * ue, 1e-9 * fmax * ue);
 }
 

@@ -73,8 +73,9 @@ void Engine::measure_state(StepMeasures& out) const {
     out.step = steps_;
     out.time = time_;
     out.time_step = dt_;
-    out.interactions = model_->energies(p_);
-    out.counts = model_->counts(p_);
+    const auto interactions = model_->measure(p_);
+    out.interactions = interactions.energies;
+    out.counts = interactions.counts;
     for (const auto& w : walls_)
         out.wall_elastic += w.active ? w.energy : 0.0;
     out.stress_moment = stress_moment();

@@ -29,6 +29,12 @@ struct InteractionCounts {
     std::int64_t contacts = 0; // interactions without a link that carry a force
 };
 
+/// What a measured step records of the interactions.
+struct InteractionMeasures {
+    InteractionEnergies energies;
+    InteractionCounts counts;
+};
+
 /// What one force pass reports.
 struct ForcePassEvents {
     bool broke = false;     // a link broke
@@ -66,8 +72,8 @@ public:
     virtual void save(const StateWriter& out) const = 0;
     virtual void restore(const StateReader& in) = 0;
 
-    virtual InteractionEnergies energies(const Particles& p) const = 0;
-    virtual InteractionCounts counts(const Particles& p) const = 0;
+    /// Energies and counts in one pass, for a measured step.
+    virtual InteractionMeasures measure(const Particles& p) const = 0;
 };
 
 } // namespace tomodem::dem::engine

@@ -433,13 +433,15 @@ void ConcreteModel::restore(const engine::StateReader& in) {
     ++version_;
 }
 
-engine::InteractionEnergies ConcreteModel::energies(const engine::Particles& p) const {
+engine::InteractionMeasures ConcreteModel::measure(const engine::Particles& p) const {
     // In parallel over the force pass's shares of the interactions, which the threads' caches
     // hold: a serial pass would pull the other threads' shares over and back each history row.
-    engine::ChunkedSums sums(list_.size(), 4);
+    // The counts are sums of whole numbers in doubles, exact far beyond any list's size.
+    engine::ChunkedSums sums(list_.size(), 8);
 #pragma omp parallel for schedule(static) if (list_.size() >= engine::min_parallel_items)
     for (std::size_t c = 0; c < sums.chunks(); ++c) {
         double elastic = 0, friction = 0, compaction = 0, fracture = 0;
+        double intact = 0, tension = 0, shear = 0, contacts = 0;
         for (std::size_t k = sums.begin(c); k < sums.end(c); ++k) {
             const PairLaw& law = laws_[type_[k]];
             const auto cp = law.compression(kn_[k], d_ref_[k]);
@@ -457,43 +459,27 @@ engine::InteractionEnergies ConcreteModel::energies(const engine::Particles& p) 
             if (state_[k] != contact && std::isfinite(tp.f_max))
                 fracture += laws::tension_dissipated_energy(tp, ls.tension);
             fracture += rupture_release_[k];
+            if (state_[k] == link) {
+                intact += 1;
+                continue;
+            }
+            tension += state_[k] == broken_in_tension;
+            shear += state_[k] == broken_in_shear;
+            contacts += fn > 0;
         }
-        sums.store(c, {elastic, friction, compaction, fracture});
+        sums.store(c, {elastic, friction, compaction, fracture, intact, tension, shear, contacts});
     }
-    engine::InteractionEnergies e;
-    e.elastic = sums.total(0);
-    e.friction = retired_friction_ + sums.total(1);
-    e.compaction = retired_compaction_ + sums.total(2);
-    e.fracture = sums.total(3);
-    return e;
-}
-
-engine::InteractionCounts ConcreteModel::counts(const engine::Particles& p) const {
-    std::int64_t intact = 0, tension = 0, shear = 0, contacts = 0;
-#pragma omp parallel for schedule(static) reduction(+ : intact, tension, shear, contacts) if (list_.size() >= engine::min_parallel_items)
-    for (std::size_t k = 0; k < list_.size(); ++k) {
-        switch (state_[k]) {
-        case link:
-            ++intact;
-            continue;
-        case broken_in_tension:
-            ++tension;
-            break;
-        case broken_in_shear:
-            ++shear;
-            break;
-        default:
-            break;
-        }
-        if (normal_force(p, k) > 0)
-            ++contacts;
-    }
-    engine::InteractionCounts c;
-    c.links_intact = intact;
-    c.links_broken_tension = tension;
-    c.links_broken_shear = shear;
-    c.contacts = contacts;
-    return c;
+    engine::InteractionMeasures m;
+    m.energies.elastic = sums.total(0);
+    m.energies.friction = retired_friction_ + sums.total(1);
+    m.energies.compaction = retired_compaction_ + sums.total(2);
+    m.energies.fracture = sums.total(3);
+    const auto whole = [&](std::size_t i) { return static_cast<std::int64_t>(sums.total(i)); };
+    m.counts.links_intact = whole(4);
+    m.counts.links_broken_tension = whole(5);
+    m.counts.links_broken_shear = whole(6);
+    m.counts.contacts = whole(7);
+    return m;
 }
 
 } // namespace tomodem::dem::model

@@ -66,8 +66,7 @@ public:
     void remove_separated_contacts(const engine::Particles& p, double gap) override;
     void save(const engine::StateWriter& out) const override;
     void restore(const engine::StateReader& in) override;
-    engine::InteractionEnergies energies(const engine::Particles& p) const override;
-    engine::InteractionCounts counts(const engine::Particles& p) const override;
+    engine::InteractionMeasures measure(const engine::Particles& p) const override;
 
     // Inspection, for snapshots and tests.
     InteractionState state(std::size_t k) const { return InteractionState(state_[k]); }
