@@ -24,7 +24,7 @@ for d in "$run" "$reference"; do
         exit 2
     }
 done
-tests=${3:-$(ls "$run/06-tests" 2>/dev/null)}
+tests=${3:-$(ls "$run/06-tests" 2>/dev/null || true)}
 
 printf '%-11s %9s %9s %10s %10s\n' test wall_s ref_wall_s steps ref_steps
 for t in $tests; do
