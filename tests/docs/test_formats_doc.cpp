@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Every name documented in docs/formats.md must be present in a file the tools produce.
+// Every name documented in docs/formats.md must be present in a file the tools produce, and
+// every stop reason dem-run writes must be documented there.
 #include "core/stop_reasons.hpp"
 #include "h5/file.hpp"
 #include "test_support.hpp"
