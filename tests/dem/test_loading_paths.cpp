@@ -137,6 +137,33 @@ TEST(LoadingPath, HydrostaticUnloadShowsIrreversibleCompaction) {
     EXPECT_NEAR(reload.back().eps_v(), loaded, 0.1 * gained);
 }
 
+TEST(LoadingPath, RateControlShortensAHydrostaticCycleAndKeepsItsStrains) {
+    // The cycle above at its quasi-static rate, and with the ramps' rate free to rise up to
+    // eight times while the walls follow it: the same strain at the end of each ramp, since
+    // the rate falls back before the goal (an overshoot would compact the specimen for good),
+    // and each hold settles as at the constant rate.
+    auto s = path_scene(test::unbreakable_mortar());
+    const double dt = first_time_step(s);
+    const double high = 300e6, low = 30e6, rate = high / (12000 * dt);
+    const std::vector<Stage> cycle = {hydrostatic(high, rate), hydrostatic(low, rate),
+                                      hydrostatic(high, rate)};
+    const auto reference = run(s, cycle);
+    s.loading.max_rate_factor = 8;
+    const auto controlled = run(s, cycle);
+    ASSERT_EQ(controlled.summary.stage_ends, reference.summary.stage_ends);
+    EXPECT_LT(3 * controlled.summary.steps, 2 * reference.summary.steps)
+        << reference.summary.steps << " steps at the constant rate";
+    for (int i = 0; i < 3; ++i) {
+        const auto a = reference.of(i).back(), b = controlled.of(i).back();
+        EXPECT_NEAR(b.p(), a.p(), 1e-3 * high) << "stage " << i;
+        EXPECT_NEAR(b.eps_v(), a.eps_v(), 0.005 * reference.of(0).back().eps_v())
+            << "stage " << i;
+    }
+    EXPECT_LT(controlled.summary.guards.unbalanced_force_ratio,
+              loading::unbalanced_force_ratio_bound);
+    EXPECT_LT(controlled.summary.guards.confinement_error, loading::confinement_error_bound);
+}
+
 TEST(LoadingPath, OedometricAndTriaxialStagesObeyOneHookesLaw) {
     const auto s = path_scene(elastic_mortar());
     const double dt = first_time_step(s);

@@ -230,11 +230,12 @@ std::vector<SceneKey> make_keys() {
          "n of the wall servo (larger: gentler and slower)",
          [](const Scene& s) { return shown(s.loading.servo_transits); }},
         {"numerics", "max_rate_factor", K::number, "–", "", Bounds::at_least(1),
-         "axial stages: the largest factor by which the axial strain rate may rise above its "
-         "scene value while the loading stays quasi-static (each measured row the factor grows "
-         "by 10 % while the unbalanced force ratio is under half `quasi_static_ratio` and the "
-         "lateral walls within half their 1 % bound, and falls in proportion when either is "
-         "over; it starts each stage at 1); 1: the scene's rate throughout",
+         "axial stages and hydrostatic ramps: the largest factor by which the axial strain "
+         "rate, or the ramp's stress rate, may rise above its scene value while the loading "
+         "stays quasi-static (each measured row the factor grows by 10 % while the unbalanced "
+         "force ratio is under half `quasi_static_ratio` and the servoed walls within half "
+         "their 1 % bound of their goals, and falls in proportion when either is over; it "
+         "starts each stage at 1); 1: the scene's rate throughout",
          [](const Scene& s) { return shown(s.loading.max_rate_factor); }},
         {"numerics", "quasi_static_ratio", K::number, "–", "",
          Bounds::between(0, 0.05, false, true),

@@ -202,17 +202,29 @@ void Cell::drive(const std::array<AxisControl, 3>& control, double dt) {
             // Compressive stress above the goal moves the wall out.
             const double area = face_area(a);
             const double error = w.force / area - c.goal_stress;
-            if (c.goal_stress > 0) {
+            if (c.goal_stress > 0)
                 goal_error_ = std::max(goal_error_, std::abs(error) / c.goal_stress);
-                integral_share_ =
-                    std::max(integral_share_, std::abs(integral / integral_time) / c.goal_stress);
-            }
             const double bound = 0.01 * wave_speed_;
             const double gain = closure_stiffness(a, area);
             const double speed = (error + integral / integral_time) / (2 * gain * tau);
             if (std::abs(speed) < bound)
                 integral += error * dt;
             w.velocity = side * std::clamp(speed, -bound, bound);
+        }
+        // The closing part of the two walls' integrals: their difference only carries the
+        // specimen along between them, which no stress sees, so it need not unwind.
+        if (c.mode == AxisControl::Mode::stress && c.goal_stress > 0) {
+            double closing = 0, walls = 0;
+            for (int side : {-1, 1}) {
+                const int wi = engine::wall_index(a, side);
+                if (engine_.walls()[static_cast<std::size_t>(wi)].active) {
+                    closing += servo_integral_[static_cast<std::size_t>(wi)];
+                    walls += 1;
+                }
+            }
+            if (walls > 0)
+                integral_share_ = std::max(
+                    integral_share_, std::abs(closing / walls / integral_time) / c.goal_stress);
         }
     }
     if (face(axis_) == Face::platen) {

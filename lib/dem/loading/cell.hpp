@@ -77,8 +77,9 @@ public:
     /// The largest |σ − σ_goal| / σ_goal over the stress-controlled walls with a goal in the
     /// latest drive (0 if none), from the wall forces it saw.
     double goal_error() const { return goal_error_; }
-    /// The largest |I/T_i| / σ_goal in the latest drive: the walls still move to follow a
-    /// change of their goal while it is not small.
+    /// The largest |I/T_i| / σ_goal in the latest drive, I the mean of an axis' two wall
+    /// integrals: the walls still close or open to follow a change of their goal while it is
+    /// not small.
     double integral_share() const { return integral_share_; }
 
     /// The servo's state and the latest measures it drives from (for a checkpoint; what the

@@ -234,6 +234,7 @@ void LoadingProtocol::begin_stage(std::size_t i, const Progress& run) {
             std::make_unique<LimitStateWatch>(stage().kind, stage().unload, spec_.axis, run.last);
     ramp_time_ = 0;
     ramp_end_time_ = -1;
+    ramp_lead_ = 0;
     progress_->rate_factor = 1; // each stage starts at its own rate
     if (!stage().axial() && stage().stress_rate > 0) {
         double change = 0;
@@ -271,11 +272,13 @@ std::array<AxisControl, 3> LoadingProtocol::controls(double t) const {
     std::array<AxisControl, 3> c{};
     const Stage& s = stage();
     if (!s.axial()) {
+        const double clock = t + ramp_lead_;
         for (int a = 0; a < 3; ++a) {
             const auto sa = static_cast<std::size_t>(a);
             const double s0 = start_stress_[sa];
-            c[sa].goal_stress =
-                t < ramp_time_ ? s0 + (s.mean_stress - s0) * t / ramp_time_ : s.mean_stress;
+            c[sa].goal_stress = clock < ramp_time_
+                                    ? s0 + (s.mean_stress - s0) * clock / ramp_time_
+                                    : s.mean_stress;
         }
         return c;
     }
@@ -337,9 +340,7 @@ double LoadingProtocol::largest_wall_error() const {
 
 void LoadingProtocol::check_hydrostatic_stop(Progress& run, bool measured,
                                              const engine::StepMeasures& m, RunSummary& summary) {
-    const double t = engine_.time() - stage_start_time_;
-    const bool ramp_done = t >= ramp_time_;
-    if (!ramp_done)
+    if (ramping(engine_.time() - stage_start_time_))
         return;
     if (ramp_end_time_ < 0)
         ramp_end_time_ = engine_.time();
@@ -378,7 +379,7 @@ void LoadingProtocol::check_axial_stop(Progress& run, bool measured, RunSummary&
 double LoadingProtocol::stage_fraction(const Progress& run, double t) const {
     const Stage& s = stage();
     if (!s.axial())
-        return ramp_time_ > 0 ? std::min(1.0, t / ramp_time_) : 1.0;
+        return ramp_time_ > 0 ? std::min(1.0, (t + ramp_lead_) / ramp_time_) : 1.0;
     if (s.stop_axial_strain)
         return std::min(1.0, std::abs(run.axial_strain - axial_strain_at_stage_start_) /
                                  *s.stop_axial_strain);
@@ -396,11 +397,23 @@ void LoadingProtocol::control_rate(Progress& run) const {
     if (spec_.max_rate_factor <= 1)
         return;
     // How far from equilibrium the loading runs: the unbalanced force ratio against its bound
-    // and, in a cell of walls, the servo's lag behind the confinement against half of its.
+    // and, in a cell of walls, the servo's lag behind its goals (the confinement, or the
+    // ramp's stress) against half of the confinement's bound.
     double excess = run.last.unbalanced_force_ratio / spec_.quasi_static_ratio;
     if (lateral_walls())
         excess = std::max(excess, cell_.goal_error() / (0.5 * confinement_error_bound));
     run.rate_factor = next_rate_factor(run.rate_factor, excess, spec_.max_rate_factor);
+}
+
+double LoadingProtocol::ramp_rate_factor(double t, const Progress& run) const {
+    // Back to the scene's rate as the goal nears, over a few servo integral times (the factor
+    // decays as e^(-t/braking)), so that the walls reach the goal as at a constant rate: an
+    // overshoot would compact the specimen past its goal for good. Four integral times keep a
+    // 300 MPa ramp's overshoot at the constant rate's (tests/dem/test_loading_paths.cpp).
+    constexpr double braking_integral_times = 4;
+    const double remaining = ramp_time_ - (t + ramp_lead_);
+    return std::min(run.rate_factor,
+                    1 + remaining / (braking_integral_times * cell_.servo_integral_time()));
 }
 
 void LoadingProtocol::watch_guards(Progress& run, RunGuards& guards) const {
@@ -497,12 +510,15 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
     resumed_ = false; // a later run() starts afresh
 
     for (;;) {
-        const double t = engine_.time() - stage_start_time_;
-        cell_.drive(controls(t), engine_.time_step());
+        const double t = engine_.time() - stage_start_time_, dt = engine_.time_step();
+        cell_.drive(controls(t), dt);
+        const bool ramping_step = ramping(t);
 
         const bool measure = run.stopping || run.take_snapshot || !run.pending_end.empty() ||
                              engine_.steps() % output.history_interval == 0;
         const auto m = engine_.step(measure);
+        if (ramping_step)
+            ramp_lead_ += (ramp_rate_factor(t, run) - 1) * dt;
         if (stage().axial() && lateral_walls())
             summary.guards.confinement_error =
                 std::max(summary.guards.confinement_error, cell_.goal_error());
@@ -512,7 +528,7 @@ RunSummary LoadingProtocol::run(const OutputSpec& output, const RunCallbacks& cb
             run.last = record(m);
             run.have_last = true;
             watch_guards(run, summary.guards);
-            if (stage().axial())
+            if (stage().axial() || ramping(engine_.time() - stage_start_time_))
                 control_rate(run);
             if (stage().stop_at_limit_state) {
                 if (limit_watch_)
@@ -613,6 +629,7 @@ void LoadingProtocol::save(const engine::StateWriter& out) const {
     stage.put("start_deviator", start_deviator_);
     stage.put("ramp_time", ramp_time_);
     stage.put("ramp_end_time", ramp_end_time_);
+    stage.put("ramp_lead", ramp_lead_);
     if (limit_watch_)
         limit_watch_->save(stage.group("limit_state_watch"));
 
@@ -666,6 +683,7 @@ void LoadingProtocol::restore(const engine::StateReader& in) {
     stage.get("start_deviator", start_deviator_);
     stage.get("ramp_time", ramp_time_);
     stage.get("ramp_end_time", ramp_end_time_);
+    stage.get("ramp_lead", ramp_lead_);
     limit_watch_.reset();
     if (stage.has("limit_state_watch")) {
         limit_watch_ = std::make_unique<LimitStateWatch>(this->stage().kind, this->stage().unload,

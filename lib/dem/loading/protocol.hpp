@@ -110,9 +110,10 @@ struct LoadingSpec {
     // Servo: a stress-controlled wall follows its goal within servo_transits wave transits
     // (proportional-integral control, cell.hpp).
     double servo_transits = 2;
-    // Rate control (axial stages): the axial strain rate may rise up to max_rate_factor times
-    // its stage's value while the unbalanced force ratio stays under quasi_static_ratio (and
-    // the lateral walls within half their bound); 1: a constant rate.
+    // Rate control (axial stages and hydrostatic ramps): the axial strain rate or the ramp's
+    // stress rate may rise up to max_rate_factor times its stage's value while the unbalanced
+    // force ratio stays under quasi_static_ratio (and the servoed walls within half their
+    // bound); 1: a constant rate.
     double max_rate_factor = 1;
     double quasi_static_ratio = 0.01;
     /// The stages of a path (type path); the other types make theirs (stages_of).
@@ -285,7 +286,11 @@ private:
 
     /// Whether the faces beside the loading axis are stress-controlled walls (a cell of walls).
     bool lateral_walls() const { return cell_.face((spec_.axis + 1) % 3) == Face::wall; }
-    /// Rate control: the axial rate's factor from the latest sample.
+    /// Whether the stage is a hydrostatic ramp that has not reached its goal yet.
+    bool ramping(double t) const { return !stage().axial() && t + ramp_lead_ < ramp_time_; }
+    /// The factor on the ramp's rate over the next step, at time t into the stage.
+    double ramp_rate_factor(double t, const Progress& run) const;
+    /// Rate control: the factor on the axial rate or the ramp's rate from the latest sample.
     void control_rate(Progress& run) const;
     /// Updates the guards from the latest sample.
     void watch_guards(Progress& run, RunGuards& guards) const;
@@ -310,6 +315,9 @@ private:
     std::array<double, 3> start_stress_{};
     double start_axial_stress_ = 0, start_deviator_ = 0;
     double ramp_time_ = 0, ramp_end_time_ = -1;
+    // How far the ramp's goal runs ahead of the stage's time, s: the rate control's factor
+    // above 1 over the steps of the ramp so far (0 at a constant rate).
+    double ramp_lead_ = 0;
     // The current stage's limit-state rule, when it has one (made at its first row).
     std::unique_ptr<LimitStateWatch> limit_watch_;
     std::unique_ptr<Progress> progress_;
