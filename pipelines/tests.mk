@@ -44,8 +44,9 @@ UC_PLATENS ?= walls
 ##   TIME_STEP_SAFETY, DAMPING  numerics                         [dem-run's: docs/scene.md]
 TIME_STEP_SAFETY ?=
 DAMPING ?=
-##   MAX_RATE_FACTOR=<x>        rate control: the axial strain rate may rise up to x times
-##                              STRAIN_RATE while the loading stays quasi-static
+##   MAX_RATE_FACTOR=<x>        rate control: the axial strain rate and the pressure ramps'
+##                              rate may rise up to x times STRAIN_RATE and PRESSURE_RATE while
+##                              the loading stays quasi-static
 ##                              (numerics.max_rate_factor, docs/model.md)          [1: none]
 MAX_RATE_FACTOR ?=
 ##   DENSITY_SCALING=yes|no     quasi-static runs: the smallest spheres' inertia scaled up so
