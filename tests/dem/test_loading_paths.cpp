@@ -156,8 +156,7 @@ TEST(LoadingPath, RateControlShortensAHydrostaticCycleAndKeepsItsStrains) {
     for (int i = 0; i < 3; ++i) {
         const auto a = reference.of(i).back(), b = controlled.of(i).back();
         EXPECT_NEAR(b.p(), a.p(), 1e-3 * high) << "stage " << i;
-        EXPECT_NEAR(b.eps_v(), a.eps_v(), 0.005 * reference.of(0).back().eps_v())
-            << "stage " << i;
+        EXPECT_NEAR(b.eps_v(), a.eps_v(), 0.005 * reference.of(0).back().eps_v()) << "stage " << i;
     }
     EXPECT_LT(controlled.summary.guards.unbalanced_force_ratio,
               loading::unbalanced_force_ratio_bound);

@@ -276,9 +276,8 @@ std::array<AxisControl, 3> LoadingProtocol::controls(double t) const {
         for (int a = 0; a < 3; ++a) {
             const auto sa = static_cast<std::size_t>(a);
             const double s0 = start_stress_[sa];
-            c[sa].goal_stress = clock < ramp_time_
-                                    ? s0 + (s.mean_stress - s0) * clock / ramp_time_
-                                    : s.mean_stress;
+            c[sa].goal_stress =
+                clock < ramp_time_ ? s0 + (s.mean_stress - s0) * clock / ramp_time_ : s.mean_stress;
         }
         return c;
     }
