@@ -52,14 +52,14 @@ type = "path"
 [[loading.stage]]
 kind = "hydrostatic"
 mean_stress = 2e6
-stress_rate = 2e10
+stress_rate = 5e9
 [[loading.stage]]
 kind = "triaxial_compression"
 axial_strain_rate = {rate}
 stop_axial_strain = 4e-3
 stop_at_limit_state = true
 
-# The rate control's factor is part of the state.
+# The rate control's factor is part of the state, and so is the lead it gives the ramp.
 [numerics]
 max_rate_factor = 4
 
@@ -226,6 +226,25 @@ TEST(DemRunCheckpoint, ResumedInTheMiddleOfAStageAfterARebuildItEndsAsAStraightR
         EXPECT_EQ(f.read<std::int64_t>("/state/stage/index")[0], 1);
         EXPECT_TRUE(f.exists("/state/stage/limit_state_watch/step"));
         EXPECT_LT(f.shape("/history/step")[0], s.step.size());
+    }
+    expect_resumes_to(s.scene, checkpoint, s.result);
+}
+
+TEST(DemRunCheckpoint, ResumedInTheMiddleOfARampItEndsAsAStraightRun) {
+    const auto& s = straight_run();
+    // Halfway through the hydrostatic ramp, which rate control has run ahead of its time by
+    // then: that lead is part of the state.
+    std::size_t last = 0;
+    while (s.stage[last + 1] == 0)
+        ++last;
+    const std::int64_t step = s.step[last] / 2 + 3;
+    const auto checkpoint = s.dir / "ramp.h5";
+    checkpoint_at(s.scene, step, checkpoint);
+    {
+        const auto f = h5::File::open_read(checkpoint);
+        EXPECT_EQ(f.read<std::int64_t>("/state/stage/index")[0], 0);
+        EXPECT_GT(f.read<double>("/state/stage/ramp_lead")[0], 0.0);
+        EXPECT_GT(f.read<double>("/state/progress/rate_factor")[0], 1.0);
     }
     expect_resumes_to(s.scene, checkpoint, s.result);
 }
