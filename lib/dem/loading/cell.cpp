@@ -188,6 +188,10 @@ void Cell::drive(const std::array<AxisControl, 3>& control, double dt) {
         const auto& c = control[static_cast<std::size_t>(a)];
         const double length = length0_[static_cast<std::size_t>(a)];
         const double tau = servo_time(length), integral_time = 4 * tau;
+        // The closing part of the two walls' integrals: their difference only carries the
+        // specimen along between them, which no stress sees, so it need not unwind.
+        double closing = 0;
+        int servoed = 0;
         for (int side : {-1, 1}) {
             const int wi = engine::wall_index(a, side);
             auto& w = engine_.walls()[static_cast<std::size_t>(wi)];
@@ -210,22 +214,12 @@ void Cell::drive(const std::array<AxisControl, 3>& control, double dt) {
             if (std::abs(speed) < bound)
                 integral += error * dt;
             w.velocity = side * std::clamp(speed, -bound, bound);
+            closing += integral;
+            ++servoed;
         }
-        // The closing part of the two walls' integrals: their difference only carries the
-        // specimen along between them, which no stress sees, so it need not unwind.
-        if (c.mode == AxisControl::Mode::stress && c.goal_stress > 0) {
-            double closing = 0, walls = 0;
-            for (int side : {-1, 1}) {
-                const int wi = engine::wall_index(a, side);
-                if (engine_.walls()[static_cast<std::size_t>(wi)].active) {
-                    closing += servo_integral_[static_cast<std::size_t>(wi)];
-                    walls += 1;
-                }
-            }
-            if (walls > 0)
-                integral_share_ = std::max(
-                    integral_share_, std::abs(closing / walls / integral_time) / c.goal_stress);
-        }
+        if (servoed > 0 && c.goal_stress > 0)
+            integral_share_ = std::max(integral_share_,
+                                       std::abs(closing / servoed / integral_time) / c.goal_stress);
     }
     if (face(axis_) == Face::platen) {
         const double v =

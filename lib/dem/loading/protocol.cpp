@@ -272,7 +272,7 @@ std::array<AxisControl, 3> LoadingProtocol::controls(double t) const {
     std::array<AxisControl, 3> c{};
     const Stage& s = stage();
     if (!s.axial()) {
-        const double clock = t + ramp_lead_;
+        const double clock = ramp_clock(t);
         for (int a = 0; a < 3; ++a) {
             const auto sa = static_cast<std::size_t>(a);
             const double s0 = start_stress_[sa];
@@ -378,7 +378,7 @@ void LoadingProtocol::check_axial_stop(Progress& run, bool measured, RunSummary&
 double LoadingProtocol::stage_fraction(const Progress& run, double t) const {
     const Stage& s = stage();
     if (!s.axial())
-        return ramp_time_ > 0 ? std::min(1.0, (t + ramp_lead_) / ramp_time_) : 1.0;
+        return ramp_time_ > 0 ? std::min(1.0, ramp_clock(t) / ramp_time_) : 1.0;
     if (s.stop_axial_strain)
         return std::min(1.0, std::abs(run.axial_strain - axial_strain_at_stage_start_) /
                                  *s.stop_axial_strain);
@@ -410,7 +410,7 @@ double LoadingProtocol::ramp_rate_factor(double t, const Progress& run) const {
     // overshoot would compact the specimen past its goal for good. Four integral times keep a
     // 300 MPa ramp's overshoot at the constant rate's (tests/dem/test_loading_paths.cpp).
     constexpr double braking_integral_times = 4;
-    const double remaining = ramp_time_ - (t + ramp_lead_);
+    const double remaining = ramp_time_ - ramp_clock(t);
     return std::min(run.rate_factor,
                     1 + remaining / (braking_integral_times * cell_.servo_integral_time()));
 }

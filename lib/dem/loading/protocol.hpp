@@ -286,8 +286,10 @@ private:
 
     /// Whether the faces beside the loading axis are stress-controlled walls (a cell of walls).
     bool lateral_walls() const { return cell_.face((spec_.axis + 1) % 3) == Face::wall; }
+    /// Where a hydrostatic ramp's goal stands at time t into the stage, s of its scene rate.
+    double ramp_clock(double t) const { return t + ramp_lead_; }
     /// Whether the stage is a hydrostatic ramp that has not reached its goal yet.
-    bool ramping(double t) const { return !stage().axial() && t + ramp_lead_ < ramp_time_; }
+    bool ramping(double t) const { return !stage().axial() && ramp_clock(t) < ramp_time_; }
     /// The factor on the ramp's rate over the next step, at time t into the stage.
     double ramp_rate_factor(double t, const Progress& run) const;
     /// Rate control: the factor on the axial rate or the ramp's rate from the latest sample.
