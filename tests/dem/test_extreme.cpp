@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Stiff and extreme cases: consolidation stiffness K_N3/K_N of 10 and 100 under hydrostatic ramps
-// to 650 MPa and 1 GPa, a radius ratio of 10, a specimen where most links break, and time steps
-// above the critical one, a sphere thrown out of the specimen (parked as a fragment at 20 m/s, an
-// instability at 5000 m/s). Each run must stay finite, keep every sphere in the box but parked
-// fragments (the engine throws otherwise) and balance its energy within 1 %.
+// to 650 MPa and 1 GPa, a radius ratio of 10, a specimen where most links break (and with its
+// contacts resisting rolling 250 times as stiffly as their shear springs do), time steps above the
+// critical one, a sphere thrown out of the specimen (parked as a fragment at 20 m/s, an instability
+// at 5000 m/s). Each run must stay finite, keep every sphere in the box but parked fragments (the
+// engine throws otherwise) and balance its energy within 1 %.
 #include "dem/io/checkpoint.hpp"
 #include "dem/simulation.hpp"
 #include "test_materials.hpp"
@@ -181,6 +182,30 @@ TEST(StiffAndExtreme, MostLinksBreakingUnderConfinementStaysBalanced) {
     EXPECT_GT(last.links_broken_tension + last.links_broken_shear, links / 2);
     EXPECT_GT(last.contacts, 0);
     EXPECT_GT(last.friction, 0.0);
+}
+
+TEST(StiffAndExtreme, ARollingStiffnessFarAboveTheShearSpringsStaysStableAndBalanced) {
+    omp_set_num_threads(1);
+    // The scene above, its broken links and contacts resisting rolling with β_r = 1000: k_r is
+    // then 250 times the rotational stiffness of a shear spring on equal spheres, and the time
+    // step must count it (left out of it, the energy balance fails).
+    auto m = compacting(4);
+    m.tensile_strength = 0.3e6;
+    m.cohesion = 0.6e6;
+    m.rolling_stiffness_ratio = 1000;
+    m.rolling_friction = 0.5;
+    auto s = test::uniform_scene(m);
+    s.loading.type = LoadingType::triaxial;
+    s.loading.confining_pressure = 5e6;
+    const double dt = test::first_time_step(s, specimen());
+    s.loading.pressure_rate = 5e6 / (3000 * dt);
+    s.loading.stop_axial_strain = 0.04;
+    s.loading.axial_strain_rate = 0.04 / (30000 * dt);
+    const auto o = run(s, specimen());
+    expect_sound(o);
+    const auto& last = o.history.back();
+    EXPECT_GT(last.contacts, 0);
+    EXPECT_LT(last.time_step, 0.5 * o.history.front().time_step);
 }
 
 TEST(StiffAndExtreme, AFixedTimeStepAboveTheCriticalOneIsRefused) {

@@ -3,10 +3,12 @@
 // the unloading slopes, and the energy identity work = stored + dissipated along arbitrary paths.
 #include "dem/laws/link_normal.hpp"
 #include "dem/laws/normal_compression.hpp"
+#include "dem/laws/rolling_resistance.hpp"
 #include "dem/laws/shear_mohr_coulomb.hpp"
 #include "dem/laws/tension_softening.hpp"
 #include "dem/laws/wall_contact.hpp"
 
+#include <Eigen/Core>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <vector>
@@ -340,4 +342,58 @@ TEST(ShearLaw, CyclicSlipUnderConstantNormalForceBalancesEnergy) {
     // Plastic slip: 3 passes across the elastic band of width 2·limit/K_S.
     EXPECT_NEAR(dissipated, limit * ((2e-5 - 5e-6) + (4e-5 - 1e-5) + (3e-5 - 1e-5)),
                 1e-3 * dissipated);
+}
+
+TEST(RollingLaw, StiffnessAndLeverFollowTheReducedRadius) {
+    // R_a = 1 mm, R_b = 3 mm: r̄ = 0.75 mm.
+    const auto p = rolling_parameters(2.0, 0.4, 1e6, 1e-3, 3e-3);
+    EXPECT_NEAR(p.kr, 2.0 * 1e6 * 0.75e-3 * 0.75e-3, 1e-18);
+    EXPECT_NEAR(p.limit_lever, 0.4 * 0.75e-3, 1e-18);
+    EXPECT_EQ(rolling_strength(p, 10.0), p.limit_lever * 10.0);
+    EXPECT_EQ(rolling_strength(p, -10.0), 0.0); // a contact in tension carries no couple
+}
+
+TEST(RollingLaw, ElasticUpToItsBoundThenRollsAtIt) {
+    const auto p = rolling_parameters(1.0, 0.2, 1e6, 1e-3, 1e-3);
+    const double fn = 50.0, limit = rolling_strength(p, fn);
+    const Eigen::Vector3d axis(0, 0.6, 0.8); // in the tangent plane of a normal along x
+    const double band = limit / p.kr;        // rotation that reaches the bound
+    auto r = rolling_couple(p, Eigen::Vector3d::Zero(), 0.5 * band * axis, fn);
+    EXPECT_NEAR((r.couple + 0.5 * limit * axis).norm(), 0.0, 1e-12 * limit);
+    EXPECT_EQ(r.dissipated, 0.0);
+    // On past the bound: the couple stays at it, opposing the rolling, and the rolling past the
+    // elastic band dissipates |M| θ.
+    r = rolling_couple(p, r.couple, band * axis, fn);
+    EXPECT_NEAR((r.couple + limit * axis).norm(), 0.0, 1e-12 * limit);
+    EXPECT_NEAR(r.dissipated, limit * 0.5 * band, 1e-9 * limit * band);
+    // The contact opens: its couple is released and the stored energy dissipated.
+    const double stored = rolling_stored_energy(p, r.couple.squaredNorm());
+    const auto open = rolling_couple(p, r.couple, Eigen::Vector3d::Zero(), -1.0);
+    EXPECT_EQ(open.couple.norm(), 0.0);
+    EXPECT_NEAR(open.dissipated, stored, 1e-12 * stored);
+}
+
+TEST(RollingLaw, CyclicRollingUnderConstantNormalForceBalancesEnergy) {
+    const auto p = rolling_parameters(0.5, 0.3, 2e6, 1e-3, 2e-3);
+    const double fn = 20.0, limit = rolling_strength(p, fn);
+    const Eigen::Vector3d axis(0, 1, 0);
+    Eigen::Vector3d couple = Eigen::Vector3d::Zero();
+    double theta = 0, work = 0, dissipated = 0;
+    const double band = limit / p.kr;
+    const std::vector<double> turns = {0, 3 * band, -2 * band, 0.5 * band};
+    const int sub = 4000;
+    for (std::size_t t = 1; t < turns.size(); ++t)
+        for (int i = 1; i <= sub; ++i) {
+            const double next = turns[t - 1] + (turns[t] - turns[t - 1]) * i / sub;
+            const Eigen::Vector3d old = couple;
+            const auto r = rolling_couple(p, couple, (next - theta) * axis, fn);
+            couple = r.couple;
+            dissipated += r.dissipated;
+            work += -0.5 * (old + couple).dot(axis) * (next - theta); // work done on the spring
+            theta = next;
+        }
+    EXPECT_NEAR(work, rolling_stored_energy(p, couple.squaredNorm()) + dissipated,
+                1e-6 * dissipated);
+    // Rolling slip: 3 passes across the elastic band of width 2·limit/k_r.
+    EXPECT_NEAR(dissipated, limit * ((3 - 1) + (5 - 2) + (2.5 - 2)) * band, 1e-3 * dissipated);
 }

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // What a scene does not use is not computed (rotations without a shear spring, the compaction
-// branches without compaction, the rupture checks without strengths); each shortcut must give
-// the full computation's result. The full one is forced by a parameter that changes nothing
-// physical: a shear spring 1e-12 K_N (rotations integrated), ε_el = 1e3 (compaction branch
-// compiled, never reached), T = 1e30 Pa (rupture compiled, never reached).
+// branches without compaction, the rupture checks without strengths, the rolling couples without
+// rolling resistance); each shortcut must give the full computation's result. The full one is
+// forced by a parameter that changes nothing physical: a shear spring 1e-12 K_N (rotations
+// integrated), ε_el = 1e3 (compaction branch compiled, never reached), T = 1e30 Pa (rupture
+// compiled, never reached), β_r = η_r = 1e-12 (couples computed, vanishing).
 #include "core/constants.hpp"
 #include "dem/simulation.hpp"
 #include "test_materials.hpp"
@@ -23,6 +24,7 @@ namespace {
 struct Run {
     std::vector<HistoryRecord> history;
     bool rotations = false;
+    bool couples = false; // the interactions hold rolling couples
 };
 
 const packing::Packing& specimen() {
@@ -39,6 +41,7 @@ Run run(const model::InteractionMaterial& m, LoadingType loading) {
     auto sim = prepare(s, specimen());
     Run r;
     r.rotations = sim.engine->particles().has_rotations();
+    r.couples = !sim.model->list().couple.empty();
     loading::RunCallbacks cb;
     cb.history = [&](const HistoryRecord& h) { r.history.push_back(h); };
     sim.protocol->run(s.output, cb);
@@ -150,4 +153,18 @@ TEST(LeaveOuts, RuptureLeftOutGivesTheResponseOfUnreachedStrengths) {
     full.cohesion = 1e30;
     expect_same_response(run(m, LoadingType::uniaxial_tension),
                          run(full, LoadingType::uniaxial_tension));
+}
+
+TEST(LeaveOuts, RollingResistanceLeftOutGivesTheResponseOfAVanishingOne) {
+    omp_set_num_threads(1);
+    const auto m = test::illustrative_mortar();
+    auto full = m;
+    full.rolling_stiffness_ratio = 1e-12;
+    full.rolling_friction = 1e-12;
+    const auto a = run(m, LoadingType::uniaxial_compression);
+    const auto b = run(full, LoadingType::uniaxial_compression);
+    EXPECT_FALSE(a.couples);
+    EXPECT_TRUE(b.couples);
+    expect_same_response(a, b);
+    EXPECT_GT(b.history.back().contacts, 0);
 }

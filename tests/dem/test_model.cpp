@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The interaction model and the engine against closed forms: pair types and eq. 5, cohesive
 // links (eq. 1 and the "auto" factor), the cell-grid search against brute force, objectivity of
-// the shear law under rigid rotation, two spheres through every regime, a polydisperse chain, and
-// the simple-cubic lattice modulus E = K_N / (2R).
+// the shear law and of the rolling couple under rigid rotation, two spheres through every regime
+// (rolling resistance included), a polydisperse chain, and the simple-cubic lattice modulus
+// E = K_N / (2R).
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "dem/engine/engine.hpp"
@@ -283,6 +284,101 @@ TEST(ConcreteModel, ShearForceIsObjectiveUnderRigidRotation) {
     }
     const Vec3 expected = Eigen::AngleAxisd(total, axis) * f0;
     EXPECT_LT((model.list().force[0] - expected).norm(), 1e-4 * f0.norm());
+}
+
+namespace {
+
+model::InteractionMaterial rolling_material() {
+    model::InteractionMaterial m = elastic_material(10e9, 0.3);
+    m.contact_friction_angle = 0.5;
+    m.rolling_stiffness_ratio = 1.0;
+    m.rolling_friction = 0.2;
+    return m;
+}
+
+} // namespace
+
+TEST(ConcreteModel, AContactResistsRollingUpToItsBoundAndALinkDoesNot) {
+    const double ra = 1e-3, rb = 0.7e-3, dt = 1e-7, delta = 1e-7;
+    // Frictionless contacts: the spin slides the contact point without a shear force, so the
+    // friction energy below is the rolling slip's alone.
+    auto m = rolling_material();
+    m.contact_friction_angle = 0;
+    const double kn = 10e9 * pi * rb * rb / (ra + rb);
+    const auto rp = laws::rolling_parameters(1.0, 0.2, 0.3 * kn, ra, rb);
+    const double fn = kn * delta, limit = rp.limit_lever * fn;
+    for (const bool linked : {false, true}) {
+        auto p = two_spheres(ra, rb, ra + rb);
+        p.angular_velocity.assign(2, Vec3::Zero());
+        model::ConcreteModel model(uniform(m), p, {});
+        if (linked)
+            model = model::ConcreteModel(uniform(m), p, {{0, 1}});
+        else
+            model.add_contacts({{0, 1}}, p);
+        ASSERT_EQ(model.list().couple.size(), 1u);
+        move_to(p, 1, {ra + rb - delta, 0, 0}, dt);
+        model.compute_forces(p, dt);
+        // Sphere b rolls about z, a held: halfway to the bound, then twice past it.
+        const double band = limit / rp.kr;
+        const int steps = 50;
+        p.velocity.assign(2, Vec3::Zero());
+        p.angular_velocity[1] = Vec3(0, 0, 0.5 * band / (steps * dt));
+        for (int i = 0; i < steps; ++i)
+            model.compute_forces(p, dt);
+        const Vec3 half = model.list().couple[0];
+        p.angular_velocity[1] *= 4;
+        for (int i = 0; i < steps; ++i)
+            model.compute_forces(p, dt);
+        if (linked) {
+            // The paper's links carry no couple: only contacts resist rolling.
+            EXPECT_EQ(model.list().couple[0].norm(), 0.0);
+            continue;
+        }
+        EXPECT_NEAR((half - Vec3(0, 0, -0.5 * limit)).norm(), 0.0, 1e-6 * limit);
+        EXPECT_NEAR((model.list().couple[0] - Vec3(0, 0, -limit)).norm(), 0.0, 1e-9 * limit);
+        // Rolling past the band dissipates |M| θ (1.5 bands of the 2.5 turned).
+        EXPECT_NEAR(model.measure(p).energies.friction, 1.5 * band * limit, 1e-6 * band * limit);
+        // A spin about the normal is a twist, which the couple does not resist: it only turns
+        // with the pair, by the mean spin (half of b's).
+        const Vec3 before = model.list().couple[0];
+        p.angular_velocity[1] = Vec3(band / (steps * dt), 0, 0);
+        for (int i = 0; i < steps; ++i)
+            model.compute_forces(p, dt);
+        const Vec3 turned = Eigen::AngleAxisd(0.5 * band, Vec3::UnitX()) * before;
+        EXPECT_NEAR((model.list().couple[0] - turned).norm(), 0.0, 1e-6 * limit);
+    }
+}
+
+TEST(ConcreteModel, RollingCoupleIsObjectiveUnderRigidRotation) {
+    auto p = two_spheres(1e-3, 0.7e-3, 1.7e-3);
+    p.angular_velocity.assign(2, Vec3::Zero());
+    model::ConcreteModel model(uniform(rolling_material()), p, {});
+    model.add_contacts({{0, 1}}, p);
+    const double dt = 1e-7;
+    move_to(p, 1, {1.7e-3 - 1e-7, 0, 0}, dt);
+    model.compute_forces(p, dt);
+    // An elastic couple about an oblique tangential axis.
+    p.velocity.assign(2, Vec3::Zero());
+    p.angular_velocity[1] = Vec3(0, 1, 2) * 1e-2;
+    for (int i = 0; i < 20; ++i)
+        model.compute_forces(p, dt);
+    const Vec3 m0 = model.list().couple[0];
+    ASSERT_GT(m0.norm(), 0.0);
+    // The rotation of the shear force's objectivity test: 120° about a tilted axis.
+    const Vec3 axis = Vec3(1, 2, 2).normalized();
+    const Vec3 centre = 0.5 * (p.position[0] + p.position[1]);
+    const Vec3 a0 = p.position[0] - centre, b0 = p.position[1] - centre;
+    const double total = 2 * pi / 3;
+    const int steps = static_cast<int>(total / 1e-4);
+    for (int i = 1; i <= steps; ++i) {
+        const Eigen::AngleAxisd r(total * i / steps, axis);
+        move_to(p, 0, centre + r * a0, dt);
+        move_to(p, 1, centre + r * b0, dt);
+        p.angular_velocity[0] = p.angular_velocity[1] = axis * (total / steps / dt);
+        model.compute_forces(p, dt);
+    }
+    const Vec3 expected = Eigen::AngleAxisd(total, axis) * m0;
+    EXPECT_LT((model.list().couple[0] - expected).norm(), 1e-4 * m0.norm());
 }
 
 TEST(Engine, PolydisperseChainCarriesTheSeriesForce) {

@@ -308,6 +308,12 @@ TEST(SceneFile, EveryMaterialKeyIsReadWithItsUnitAndRange) {
         if (name == "consolidation_strain")
             text = text.replace(text.find("[materials.mortar]\n"), 19,
                                 "[materials.mortar]\ncompaction_onset_strain = 0.5\n");
+        // The rolling resistance takes its two keys together.
+        if (name == "rolling_stiffness_ratio" || name == "rolling_friction")
+            text = text.replace(text.find("[materials.mortar]\n"), 19,
+                                name == "rolling_friction"
+                                    ? "[materials.mortar]\nrolling_stiffness_ratio = 2\n"
+                                    : "[materials.mortar]\nrolling_friction = 0.2\n");
         const auto sf = parse(text);
         EXPECT_DOUBLE_EQ(sf.scene.parameters.pair[model::mortar_mortar].*k.member,
                          inside * k.unit_in_si);
@@ -323,6 +329,36 @@ TEST(SceneFile, EveryMaterialKeyIsReadWithItsUnitAndRange) {
     text.erase(text.find("softening = 2\n"), 14);
     EXPECT_NE(error_of(text).find("missing key 'materials.mortar.softening'"), std::string::npos)
         << error_of(text);
+}
+
+TEST(SceneFile, RollingResistanceNeedsBothItsKeysAndAShearSpring) {
+    struct Case {
+        std::string lines, expected;
+    };
+    const std::vector<Case> cases = {
+        {"rolling_friction = 0.2\n", "set both above 0, or neither"},
+        {"rolling_stiffness_ratio = 1\n", "set both above 0, or neither"},
+        {"rolling_friction = 0.2\nrolling_stiffness_ratio = 1\nshear_normal_stiffness_ratio = 0\n",
+         "needs a shear spring"},
+    };
+    for (const auto& c : cases) {
+        std::string text = scene_text("triaxial");
+        if (c.lines.find("shear_normal") != std::string::npos)
+            text.erase(text.find("shear_normal_stiffness_ratio = "),
+                       text.find('\n', text.find("shear_normal_stiffness_ratio = ")) -
+                           text.find("shear_normal_stiffness_ratio = ") + 1);
+        text.insert(text.find("[materials.mortar]\n") + 19, c.lines);
+        const std::string e = error_of(text);
+        EXPECT_NE(e.find(c.expected), std::string::npos) << c.lines << ": " << e;
+        EXPECT_EQ(e.find('\n'), std::string::npos) << e; // one line
+    }
+    // Both keys, with a shear spring: read.
+    std::string text = scene_text("triaxial");
+    text.insert(text.find("[materials.mortar]\n") + 19,
+                "rolling_friction = 0.2\nrolling_stiffness_ratio = 1\n");
+    const auto& m = parse(text).scene.parameters.pair[model::mortar_mortar];
+    EXPECT_EQ(m.rolling_friction, 0.2);
+    EXPECT_EQ(m.rolling_stiffness_ratio, 1.0);
 }
 
 TEST(SceneFile, InterfaceOverridesReachTheInterfaceMaterial) {

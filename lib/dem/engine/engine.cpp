@@ -181,6 +181,7 @@ void Engine::rebuild_neighbours() {
 double Engine::sphere_critical_step(std::size_t i) {
     const auto& kn = tangent_normal_;
     const auto& ks = tangent_shear_;
+    const double* k_rolling = tangent_rolling_.empty() ? nullptr : tangent_rolling_.data();
     const auto& l = model_->list();
     const bool rotations = p_.has_rotations();
     Vec3 kt = Vec3::Zero(), kr = Vec3::Zero();
@@ -196,6 +197,8 @@ double Engine::sphere_critical_step(std::size_t i) {
         if (rotations) {
             const double arm = D * p_.radius[i] / (p_.radius[a] + p_.radius[b]);
             kr += arm * arm * ks[k] * (Vec3::Ones() - n2);
+            if (k_rolling) // a couple about the tangential axes
+                kr += k_rolling[k] * (Vec3::Ones() - n2);
         }
     };
     for (auto k = first_start_[i]; k < first_start_[i + 1]; ++k)
@@ -224,7 +227,7 @@ double Engine::sphere_critical_step(std::size_t i) {
 }
 
 void Engine::scale_inertia() {
-    model_->tangent_stiffness(p_, tangent_normal_, tangent_shear_);
+    model_->tangent_stiffness(p_, tangent_normal_, tangent_shear_, tangent_rolling_);
     const std::size_t n = p_.size();
     std::vector<double> local(n);
     for (std::size_t i = 0; i < n; ++i)
@@ -252,7 +255,7 @@ void Engine::scale_inertia() {
 void Engine::update_time_step() {
     if (gathered_version_ != model_->structure_version())
         rebuild_gather();
-    model_->tangent_stiffness(p_, tangent_normal_, tangent_shear_);
+    model_->tangent_stiffness(p_, tangent_normal_, tangent_shear_, tangent_rolling_);
     const std::size_t n = p_.size();
     double smallest = INFINITY;
 #pragma omp parallel for schedule(static) reduction(min : smallest) if (n >= min_parallel_items)
@@ -277,7 +280,7 @@ void Engine::update_time_step() {
 
 double Engine::voigt_stiffness_moment() const {
     auto& kn = tangent_normal_;
-    model_->tangent_stiffness(p_, kn, tangent_shear_);
+    model_->tangent_stiffness(p_, kn, tangent_shear_, tangent_rolling_);
     const auto& l = model_->list();
     double sum = 0;
     for (std::size_t k = 0; k < l.size(); ++k)
@@ -384,6 +387,7 @@ StepMeasures Engine::step(bool measure) {
     const int axis = o_.loading_axis;
     const Vec3* force = l.force.data();
     const Vec3* moment = l.moment.data();
+    const Vec3* couple = l.couple.empty() ? nullptr : l.couple.data();
     double max_d2 = 0;
     bool escaped = false;
     // On a measured step: per chunk of spheres, the kinetic energy before and after, Σ|F| and
@@ -403,16 +407,20 @@ StepMeasures Engine::step(bool measure) {
                         damping += p_.damping_work[i];
                     continue;
                 }
-                Vec3 f = Vec3::Zero(), m = Vec3::Zero();
+                Vec3 f = Vec3::Zero(), m = Vec3::Zero(), rolling = Vec3::Zero();
                 for (auto k = first_start_[i]; k < first_start_[i + 1]; ++k) {
                     f -= force[k];
                     m += moment[k];
+                    if (couple)
+                        rolling -= couple[k];
                 }
                 for (auto j = second_start_[i]; j < second_start_[i + 1]; ++j) {
                     const auto k =
                         static_cast<std::size_t>(second_items_[static_cast<std::size_t>(j)]);
                     f += force[k];
                     m += moment[k];
+                    if (couple)
+                        rolling += couple[k];
                 }
                 if (near_walls_[i]) {
                     for (int w = 0; w < 6; ++w) {
@@ -446,7 +454,8 @@ StepMeasures Engine::step(bool measure) {
                 }
                 if (rotations) {
                     Vec3& w = p_.angular_velocity[i];
-                    const Vec3 t = -p_.radius[i] * m;
+                    const Vec3 t =
+                        couple ? Vec3(rolling - p_.radius[i] * m) : Vec3(-p_.radius[i] * m);
                     for (int a = 0; a < 3; ++a)
                         advance(w[a], t[a], p_.inverse_inertia[i]);
                 }

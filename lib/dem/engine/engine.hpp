@@ -195,7 +195,7 @@ private:
     bool prepared_ = false;
     bool detection_active_ = false;
     // Tangent stiffnesses per interaction, kept between time-step updates to avoid reallocating.
-    mutable std::vector<double> tangent_normal_, tangent_shear_;
+    mutable std::vector<double> tangent_normal_, tangent_shear_, tangent_rolling_;
     double dormant_gap_ = INFINITY; // smallest unlinked gap at the start, m
     double dormant_travel_ = 0;     // bound on any sphere's travel since the start, m
     double max_displacement_ = 0;   // since the last build, m

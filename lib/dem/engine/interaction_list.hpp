@@ -15,6 +15,9 @@ struct InteractionList {
     std::vector<Vec3> force; // on `second`, from `first` (first receives −force), N
     // (D / (R_first + R_second)) n × F_s: the torque on sphere s is −R_s · moment, N·m/m.
     std::vector<Vec3> moment;
+    // A couple on `second` (first receives −couple), N·m: rolling resistance. Empty when no
+    // interaction can carry one.
+    std::vector<Vec3> couple;
 
     std::size_t size() const { return first.size(); }
 };

@@ -57,10 +57,12 @@ public:
     /// Forces at the current positions; `dt` is the step that brought the spheres there.
     virtual ForcePassEvents compute_forces(const Particles& p, double dt) = 0;
 
-    /// Per interaction, the normal and shear tangent stiffness the next steps may use (N/m),
+    /// Per interaction, the normal and shear tangent stiffness the next steps may use (N/m), and
+    /// the rolling stiffness of its couple (N·m/rad; left empty when no interaction has one),
     /// zero for an interaction that carries nothing.
     virtual void tangent_stiffness(const Particles& p, std::vector<double>& normal,
-                                   std::vector<double>& shear) const = 0;
+                                   std::vector<double>& shear,
+                                   std::vector<double>& rolling) const = 0;
 
     /// New contacts between spheres that touch or may soon touch (pairs not in the list yet).
     virtual void add_contacts(const std::vector<Pair>& pairs, const Particles& p) = 0;

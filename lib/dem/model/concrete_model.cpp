@@ -31,6 +31,8 @@ PairLaw make_law(const InteractionMaterial& m, laws::CohesionReading reading) {
     l.residual_cohesion = m.residual_cohesion;
     l.tan_link_friction = std::tan(m.link_friction_angle);
     l.tan_contact_friction = std::tan(m.contact_friction_angle);
+    l.rolling_stiffness_ratio = m.rolling_stiffness_ratio;
+    l.rolling_friction = m.rolling_friction;
     l.reading = reading;
     return l;
 }
@@ -51,6 +53,7 @@ ConcreteModel::ConcreteModel(const ModelParameters& parameters, const engine::Pa
         shear_ = shear_ || m.shear_normal_stiffness_ratio > 0;
         compaction_ = compaction_ || std::isfinite(m.compaction_onset_strain);
         breakable_ = breakable_ || std::isfinite(m.tensile_strength);
+        rolling_ = rolling_ || (m.rolling_friction > 0 && m.shear_normal_stiffness_ratio > 0);
     }
     // A finite cohesion breaks links in shear even without a shear spring (a link pulled past
     // −C0 S / tan φ_i).
@@ -72,6 +75,8 @@ void ConcreteModel::append(std::int32_t a, std::int32_t b, InteractionState s, d
     list_.second.push_back(std::max(a, b));
     list_.force.emplace_back(Vec3::Zero());
     list_.moment.emplace_back(Vec3::Zero());
+    if (rolling_)
+        list_.couple.emplace_back(Vec3::Zero());
     type_.push_back(t);
     state_.push_back(s);
     d_ref_.push_back(d_ref);
@@ -115,6 +120,35 @@ engine::ForcePassEvents ConcreteModel::compute_forces(const engine::Particles& p
                                      : compute<false, true, false>(p, dt))
                       : (compaction_ ? compute<false, false, true>(p, dt)
                                      : compute<false, false, false>(p, dt));
+}
+
+// Inlined into the force pass: as a call it made the compiler reload what it had kept in
+// registers, which changed the rounding of scenes without rolling resistance.
+[[gnu::always_inline]] inline double ConcreteModel::roll(std::size_t k, const PairLaw& law,
+                                                         const Vec3& normal, double fn,
+                                                         const Vec3* w, const double* radius,
+                                                         double dt) {
+    Vec3& couple = list_.couple[k];
+    const double previous_squared = couple.squaredNorm();
+    if (!(fn > 0) && previous_squared == 0)
+        return 0.0;
+    const auto a = static_cast<std::size_t>(list_.first[k]);
+    const auto b = static_cast<std::size_t>(list_.second[k]);
+    // The previous couple carried into the current tangent plane and twisted with the pair (by
+    // the mean spin about the normal), its magnitude kept, so that a rigid rotation leaves it as
+    // it was relative to the pair.
+    Vec3 carried = couple;
+    if (previous_squared > 0) {
+        const double twist = 0.5 * (w[a] + w[b]).dot(normal) * dt;
+        carried += twist * normal.cross(couple) - couple.dot(normal) * normal;
+        carried *= std::sqrt(previous_squared / carried.squaredNorm());
+    }
+    Vec3 increment = (w[b] - w[a]) * dt;
+    increment -= increment.dot(normal) * normal;
+    const auto r =
+        laws::rolling_couple(law.rolling(kn_[k], radius[a], radius[b]), carried, increment, fn);
+    couple = r.couple;
+    return r.dissipated;
 }
 
 template <bool Shear, bool Breakable, bool Compaction>
@@ -309,6 +343,8 @@ engine::ForcePassEvents ConcreteModel::compute(const engine::Particles& p, doubl
                     force += fs;
                     list_.moment[k] = inv_radius_sum * g.branch.cross(fs);
                 }
+                if (rolling_ && st != link && law.rolling_friction > 0)
+                    friction_work_[k] += roll(k, law, g.normal, fn, w, radius, dt);
             }
             state_[k] = st;
             list_.force[k] = force;
@@ -346,10 +382,12 @@ double ConcreteModel::tensile_damage(std::size_t k) const {
 }
 
 void ConcreteModel::tangent_stiffness(const engine::Particles& p, std::vector<double>& normal,
-                                      std::vector<double>& shear) const {
+                                      std::vector<double>& shear,
+                                      std::vector<double>& rolling) const {
     const std::size_t n = list_.size();
     normal.resize(n);
     shear.resize(n);
+    rolling.resize(rolling_ ? n : 0);
 #pragma omp parallel for schedule(static) if (n >= engine::min_parallel_items)
     for (std::size_t k = 0; k < n; ++k) {
         const PairLaw& law = laws_[type_[k]];
@@ -369,6 +407,13 @@ void ConcreteModel::tangent_stiffness(const engine::Particles& p, std::vector<do
             delta_max_[k] > laws::consolidation_margin * cp.delta_cons ? cp.kn3 : cp.kn;
         normal[k] = carries ? std::max(consolidated, cp.kn) : 0.0;
         shear[k] = carries ? law.shear_ratio * kn_[k] : 0.0;
+        if (rolling_) {
+            const auto a = static_cast<std::size_t>(list_.first[k]);
+            const auto b = static_cast<std::size_t>(list_.second[k]);
+            rolling[k] = carries && state_[k] != link
+                             ? law.rolling(kn_[k], p.radius[a], p.radius[b]).kr
+                             : 0.0;
+        }
     }
 }
 
@@ -389,7 +434,8 @@ void ConcreteModel::remove_separated_contacts(const engine::Particles& p, double
     std::size_t out = 0;
     const std::size_t n = list_.size();
     auto keep = [&](std::size_t k) {
-        if (state_[k] != contact || shear_force_[k].squaredNorm() > 0)
+        if (state_[k] != contact || shear_force_[k].squaredNorm() > 0 ||
+            (rolling_ && list_.couple[k].squaredNorm() > 0))
             return true;
         const auto a = static_cast<std::size_t>(list_.first[k]);
         const auto b = static_cast<std::size_t>(list_.second[k]);
@@ -453,6 +499,12 @@ engine::InteractionMeasures ConcreteModel::measure(const engine::Particles& p) c
                                          : laws::compression_stored_energy(cp, ls.compression, fn);
             if (law.shear_ratio > 0)
                 elastic += 0.5 * shear_force_[k].squaredNorm() / (law.shear_ratio * kn_[k]);
+            if (rolling_ && law.rolling_friction > 0) {
+                const auto a = static_cast<std::size_t>(list_.first[k]);
+                const auto b = static_cast<std::size_t>(list_.second[k]);
+                elastic += laws::rolling_stored_energy(
+                    law.rolling(kn_[k], p.radius[a], p.radius[b]), list_.couple[k].squaredNorm());
+            }
             friction += friction_work_[k];
             compaction += compaction_before_rupture_[k] +
                           laws::compression_dissipated_energy(cp, ls.compression);

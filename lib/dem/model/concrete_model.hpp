@@ -9,9 +9,11 @@
 // limit and the elastic energy this releases counts as fracture. Contacts between spheres never
 // linked use R_a + R_b (or their distance, if they already overlap when found, so they start
 // unloaded). The force pass is compiled for the features the scene uses (shear, breakage,
-// compaction), so a purely elastic scene runs none of the rest.
+// compaction), so a purely elastic scene runs none of the rest. Contacts (not links) may resist
+// rolling (laws/rolling_resistance.hpp), an extension the paper's model does not have.
 #include "dem/engine/interaction_model.hpp"
 #include "dem/laws/link_normal.hpp"
+#include "dem/laws/rolling_resistance.hpp"
 #include "dem/laws/shear_mohr_coulomb.hpp"
 #include "dem/model/parameters.hpp"
 
@@ -34,6 +36,7 @@ struct PairLaw {
     double tensile_strength = INFINITY, softening = 0;
     double cohesion = INFINITY, residual_cohesion = 0;
     double tan_link_friction = 0, tan_contact_friction = 0;
+    double rolling_stiffness_ratio = 0, rolling_friction = 0;
     laws::CohesionReading reading = laws::CohesionReading::contact_cohesion;
 
     laws::CompressionParameters compression(double kn, double d_ref) const {
@@ -46,6 +49,10 @@ struct PairLaw {
     laws::ShearParameters shear(double kn, double area) const {
         return {shear_ratio * kn,  cohesion * area,      residual_cohesion * area,
                 tan_link_friction, tan_contact_friction, reading};
+    }
+    laws::RollingParameters rolling(double kn, double ra, double rb) const {
+        return laws::rolling_parameters(rolling_stiffness_ratio, rolling_friction, shear_ratio * kn,
+                                        ra, rb);
     }
 };
 
@@ -61,7 +68,7 @@ public:
     bool can_break() const override { return breakable_; }
     engine::ForcePassEvents compute_forces(const engine::Particles& p, double dt) override;
     void tangent_stiffness(const engine::Particles& p, std::vector<double>& normal,
-                           std::vector<double>& shear) const override;
+                           std::vector<double>& shear, std::vector<double>& rolling) const override;
     void add_contacts(const std::vector<engine::Pair>& pairs, const engine::Particles& p) override;
     void remove_separated_contacts(const engine::Particles& p, double gap) override;
     void save(const engine::StateWriter& out) const override;
@@ -84,6 +91,9 @@ public:
 private:
     template <bool Shear, bool Breakable, bool Compaction>
     engine::ForcePassEvents compute(const engine::Particles& p, double dt);
+    /// The rolling couple of contact k updated over the step; returns the energy it dissipated.
+    double roll(std::size_t k, const PairLaw& law, const engine::Vec3& normal, double fn,
+                const engine::Vec3* w, const double* radius, double dt);
     void append(std::int32_t a, std::int32_t b, InteractionState s, double d_ref,
                 const engine::Particles& p);
     void sort_by_pair();
@@ -94,6 +104,8 @@ private:
         f("second", self.list_.second);
         f("force", self.list_.force);
         f("moment", self.list_.moment);
+        if (self.rolling_)
+            f("couple", self.list_.couple);
         f("type", self.type_);
         f("state", self.state_);
         f("reference_distance", self.d_ref_);
@@ -110,6 +122,7 @@ private:
     ModelParameters parameters_;
     std::array<PairLaw, pair_type_count> laws_;
     bool shear_ = false, breakable_ = false, compaction_ = false;
+    bool rolling_ = false; // some contacts resist rolling (list_.couple is their couple)
 
     engine::InteractionList list_;
     std::vector<std::uint8_t> type_, state_;
@@ -119,7 +132,7 @@ private:
     std::vector<double> delta_max_; // compaction history, m
     std::vector<double> u_max_;     // tension history, m
     std::vector<engine::Vec3> shear_force_; // on `second`, N
-    std::vector<double> friction_work_;     // dissipated by slip, J
+    std::vector<double> friction_work_;     // dissipated by slip and rolling slip, J
     std::vector<double> rupture_release_;   // elastic energy released at rupture, J
     // Compaction work of a sheared link rebased to its touching distance, J: the contact's
     // compaction history starts again from there.

@@ -56,6 +56,14 @@ inline constexpr std::array<MaterialKey, material_key_count> material_keys{{
     {"consolidation_stiffness_ratio", "K_N3/K_N", "–",
      &InteractionMaterial::consolidation_stiffness_ratio, 1, false, Bounds::positive(),
      "stiffness of the consolidated branch over K_N"},
+    {"rolling_stiffness_ratio", "β_r", "–", &InteractionMaterial::rolling_stiffness_ratio, 1, false,
+     Bounds::non_negative(),
+     "rolling stiffness of contacts, k_r = β_r K_S r̄² with r̄ = R_a R_b/(R_a + R_b) (not in the "
+     "paper; 0: no rolling resistance)"},
+    {"rolling_friction", "η_r", "–", &InteractionMaterial::rolling_friction, 1, false,
+     Bounds::non_negative(),
+     "rolling couple of contacts bounded by η_r r̄ F_N (not in the paper; 0: contacts roll "
+     "freely, as in the paper)"},
 }};
 
 /// The index of a key in material_keys (and in InterfaceOverrides::value).

@@ -59,6 +59,12 @@ void validate(const InteractionMaterial& m, const std::string& where,
                             key.bounds.text(key.unit_in_si),
                             key.unit == "–" ? "" : " " + std::string(key.unit),
                             m.*key.member / key.unit_in_si));
+    if ((m.rolling_stiffness_ratio > 0) != (m.rolling_friction > 0))
+        bad("rolling_stiffness_ratio and rolling_friction give the rolling resistance together: "
+            "set both above 0, or neither");
+    if (m.rolling_friction > 0 && !(m.shear_normal_stiffness_ratio > 0))
+        bad("rolling resistance (rolling_friction) needs a shear spring "
+            "(shear_normal_stiffness_ratio > 0): without one the spheres do not rotate");
     if (!(m.consolidation_strain >= m.compaction_onset_strain))
         bad("consolidation_strain must be >= compaction_onset_strain");
     if (reading == laws::CohesionReading::bilinear_link) {

@@ -32,9 +32,11 @@ struct InteractionMaterial {
     double residual_cohesion = 0;              // C1, Pa
     double link_friction_angle = 0;            // φ_i, rad
     double contact_friction_angle = 0;         // φ_c, rad
+    double rolling_stiffness_ratio = 0;        // β_r: k_r = β_r K_S r̄² (not in the paper)
+    double rolling_friction = 0;               // η_r: |M_r| ≤ η_r r̄ F_N (not in the paper)
 };
 
-inline constexpr std::size_t material_key_count = 12;
+inline constexpr std::size_t material_key_count = 14;
 
 /// The values an [interface] table may set; unset ones follow the mixing rules. `value[i]` is
 /// for material_keys[i].

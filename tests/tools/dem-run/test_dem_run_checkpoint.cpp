@@ -4,6 +4,7 @@
 // and resumed ends with the history and final state of a run never stopped, bit for bit, and
 // with its snapshots (.vtp files, .pvd and the result's /snapshots); a
 // checkpoint resumes on another thread count to the same bits; one of another scene or packing,
+// a run whose contacts resist rolling resumes with their couples;
 // a truncated or a foreign file is refused with one line and exit 2. A result's final state is
 // documented, and a run starts from it with --start-from (a triaxial test from a hydrostatic one's
 // end).
@@ -228,6 +229,36 @@ TEST(DemRunCheckpoint, ResumedInTheMiddleOfAStageAfterARebuildItEndsAsAStraightR
         EXPECT_LT(f.shape("/history/step")[0], s.step.size());
     }
     expect_resumes_to(s.scene, checkpoint, s.result);
+}
+
+TEST(DemRunCheckpoint, ARunWithRollingResistanceResumesWithItsCouples) {
+    const auto dir = test::scratch_dir();
+    auto scene = write_scene(dir);
+    {
+        std::string text = test::read_file(scene);
+        const std::string after = "contact_friction_angle = 20\n";
+        text.insert(text.find(after) + after.size(),
+                    "rolling_stiffness_ratio = 1\nrolling_friction = 0.2\n");
+        std::ofstream(scene) << text;
+    }
+    const auto straight = dir / "straight.h5";
+    auto r = test::run_tool("dem-run", {scene.string(), "-o", straight.string(), "--threads", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto f = h5::File::open_read(straight);
+    const auto steps = f.read<std::int64_t>("/history/step");
+    const auto broken = f.read<std::int64_t>("/history/links_broken_shear");
+    std::size_t first_broken = 0;
+    while (first_broken < broken.size() && broken[first_broken] == 0)
+        ++first_broken;
+    ASSERT_LT(first_broken, broken.size()) << "the scene must break links";
+    // The contacts' couples are part of the state: some are loaded at the end.
+    const auto couples = f.read<double>("/final_state/interactions/couple");
+    EXPECT_GT(*std::max_element(couples.begin(), couples.end(),
+                                [](double a, double b) { return std::abs(a) < std::abs(b); }),
+              0.0);
+    const auto checkpoint = dir / "rolling.h5";
+    checkpoint_at(scene, (steps[first_broken] + steps.back()) / 2 + 3, checkpoint);
+    expect_resumes_to(scene, checkpoint, straight);
 }
 
 TEST(DemRunCheckpoint, ResumedInTheMiddleOfARampItEndsAsAStraightRun) {
