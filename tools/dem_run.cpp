@@ -75,7 +75,8 @@ int main(int argc, char** argv) {
         ->check(cli::positive());
     app.add_option("--resume", resume_path,
                    "Continue the run saved in this checkpoint (written by --checkpoint for the "
-                   "same scene and packing, on any number of threads; refused otherwise)");
+                   "same scene and packing, on any number of threads; refused otherwise); it may "
+                   "be the --checkpoint file itself, which the run then goes on replacing");
     app.add_option("--start-from", start_from,
                    "Start from the final state of this result (a run on the same packing with "
                    "the same walls or platens, e.g. a hydrostatic test before a triaxial one): "
@@ -113,7 +114,12 @@ int main(int argc, char** argv) {
                                     scene.output.snapshot_at_end;
         if (!resume_path.empty() && !start_from.empty())
             throw InputError("--resume continues a run, --start-from starts one: give one");
-        if (!resume_path.empty())
+        // A job restarted by its launcher resumes from the checkpoint it goes on writing: the
+        // file is read whole before the first checkpoint replaces it.
+        if (!resume_path.empty() && !checkpoint_path.empty() &&
+            cli::same_path(resume_path, checkpoint_path))
+            run.add_input_it_replaces(resume_path);
+        else if (!resume_path.empty())
             run.add_input(resume_path);
         if (!start_from.empty())
             run.add_input(start_from);

@@ -133,13 +133,6 @@ std::vector<const AtomicOutput*>& live_outputs() {
     return v;
 }
 
-bool same_path(const fs::path& a, const fs::path& b) {
-    std::error_code ec;
-    if (fs::exists(a, ec) && fs::exists(b, ec))
-        return fs::equivalent(a, b, ec);
-    return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
-}
-
 std::string quoted(const fs::path& p) {
     return "'" + p.string() + "'";
 }
@@ -189,6 +182,13 @@ void require_writable_directory(const fs::path& dir, const fs::path& final) {
 }
 
 } // namespace
+
+bool same_path(const fs::path& a, const fs::path& b) {
+    std::error_code ec;
+    if (fs::exists(a, ec) && fs::exists(b, ec))
+        return fs::equivalent(a, b, ec);
+    return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
 
 AtomicOutput::AtomicOutput(fs::path final_path, bool is_directory, bool force)
     : final_(std::move(final_path)), is_directory_(is_directory) {

@@ -55,6 +55,9 @@ private:
     std::function<bool(const std::string&)> is_own_name_;
 };
 
+/// True if the two paths name one file (existing or not, symbolic links followed).
+bool same_path(const std::filesystem::path& a, const std::filesystem::path& b);
+
 /// Refuses (InputError) an input that is also one of this run's outputs; outputs made later
 /// are checked against it too. Run::add_input calls it.
 void note_input(const std::filesystem::path& input);

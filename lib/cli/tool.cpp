@@ -20,6 +20,10 @@ void Run::add_input(const std::string& path) {
     provenance_.add_input(path);
 }
 
+void Run::add_input_it_replaces(const std::string& path) {
+    provenance_.add_input(path);
+}
+
 void Run::log(const std::string& line) const {
     if (!log_)
         return;

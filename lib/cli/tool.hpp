@@ -35,6 +35,9 @@ public:
     /// Records an input file or directory (size and SHA-256) in the provenance; an input that
     /// is also an output of the run is refused.
     void add_input(const std::string& path);
+    /// Records an input the run reads whole before it replaces it as an output (a checkpoint
+    /// resumed from and written again), without add_input's refusal.
+    void add_input_it_replaces(const std::string& path);
     /// The JSON report; keys are the tool's figures, with units in their names.
     nlohmann::json& report() { return report_; }
 

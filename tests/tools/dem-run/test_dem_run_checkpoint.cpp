@@ -406,8 +406,8 @@ TEST(DemRunCheckpoint, ACheckpointOfAnotherRunOrNoneIsRefused) {
         {{s.scene.string(), "--resume", (dir / "truncated.h5").string()}, "truncated.h5"},
         {{s.scene.string(), "--resume", s.result.string()}, "is not a dem-run checkpoint"},
         {{s.scene.string(), "--checkpoint-every", "10"}, "need --checkpoint FILE"},
-        {{s.scene.string(), "--resume", checkpoint.string(), "--checkpoint", checkpoint.string()},
-         "is also an input"},
+        {{s.scene.string(), "--resume", checkpoint.string(), "--report", checkpoint.string()},
+         "is also an output of this run"},
     };
     for (auto c : cases) {
         c.args.insert(c.args.end(), {"-o", (dir / "result.h5").string()});
@@ -422,6 +422,26 @@ TEST(DemRunCheckpoint, ACheckpointOfAnotherRunOrNoneIsRefused) {
         EXPECT_FALSE(fs::exists(dir / "result.h5")) << c.expected;
         EXPECT_TRUE(test::leftover_temporaries(dir).empty()) << c.expected;
     }
+}
+
+TEST(DemRunCheckpoint, ARunResumedFromTheCheckpointItWritesGoesOnReplacingIt) {
+    // As a job restarted by its launcher runs: --checkpoint and --resume name one file.
+    const auto& s = straight_run();
+    const auto checkpoint = s.dir / "own.h5";
+    checkpoint_at(s.scene, 60, checkpoint);
+    const auto resumed = s.dir / "own_resumed.h5";
+    const auto r = test::run_tool("dem-run", {s.scene.string(), "-o", resumed.string(), "--threads",
+                                              "1", "--resume", checkpoint.string(), "--checkpoint",
+                                              checkpoint.string(), "--checkpoint-every", "100"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    expect_identical(s.result, resumed, "/history");
+    expect_identical(s.result, resumed, "/final_state");
+    // Replaced by the run's own later checkpoints, and named among the result's inputs.
+    const auto f = h5::File::open_read(checkpoint);
+    EXPECT_GT(f.read<std::int64_t>("/state/engine/counters/steps")[0], 60);
+    EXPECT_NE(h5::File::open_read(resumed).string_attribute("/", "provenance").find("own.h5"),
+              std::string::npos);
+    EXPECT_TRUE(test::leftover_temporaries(s.dir).empty());
 }
 
 TEST(DemRunCheckpoint, ADamagedCheckpointIsRefusedNotFollowed) {
