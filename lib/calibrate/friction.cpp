@@ -103,11 +103,13 @@ FrictionCalibration calibrate_friction(const dem::Scene& scene, const packing::P
                 return e->limit_deviator;
         return evaluate(t);
     };
-    // One angle's bracketed search on its tangent: q_lim rises with it.
+    // One angle's bracketed search on its tangent: q_lim rises with it. False when the target is
+    // beyond what the angle gives, with why in `beyond`.
+    std::string beyond;
     auto match = [&](double dem::model::InteractionMaterial::*angle, const TriaxialTarget& t,
                      double q_now) {
         if (within(q_now, t))
-            return;
+            return true;
         const bool link = angle == &dem::model::InteractionMaterial::link_friction_angle;
         const char* name = link ? "phi_i" : "phi_c";
         const auto run_angle = link ? &TriaxialEvaluation::link_friction_angle
@@ -122,7 +124,7 @@ FrictionCalibration calibrate_friction(const dem::Scene& scene, const packing::P
         material.*angle = std::atan(search.x);
         using Outcome = BracketedMatch::Outcome;
         if (search.outcome == Outcome::matched)
-            return;
+            return true;
         if (search.outcome == Outcome::too_many_runs)
             throw std::runtime_error(fmt::format(
                 "the friction calibration did not match its targets in {} runs", targets.max_runs));
@@ -149,22 +151,33 @@ FrictionCalibration calibrate_friction(const dem::Scene& scene, const packing::P
             q_lo = std::min(q_lo, q), q_hi = std::max(q_hi, q);
             a_lo = std::min(a_lo, std::atan(tangent)), a_hi = std::max(a_hi, std::atan(tangent));
         }
-        throw InputError(fmt::format(
+        beyond = fmt::format(
             "the target limit deviator {:.5g} MPa at {:.4g} MPa confinement is beyond what "
             "{} gives on this packing with its other micro-parameters: the runs gave {:.5g} "
             "to {:.5g} MPa for {} from {:.3g} to {:.3g} degrees",
             t.limit_deviator / 1e6, t.confining_pressure / 1e6, name, q_lo / 1e6, q_hi / 1e6, name,
-            radians_to_degrees(a_lo), radians_to_degrees(a_hi)));
+            radians_to_degrees(a_lo), radians_to_degrees(a_hi));
+        return false;
     };
 
+    using dem::model::InteractionMaterial;
     for (;;) {
-        match(&dem::model::InteractionMaterial::link_friction_angle, low, latest(low));
+        const bool low_matched = match(&InteractionMaterial::link_friction_angle, low, latest(low));
+        if (!two_angles && !low_matched)
+            throw InputError(beyond);
         if (!two_angles)
             break;
-        match(&dem::model::InteractionMaterial::contact_friction_angle, high, latest(high));
-        // φ_c moves the low confinement's limit too: check it, and search again if it moved.
+        const double contact_before = material.contact_friction_angle;
+        if (!match(&InteractionMaterial::contact_friction_angle, high, latest(high)))
+            throw InputError(beyond);
+        // φ_c moves the low confinement's limit too: check it, and search again if it moved. A
+        // low target φ_i alone could not reach (φ_c holding that limit up or down, as a rolling
+        // resistance that lifts every limit makes it) is searched again once φ_c has moved.
         if (within(latest(low), low))
             break;
+        if (!low_matched && same(material.contact_friction_angle, contact_before))
+            throw InputError(fmt::format("{}; phi_c, matched at {:.4g} MPa, did not move it",
+                                         beyond, high.confining_pressure / 1e6));
     }
     out.link_friction_angle = material.link_friction_angle;
     out.contact_friction_angle = material.contact_friction_angle;

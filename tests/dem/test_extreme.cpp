@@ -163,11 +163,17 @@ TEST(StiffAndExtreme, RadiusRatioOfTenBreaksStably) {
     EXPECT_GT(o.history.back().links_broken_tension + o.history.back().links_broken_shear, 50);
 }
 
-TEST(StiffAndExtreme, MostLinksBreakingUnderConfinementStaysBalanced) {
-    omp_set_num_threads(1);
+namespace {
+
+/// Weak links under 5 MPa confinement, loaded to 4 % axial strain: most of them break.
+model::InteractionMaterial weakly_linked() {
     auto m = compacting(4);
     m.tensile_strength = 0.3e6;
     m.cohesion = 0.6e6;
+    return m;
+}
+
+Scene breaking_triaxial(const model::InteractionMaterial& m) {
     auto s = test::uniform_scene(m);
     s.loading.type = LoadingType::triaxial;
     s.loading.confining_pressure = 5e6;
@@ -175,7 +181,14 @@ TEST(StiffAndExtreme, MostLinksBreakingUnderConfinementStaysBalanced) {
     s.loading.pressure_rate = 5e6 / (3000 * dt);
     s.loading.stop_axial_strain = 0.04;
     s.loading.axial_strain_rate = 0.04 / (30000 * dt);
-    const auto o = run(s, specimen());
+    return s;
+}
+
+} // namespace
+
+TEST(StiffAndExtreme, MostLinksBreakingUnderConfinementStaysBalanced) {
+    omp_set_num_threads(1);
+    const auto o = run(breaking_triaxial(weakly_linked()), specimen());
     expect_sound(o);
     const auto& last = o.history.back();
     const auto links = last.links_intact + last.links_broken_tension + last.links_broken_shear;
@@ -189,19 +202,10 @@ TEST(StiffAndExtreme, ARollingStiffnessFarAboveTheShearSpringsStaysStableAndBala
     // The scene above, its broken links and contacts resisting rolling with β_r = 1000: k_r is
     // then 250 times the rotational stiffness of a shear spring on equal spheres, and the time
     // step must count it (left out of it, the energy balance fails).
-    auto m = compacting(4);
-    m.tensile_strength = 0.3e6;
-    m.cohesion = 0.6e6;
+    auto m = weakly_linked();
     m.rolling_stiffness_ratio = 1000;
     m.rolling_friction = 0.5;
-    auto s = test::uniform_scene(m);
-    s.loading.type = LoadingType::triaxial;
-    s.loading.confining_pressure = 5e6;
-    const double dt = test::first_time_step(s, specimen());
-    s.loading.pressure_rate = 5e6 / (3000 * dt);
-    s.loading.stop_axial_strain = 0.04;
-    s.loading.axial_strain_rate = 0.04 / (30000 * dt);
-    const auto o = run(s, specimen());
+    const auto o = run(breaking_triaxial(m), specimen());
     expect_sound(o);
     const auto& last = o.history.back();
     EXPECT_GT(last.contacts, 0);

@@ -57,6 +57,26 @@ void move_to(engine::Particles& p, std::size_t i, const Vec3& x, double dt) {
     p.position[i] = x;
 }
 
+/// Rotates the pair rigidly by 120° about a tilted axis through its centre, 1e-4 rad per step
+/// (far more than a quasi-static run turns; the error per step is third order in the angle),
+/// with a force pass each step; returns the rotation.
+Eigen::AngleAxisd rotate_pair_rigidly(engine::Particles& p, model::ConcreteModel& model,
+                                      double dt) {
+    const Vec3 axis = Vec3(1, 2, 2).normalized();
+    const Vec3 centre = 0.5 * (p.position[0] + p.position[1]);
+    const Vec3 a0 = p.position[0] - centre, b0 = p.position[1] - centre;
+    const double total = 2 * pi / 3;
+    const int steps = static_cast<int>(total / 1e-4);
+    for (int i = 1; i <= steps; ++i) {
+        const Eigen::AngleAxisd r(total * i / steps, axis);
+        move_to(p, 0, centre + r * a0, dt);
+        move_to(p, 1, centre + r * b0, dt);
+        p.angular_velocity[0] = p.angular_velocity[1] = axis * (total / steps / dt);
+        model.compute_forces(p, dt);
+    }
+    return Eigen::AngleAxisd(total, axis);
+}
+
 } // namespace
 
 TEST(PairTypes, ClassifyByPhaseAndAggregate) {
@@ -268,21 +288,8 @@ TEST(ConcreteModel, ShearForceIsObjectiveUnderRigidRotation) {
     }
     const Vec3 f0 = model.list().force[0];
     ASSERT_GT(std::hypot(f0[1], f0[2]), 1e-3 * std::abs(f0[0]));
-    // Rotate the pair rigidly by 120° about a tilted axis through its centre, 1e-4 rad per step
-    // (far more than a quasi-static run turns; the error per step is third order in the angle).
-    const Vec3 axis = Vec3(1, 2, 2).normalized();
-    const Vec3 centre = 0.5 * (p.position[0] + p.position[1]);
-    const Vec3 a0 = p.position[0] - centre, b0 = p.position[1] - centre;
-    const double total = 2 * pi / 3;
-    const int steps = static_cast<int>(total / 1e-4);
-    for (int i = 1; i <= steps; ++i) {
-        const Eigen::AngleAxisd r(total * i / steps, axis);
-        move_to(p, 0, centre + r * a0, dt);
-        move_to(p, 1, centre + r * b0, dt);
-        p.angular_velocity[0] = p.angular_velocity[1] = axis * (total / steps / dt);
-        model.compute_forces(p, dt);
-    }
-    const Vec3 expected = Eigen::AngleAxisd(total, axis) * f0;
+    const Eigen::AngleAxisd r = rotate_pair_rigidly(p, model, dt);
+    const Vec3 expected = r * f0;
     EXPECT_LT((model.list().force[0] - expected).norm(), 1e-4 * f0.norm());
 }
 
@@ -364,20 +371,7 @@ TEST(ConcreteModel, RollingCoupleIsObjectiveUnderRigidRotation) {
         model.compute_forces(p, dt);
     const Vec3 m0 = model.list().couple[0];
     ASSERT_GT(m0.norm(), 0.0);
-    // The rotation of the shear force's objectivity test: 120° about a tilted axis.
-    const Vec3 axis = Vec3(1, 2, 2).normalized();
-    const Vec3 centre = 0.5 * (p.position[0] + p.position[1]);
-    const Vec3 a0 = p.position[0] - centre, b0 = p.position[1] - centre;
-    const double total = 2 * pi / 3;
-    const int steps = static_cast<int>(total / 1e-4);
-    for (int i = 1; i <= steps; ++i) {
-        const Eigen::AngleAxisd r(total * i / steps, axis);
-        move_to(p, 0, centre + r * a0, dt);
-        move_to(p, 1, centre + r * b0, dt);
-        p.angular_velocity[0] = p.angular_velocity[1] = axis * (total / steps / dt);
-        model.compute_forces(p, dt);
-    }
-    const Vec3 expected = Eigen::AngleAxisd(total, axis) * m0;
+    const Vec3 expected = rotate_pair_rigidly(p, model, dt) * m0;
     EXPECT_LT((model.list().couple[0] - expected).norm(), 1e-4 * m0.norm());
 }
 
