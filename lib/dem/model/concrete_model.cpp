@@ -122,8 +122,8 @@ engine::ForcePassEvents ConcreteModel::compute_forces(const engine::Particles& p
                                      : compute<false, false, false>(p, dt));
 }
 
-// Inlined into the force pass: as a call it made the compiler reload what it had kept in
-// registers, which changed the rounding of scenes without rolling resistance.
+// Inlined into the force pass: as a call (never made there) it still changed the rounding of
+// scenes without rolling resistance, in the results' last bits.
 [[gnu::always_inline]] inline double ConcreteModel::roll(std::size_t k, const PairLaw& law,
                                                          const Vec3& normal, double fn,
                                                          const Vec3* w, const double* radius,
@@ -141,7 +141,8 @@ engine::ForcePassEvents ConcreteModel::compute_forces(const engine::Particles& p
     if (previous_squared > 0) {
         const double twist = 0.5 * (w[a] + w[b]).dot(normal) * dt;
         carried += twist * normal.cross(couple) - couple.dot(normal) * normal;
-        carried *= std::sqrt(previous_squared / carried.squaredNorm());
+        if (const double carried_squared = carried.squaredNorm(); carried_squared > 0)
+            carried *= std::sqrt(previous_squared / carried_squared);
     }
     Vec3 increment = (w[b] - w[a]) * dt;
     increment -= increment.dot(normal) * normal;
