@@ -2,7 +2,7 @@
 // The snapshot's sphere stresses against the engine's own Love-Weber moment: on a state that does
 // not move during the step (a vanishing time step), sum_i V_i sigma_i equals the specimen's
 // moment to round-off, the V_i add up to the specimen volume, and the walls are drawn where they
-// stand.
+// stand; rolling couples are drawn only when a material has them.
 #include "dem/io/snapshots.hpp"
 #include "dem/simulation.hpp"
 #include "test_materials.hpp"
@@ -140,4 +140,32 @@ TEST(Snapshots, SpheresKeepTheirPackingIdsWhateverTheEngineOrder) {
     }
     EXPECT_GT(moved_in_order, n / 2); // the engine's order is not the packing's
     EXPECT_GT(displaced, 0u);         // and the spheres moved
+}
+
+TEST(Snapshots, RollingCouplesAreDrawnOnlyWhenAMaterialHasThem) {
+    const auto pk = test::jittered_fcc(4, 1e-3, 0.2, 0.25, 3);
+    for (const bool rolling : {false, true}) {
+        auto m = test::illustrative_mortar();
+        m.tensile_strength = 0.3e6; // links break within the 1 % below
+        m.cohesion = 0.6e6;
+        if (rolling) {
+            m.rolling_stiffness_ratio = 1;
+            m.rolling_friction = 0.2;
+        }
+        Scene s = test::uniform_scene(m);
+        s.loading.type = loading::LoadingType::uniaxial_compression;
+        s.loading.stop_axial_strain = 0.01;
+        s.loading.axial_strain_rate = 0.01 / (5000 * test::first_time_step(s, pk));
+        auto sim = prepare(s, pk);
+        sim.protocol->run(s.output, {});
+        const auto d = io::snapshot_polydata(*sim.engine, *sim.model, 1.0);
+        const auto field = std::find_if(d.cell_data.begin(), d.cell_data.end(),
+                                        [](const auto& a) { return a.name == "rolling_couple"; });
+        ASSERT_EQ(field != d.cell_data.end(), rolling);
+        if (!rolling)
+            continue;
+        const auto& values = std::get<std::vector<double>>(field->values);
+        ASSERT_EQ(values.size(), d.lines.size() / 2);
+        EXPECT_GT(*std::max_element(values.begin(), values.end()), 0.0);
+    }
 }

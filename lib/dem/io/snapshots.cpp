@@ -121,7 +121,8 @@ vtk::PolyData snapshot_polydata(const engine::Engine& engine, const model::Concr
     // Links (intact or broken) and the contacts that carry a force.
     const auto& l = model.list();
     std::vector<std::uint8_t> state, type;
-    std::vector<double> normal, shear, damage;
+    std::vector<double> normal, shear, damage, rolling;
+    const bool couples = !l.couple.empty();
     for (std::size_t k = 0; k < l.size(); ++k) {
         const double fn = model.normal_force(p, k);
         if (model.state(k) == model::contact && fn <= 0)
@@ -133,12 +134,16 @@ vtk::PolyData snapshot_polydata(const engine::Engine& engine, const model::Concr
         normal.push_back(fn);
         shear.push_back(model.shear_force(k).norm());
         damage.push_back(model.tensile_damage(k));
+        if (couples)
+            rolling.push_back(l.couple[k].norm());
     }
     d.cell_data.push_back({"state", 1, state});
     d.cell_data.push_back({"pair_type", 1, type});
     d.cell_data.push_back({"normal_force", 1, normal});
     d.cell_data.push_back({"shear_force", 1, shear});
     d.cell_data.push_back({"tensile_damage", 1, damage});
+    if (couples)
+        d.cell_data.push_back({"rolling_couple", 1, rolling});
     return d;
 }
 
