@@ -39,6 +39,12 @@ CONCRETE_TRIAXIAL ?= 50MPa:175MPa 650MPa:1000MPa
 CONFINEMENTS ?= 50 100 200 400 500 650
 ##   TESTS="..."        the tests to run: R30A7's campaign  [uc ut hydrocycle oedo tx<each>]
 TESTS ?= uc ut hydrocycle oedo $(addprefix tx,$(CONFINEMENTS))
+##   STOP_STRAIN_tx<N>  a triaxial test's cap (it ends at its limit state)   [0.05 + N/4000]
+# The campaigns' concrete limits came at 3.6 % (50 MPa) to 15.5 % (650 MPa) axial strain, and a
+# limit is confirmed over a quarter more (docs/calibration.md, "Campaign"): tests.mk's caps,
+# 7.5 % at 650 MPa, would leave lower bounds.
+$(foreach t,$(filter tx%,$(TESTS)),$(if $(call test_type,$(t)),$(eval STOP_STRAIN_$(t) ?= \
+  $(shell awk 'BEGIN { print 0.05 + $(patsubst tx%,%,$(t)) / 4000 }'))))
 # The paper's finding on the mortar's strength at high confinement (tests.mk WEAKENED_MORTAR):
 # uc and the highest-confinement test again with the calibrated mortar's T and C0 halved.
 WEAKENED_MORTAR ?= yes

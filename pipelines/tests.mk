@@ -75,9 +75,9 @@ loading_of = $(call test_type,$(1))
 is_axial = $(filter-out hydrostatic path,$(call loading_of,$(1)))
 is_pressure = $(filter hydrostatic triaxial,$(call loading_of,$(1)))
 confinement_pa = $(if $(filter hydro,$(1)),$(call param,HYDRO_PRESSURE,$(1)),$(patsubst tx%,%,$(1))e6)
-stop_strain = $(if $(filter tx%,$(1)),$(if $(filter-out undefined,$(origin STOP_STRAIN_$(1))),\
+stop_strain = $(strip $(if $(filter tx%,$(1)),$(if $(filter-out undefined,$(origin STOP_STRAIN_$(1))),\
   $(STOP_STRAIN_$(1)),$(shell awk 'BEGIN { print 0.01 + $(patsubst tx%,%,$(1)) / 1e4 }')),\
-  $(STOP_STRAIN_$(1)))
+  $(STOP_STRAIN_$(1))))
 # The stages of the path tests: hydrocycle ramps to HYDRO_PRESSURE, unloads to
 # HYDRO_UNLOAD_PRESSURE and reloads (the unloading shows the compaction left); oedo shortens
 # the specimen between fixed lateral walls to OEDO_STRESS.

@@ -668,6 +668,10 @@ TEST(CampaignPipeline, CalibratesTheConstituentsThenLoadsTheConcreteWithThem) {
     EXPECT_NE(test::read_file(cal / "mortar-scene.toml")
                   .find("sheared_link_reference = \"touching_distance\""),
               std::string::npos);
+    // Its triaxial tests are capped where a limit state at high confinement is still found.
+    EXPECT_NE(test::read_file(out / "06-tests" / "tx50" / "scene.toml")
+                  .find("[stop]\naxial_strain = 0.0625\n"),
+              std::string::npos);
     EXPECT_TRUE(fs::exists(out / "08-figures" / "limit-states.csv"));
     // Quiet calibrations can be followed in their logs.
     for (const char* c : {"mortar", "rock", "interface"})
