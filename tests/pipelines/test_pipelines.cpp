@@ -918,7 +918,8 @@ TEST(ConcretePipeline, AnOwnScanIsCutBinnedAndSegmentedInItsBoxFrame) {
     EXPECT_EQ(bin.take(), "");
 
     // Bad values: the tool's one-line error (exit 2), no scan left behind.
-    for (const std::string bad : {"BINNING=0", "BINNING=7", "ROI=:,:,70:90", "ROI=5:5,:,:"}) {
+    for (const std::string& bad :
+         std::vector<std::string>{"BINNING=0", "BINNING=7", "ROI=:,:,70:90", "ROI=5:5,:,:"}) {
         const auto refused = dir / "refused";
         r = sh(bin.make(refused, bad + " SCAN=" + scan.string() + " TESTS=uc", true));
         EXPECT_NE(r.exit_code, 0) << bad;
@@ -1282,4 +1283,54 @@ TEST(CompareCampaigns, RefusesAnUnfinishedCampaign) {
     EXPECT_EQ(r.exit_code, 2) << r.out;
     EXPECT_NE(r.out.find("not a finished campaign"), std::string::npos) << r.out;
     EXPECT_EQ(count(r.out, "\n"), 1u) << r.out;
+}
+
+// pipelines/checkpoint-launch, around a stand-in for dem-run that logs its arguments, writes the
+// checkpoint it is given and, with KILL set, fails as a killed job does.
+TEST(CheckpointLaunch, AKilledRunResumesFromItsCheckpointWhichGoesOnceTheRunHasFinished) {
+    const auto dir = test::scratch_dir() / "a dir";
+    fs::create_directories(dir);
+    const auto fake = dir / "dem-run";
+    std::ofstream(fake) << "#!/usr/bin/env bash\n"
+                           "echo \"$*\" >> \"$LOG\"\n"
+                           "while [ $# -gt 0 ]; do\n"
+                           "  [ \"$1\" = --checkpoint ] && echo state > \"$2\"; shift\n"
+                           "done\n"
+                           "[ -z \"${KILL:-}\" ]\n";
+    fs::permissions(fake, fs::perms::owner_all, fs::perm_options::add);
+    const auto log = dir / "calls.log";
+    const auto result = dir / "result.h5", checkpoint = dir / "result.ckpt.h5";
+    const std::string launch =
+        "LOG=" + test::shell_quote(log.string()) + " " +
+        test::shell_quote((test::source_dir() / "pipelines" / "checkpoint-launch").string());
+    const std::string run = test::shell_quote(fake.string()) + " scene.toml -o " +
+                            test::shell_quote(result.string()) + " --threads 1";
+    const auto take = [&] {
+        const std::string calls = test::read_file(log);
+        fs::remove(log);
+        return calls;
+    };
+
+    ASSERT_EQ(sh(launch + " " + run).exit_code, 0);
+    EXPECT_EQ(take(), "scene.toml -o " + result.string() + " --threads 1 --checkpoint " +
+                          checkpoint.string() + " --checkpoint-minutes 10\n");
+    EXPECT_FALSE(fs::exists(checkpoint));
+
+    EXPECT_NE(sh("KILL=1 " + launch + " --minutes 0.5 " + run).exit_code, 0);
+    EXPECT_TRUE(fs::exists(checkpoint));
+    take();
+    ASSERT_EQ(sh(launch + " --minutes 0.5 " + run).exit_code, 0);
+    EXPECT_NE(take().find(" --checkpoint-minutes 0.5 --resume " + checkpoint.string() + "\n"),
+              std::string::npos);
+    EXPECT_FALSE(fs::exists(checkpoint));
+
+    for (const std::string& bad : std::vector<std::string>{
+             test::shell_quote(fake.string()) + " scene.toml", run + " --resume x.h5",
+             "--minutes -1 " + run, "--minutes x " + run}) {
+        const auto r = sh(launch + " " + bad);
+        EXPECT_EQ(r.exit_code, 2) << bad;
+        EXPECT_EQ(r.out.rfind("checkpoint-launch: ", 0), 0u) << r.out;
+        EXPECT_EQ(count(r.out, "\n"), 1u) << r.out;
+    }
+    EXPECT_FALSE(fs::exists(log)) << "a refused command line is not run";
 }
