@@ -1285,6 +1285,24 @@ TEST(CompareCampaigns, RefusesAnUnfinishedCampaign) {
     EXPECT_EQ(count(r.out, "\n"), 1u) << r.out;
 }
 
+// bench_campaign goes on with the run a --work holds only if it can still time it.
+TEST(BenchCampaign, AWorkDirectoryWithAnUnfinishedFastRunOrOtherSettingsIsRefused) {
+    const auto work = test::scratch_dir() / "work";
+    fs::create_directories(work / "fast");
+    const std::string bench = std::string(TOMODEM_BENCH_DIR) + "/bench_campaign --work " +
+                              test::shell_quote(work.string()) + " TESTS=uc";
+    auto r = sh(bench);
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("holds a fast run that did not finish"), std::string::npos) << r.out;
+    EXPECT_EQ(count(r.out, "\n"), 1u) << r.out;
+    std::ofstream(work / "fast.timed") << "0123 12.5\n";
+    r = sh(bench);
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("holds a run with other settings"), std::string::npos) << r.out;
+    EXPECT_EQ(count(r.out, "\n"), 1u) << r.out;
+    EXPECT_FALSE(fs::exists(work / "fast.log")) << "nothing ran";
+}
+
 // pipelines/checkpoint-launch, around a stand-in for dem-run that logs its arguments, writes the
 // checkpoint it is given and, with KILL set, fails as a killed job does.
 TEST(CheckpointLaunch, AKilledRunResumesFromItsCheckpointWhichGoesOnceTheRunHasFinished) {
