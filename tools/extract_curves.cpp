@@ -123,6 +123,11 @@ int main(int argc, char** argv) {
                    "fraction of E is a plateau")
         ->capture_default_str()
         ->check(cli::non_negative());
+    app.add_option("--limit-band", o.limit_band,
+                   "The limit's axial strain is reported with the first and last strains at "
+                   "which q comes within this fraction of its maximum (eps_a_from, eps_a_to)")
+        ->capture_default_str()
+        ->check(cli::in_range(0, 1));
     app.add_option("--confinement-tolerance", o.confinement_tolerance,
                    "Triaxial: the axial loading starts when the stresses reach (1 - this) "
                    "sigma_c")

@@ -71,6 +71,14 @@ compare() {
                     else e = rel(a, b)
                     if (e != e) continue
                     line = line sprintf(" %s %+.2f%%", name, 100 * e)
+                    # A broad top fixes the limit strain only to its band (extract-curves).
+                    if (name == "eps_a_limit" && (2, "eps_a_limit_from") in col) {
+                        lo = value[2, id, col[2, "eps_a_limit_from"]]; hi = value[2, id, col[2, "eps_a_limit_to"]]
+                        if (lo != "nan" && hi != "nan")
+                            line = line sprintf(" [%s the reference band %.2f-%.2f %%]",
+                                                a + 0 >= lo + 0 && a + 0 <= hi + 0 ? "inside" : "outside",
+                                                100 * lo, 100 * hi)
+                    }
                     if ((e < 0 ? -e : e) > worst) { worst = e < 0 ? -e : e; where = id " " name }
                 }
                 if ((1, "limit_kind") in col) {

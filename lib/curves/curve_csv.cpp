@@ -149,7 +149,8 @@ void write_summary_csv(std::ostream& out, const std::vector<SummaryRow>& rows,
     for (const auto& f : findings)
         out << "# finding: " << f.statement << '\n';
     out << "test,loading,confining_pressure_MPa,status,young_modulus_GPa,poisson_ratio,"
-           "bulk_modulus_GPa,limit_kind,q_limit_MPa,p_limit_MPa,eps_a_limit,eps_t_limit,"
+           "bulk_modulus_GPa,limit_kind,q_limit_MPa,p_limit_MPa,eps_a_limit,eps_a_limit_from,"
+           "eps_a_limit_to,eps_t_limit,"
            "eps_v_limit,q_transition_MPa,p_transition_MPa,eps_a_transition,eps_v_transition,"
            "q_residual_MPa,residual_stabilised,warnings\n";
     for (const auto& row : rows) {
@@ -162,15 +163,17 @@ void write_summary_csv(std::ostream& out, const std::vector<SummaryRow>& rows,
             return s.transition ? (*s.transition).*field / scale : nan;
         };
         out << fmt::format(
-            "{},{},{:.6g},{},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
-            "{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n",
+            "{},{},{:.6g},{},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:."
+            "6g},"
+            "{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n",
             row.test, loading_name(s.loading), s.confining_pressure_pa / 1e6, row.history->status,
             el(&ElasticFit::young_modulus_pa, 1e9, !hydro),
             el(&ElasticFit::poisson_ratio, 1, !hydro), el(&ElasticFit::bulk_modulus_pa, 1e9, hydro),
             limit_kind_name(s.limit_kind), s.limit.q / 1e6, s.limit.p / 1e6, s.limit.eps_a,
-            s.limit.eps_t, s.limit.eps_v, tr(&StatePoint::q, 1e6), tr(&StatePoint::p, 1e6),
-            tr(&StatePoint::eps_a, 1), tr(&StatePoint::eps_v, 1),
-            s.residual ? s.residual->q / 1e6 : nan,
+            s.limit_band_eps_a ? s.limit_band_eps_a->first : nan,
+            s.limit_band_eps_a ? s.limit_band_eps_a->second : nan, s.limit.eps_t, s.limit.eps_v,
+            tr(&StatePoint::q, 1e6), tr(&StatePoint::p, 1e6), tr(&StatePoint::eps_a, 1),
+            tr(&StatePoint::eps_v, 1), s.residual ? s.residual->q / 1e6 : nan,
             s.residual ? (s.residual_stabilised ? "yes" : "no") : "nan",
             s.warnings.size() + row.history->warnings.size());
     }

@@ -237,6 +237,18 @@ LimitStates find_limit_states(const TestHistory& h, const Curve& c, const LimitS
                          100 * end_slope / stiffness, ys[n - 1] / 1e6));
     }
 
+    if (limit_reached(r.limit_kind)) {
+        // First and last samples near the top, not the run of samples around the maximum: a
+        // burst of link failures dips q below the band and back within a broad top.
+        std::size_t first = n, last = 0;
+        for (std::size_t k = 0; k < n; ++k)
+            if (sign * ys[k] >= (1 - o.limit_band) * ymax) {
+                first = std::min(first, k);
+                last = k;
+            }
+        r.limit_band_eps_a = {sm.eps_a[first], sm.eps_a[last]};
+    }
+
     if (h.loading != Loading::uniaxial_tension) {
         const std::size_t jmax = argmax(sm.eps_v, 1.0);
         const double rise = sm.eps_v[jmax] - sm.eps_v[0];
@@ -312,6 +324,10 @@ nlohmann::json to_json(const LimitStates& r, const FitRange& range) {
     j["limit"]["kind"] = limit_kind_name(r.limit_kind);
     j["limit"][r.loading == Loading::hydrostatic ? "p_raw_max_MPa" : "q_raw_max_MPa"] =
         r.raw_maximum / 1e6;
+    j["limit"]["eps_a_from"] =
+        r.limit_band_eps_a ? nlohmann::json(r.limit_band_eps_a->first) : nlohmann::json();
+    j["limit"]["eps_a_to"] =
+        r.limit_band_eps_a ? nlohmann::json(r.limit_band_eps_a->second) : nlohmann::json();
     j["transition"] = r.transition ? to_json(*r.transition) : nlohmann::json();
     if (r.residual) {
         j["residual"] = to_json(*r.residual);

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tomodem::curves {
@@ -49,6 +50,11 @@ struct LimitStateOptions {
     double plateau_slope = 0.05;
     double plateau_level = 0.02;
     double plateau_tail = 0.25;
+    /// A limit's axial strain is only as sharp as its top: the first and last strains at which
+    /// the smoothed q comes within this fraction of its maximum are reported with it (a broad
+    /// 50 MPa peak of 171 MPa: 3.45 to 4.41 % in a run, 3.52 to 4.47 % in its four times slower
+    /// reference, while their maxima fell at 4.02 and 3.81 %).
+    double limit_band = 0.02;
     /// The volumetric strain must fall back by this fraction of its rise for a transition.
     double transition_drop = 0.02;
     /// A triaxial test's axial loading starts when the stresses reach (1 - this) x sigma_c.
@@ -86,6 +92,9 @@ struct LimitStates {
     std::optional<ElasticFit> elastic; // empty if too few points in the fitting range
     LimitKind limit_kind = LimitKind::end_of_history;
     StatePoint limit;
+    /// The first and last axial strains at which q comes within limit_band of its maximum, for
+    /// a peak or a plateau; empty otherwise.
+    std::optional<std::pair<double, double>> limit_band_eps_a;
     /// The largest raw sample of q (p for hydrostatic tests): how far smoothing moved the peak.
     double raw_maximum = 0;
     std::optional<StatePoint> transition; // compression tests with a contractant phase

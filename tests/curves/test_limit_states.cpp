@@ -7,6 +7,7 @@
 #include "test_support.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <gtest/gtest.h>
 #include <tuple>
 
@@ -377,4 +378,39 @@ TEST(LimitStates, AFlatStretchAtTheEndOfAHardeningCurveIsNoPlateauUntilItLasts) 
     const auto s = find_limit_states(h, c, {});
     EXPECT_EQ(s.limit_kind, LimitKind::plateau);
     EXPECT_NEAR(s.limit.eps_a, 1e-4 * 134, 1e-4 * 2); // q within 2 % of its maximum
+}
+
+TEST(LimitStates, TheLimitsStrainComesWithTheBandWhereQStaysWithinTwoPercentOfIt) {
+    // The synthetic peak: q = Q (1 - u^2 / 2) before it, u = (xp - x) / (xp - x1), and
+    // Q (1 - (1 - r)(1 - exp(-((x - xp) / xs)^2))) after it, so q >= 0.98 Q from
+    // xp - 0.2 (xp - x1) to xp + xs sqrt(-ln(1 - 0.02 / (1 - r))).
+    SyntheticTest spec;
+    const double e = spec.young_modulus_pa, qp = spec.peak_q_pa;
+    const double x1 = qp / (2 * e), xp = 1.5 * qp / e, xs = 0.5 * xp;
+    const auto peak = analyse(spec).states;
+    ASSERT_EQ(peak.limit_kind, LimitKind::peak);
+    ASSERT_TRUE(peak.limit_band_eps_a);
+    const double step = spec.final_strain * xp / static_cast<double>(spec.loading_samples);
+    // Strains from the start of the axial loading, as found: the band about the limit found.
+    const double at = peak.limit.eps_a;
+    EXPECT_NEAR(at, xp, 2 * step);
+    EXPECT_NEAR(peak.limit_band_eps_a->first, at - 0.2 * (xp - x1), 1.5 * step);
+    EXPECT_NEAR(peak.limit_band_eps_a->second,
+                at + xs * std::sqrt(-std::log(1 - 0.02 / (1 - spec.residual_fraction))),
+                1.5 * step);
+    LimitStateOptions wider;
+    wider.limit_band = 0.08;
+    EXPECT_NEAR(analyse(spec, wider).states.limit_band_eps_a->first, at - 0.4 * (xp - x1),
+                1.5 * step);
+
+    // A plateau's band starts where the plateau does and runs to the end of the history.
+    spec.shape = CurveShape::plateau;
+    const auto plateau = analyse(spec).states;
+    ASSERT_EQ(plateau.limit_kind, LimitKind::plateau);
+    ASSERT_TRUE(plateau.limit_band_eps_a);
+    EXPECT_NEAR(plateau.limit_band_eps_a->first, plateau.limit.eps_a, 1.5 * step);
+    EXPECT_NEAR(plateau.limit_band_eps_a->second, spec.final_strain * xp, 1.5 * step);
+    // A lower bound has none.
+    spec.shape = CurveShape::hardening;
+    EXPECT_FALSE(analyse(spec).states.limit_band_eps_a);
 }

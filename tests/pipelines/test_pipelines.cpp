@@ -1274,6 +1274,28 @@ TEST(CompareCampaigns, ErrorsAreRelativeExceptPoissonsRatioAndTheVolumetricStrai
     EXPECT_NE(r.out.find("tx100            10.0      80.0"), std::string::npos) << r.out;
 }
 
+TEST(CompareCampaigns, ALimitStrainIsPlacedInOrOutsideTheReferencesTop) {
+    const auto dir = test::scratch_dir();
+    for (const char* run : {"run", "reference"}) {
+        fs::create_directories(dir / run / "08-figures");
+        std::ofstream(dir / run / "08-figures" / "limit-states.csv")
+            << "test,limit_kind,q_limit_MPa,eps_a_limit,eps_a_limit_from,eps_a_limit_to\n"
+            << (std::string(run) == "run" ? "tx50,peak,171,0.0402,0.035,0.0445\n"
+                                            "tx100,peak,280,0.060,0.050,0.061\n"
+                                          : "tx50,peak,170,0.0381,0.035,0.0444\n"
+                                            "tx100,peak,280,0.050,0.045,0.055\n");
+    }
+    const auto r =
+        sh(compare_campaigns + " " + (dir / "run").string() + " " + (dir / "reference").string());
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("eps_a_limit +5.51% [inside the reference band 3.50-4.44 %]"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("eps_a_limit +20.00% [outside the reference band 4.50-5.50 %]"),
+              std::string::npos)
+        << r.out;
+}
+
 TEST(CompareCampaigns, RefusesAnUnfinishedCampaign) {
     const auto dir = test::scratch_dir();
     write_campaign(dir / "run", "tx100,peak,0.21,306,0.051,0.0015\n", 10);
