@@ -44,6 +44,10 @@ struct Shape {
           x_end(spec.final_strain * xp) {}
 
     double q(double x) const {
+        const bool dip = x >= s.dip_from * xp && x <= s.dip_to * xp;
+        return curve(x) - (dip ? s.dip_depth * q_peak : 0);
+    }
+    double curve(double x) const {
         if (x <= x1)
             return e * x;
         switch (s.shape) {

@@ -32,10 +32,13 @@ struct SyntheticTest {
     double bulk_modulus_pa = 15e9;
     double peak_q_pa = 150e6;
     CurveShape shape = CurveShape::peak;
-    double residual_fraction = 0.5;    // Qres / Q
-    double dilatancy_onset = 0.5;      // xd / xp
-    double transition = 0.9;           // x_transition / xp
-    double final_strain = 3.0;         // last axial strain / xp
+    double residual_fraction = 0.5; // Qres / Q
+    double dilatancy_onset = 0.5;   // xd / xp
+    double transition = 0.9;        // x_transition / xp
+    double final_strain = 3.0;      // last axial strain / xp
+    /// A burst of link failures: q lowered by this fraction of the peak between dip_from and
+    /// dip_to (/ xp), then back on the curve.
+    double dip_depth = 0, dip_from = 0, dip_to = 0;
     double hydrostatic_max_pa = 400e6; // hydrostatic tests
     int axial_axis = 2;
     std::size_t ramp_samples = 60, loading_samples = 1200;

@@ -403,6 +403,16 @@ TEST(LimitStates, TheLimitsStrainComesWithTheBandWhereQStaysWithinTwoPercentOfIt
     EXPECT_NEAR(analyse(spec, wider).states.limit_band_eps_a->first, at - 0.4 * (xp - x1),
                 1.5 * step);
 
+    // A burst just past the peak takes q below the band and back: the band still ends where q
+    // last comes within 2 % of the peak.
+    SyntheticTest burst = spec;
+    burst.dip_depth = 0.05;
+    burst.dip_from = 1.03;
+    burst.dip_to = 1.06;
+    const auto dipped = analyse(burst).states;
+    ASSERT_EQ(dipped.limit_kind, LimitKind::peak);
+    EXPECT_NEAR(dipped.limit_band_eps_a->second, peak.limit_band_eps_a->second, 1.5 * step);
+
     // A plateau's band starts where the plateau does and runs to the end of the history.
     spec.shape = CurveShape::plateau;
     const auto plateau = analyse(spec).states;
