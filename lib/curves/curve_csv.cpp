@@ -163,9 +163,8 @@ void write_summary_csv(std::ostream& out, const std::vector<SummaryRow>& rows,
             return s.transition ? (*s.transition).*field / scale : nan;
         };
         out << fmt::format(
-            "{},{},{:.6g},{},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:."
-            "6g},"
-            "{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n",
+            "{},{},{:.6g},{},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
+            "{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n",
             row.test, loading_name(s.loading), s.confining_pressure_pa / 1e6, row.history->status,
             el(&ElasticFit::young_modulus_pa, 1e9, !hydro),
             el(&ElasticFit::poisson_ratio, 1, !hydro), el(&ElasticFit::bulk_modulus_pa, 1e9, hydro),
